@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.20)
+project(sora VERSION 0.1.0 DESCRIPTION "SORA gyroscope integration for microcontrollers" LANGUAGES CXX)
+
+# Tests and host tools only when sora is the top-level project and not being
+# cross-compiled (a firmware build links sora::core and nothing else).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR AND NOT CMAKE_CROSSCOMPILING)
+  set(SORA_IS_HOST_TOP_LEVEL ON)
+else()
+  set(SORA_IS_HOST_TOP_LEVEL OFF)
+endif()
+
+option(SORA_BUILD_TESTS "Build the GoogleTest host tests" ${SORA_IS_HOST_TOP_LEVEL})
+option(SORA_BUILD_TOOLS "Build the host tools (sora-verify, ...)" ${SORA_IS_HOST_TOP_LEVEL})
+option(SORA_SANITIZER_TESTS "Also build every test under ASan+UBSan" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The warning set the core must build cleanly with (applied to our own
+# targets only, never forced on users).
+add_library(sora_warnings INTERFACE)
+target_compile_options(sora_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
+
+add_subdirectory(lib)
+
+if(SORA_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(SORA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

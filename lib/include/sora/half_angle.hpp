@@ -1,0 +1,107 @@
+// sora — the two even functions of the rotation angle that the exp map needs.
+//
+// For a rotation vector phi with angle theta = |phi|, the unit quaternion is
+//   exp(phi/2) = ( cos(theta/2),  (sin(theta/2)/theta) * phi ).
+// Both factors are even in theta, so they are power series in theta^2:
+//   cos(theta/2)         = sum_n (-1)^n (theta^2/4)^n / (2n)!
+//   sin(theta/2)/theta   = 1/2 sum_n (-1)^n (theta^2/4)^n / (2n+1)!
+// which is how the per-sample update avoids sqrt, division and trig calls,
+// and why no angle is ever divided by when it is near zero.
+#pragma once
+
+#include <type_traits>
+
+#include "sora/scalar.hpp"
+
+namespace sora {
+
+template <typename T>
+struct HalfAngle {
+  T cos_half;            ///< cos(theta/2)
+  T sin_half_over_theta; ///< sin(theta/2)/theta, -> 1/2 as theta -> 0
+};
+
+namespace detail {
+
+// Number of series terms per scalar type: enough that the series covers the
+// per-sample angles of real gyros (2000 deg/s at 1 kHz is 0.035 rad) while
+// staying short on an FPU.
+template <typename T>
+inline constexpr int half_angle_terms = std::is_same_v<T, float> ? 4 : 6;
+
+// Largest theta^2 for which the first omitted cosine term,
+// (theta^2/4)^N / (2N)!, is at most eps/4 (a quarter ulp of cos near 1; the
+// sine series' omitted term is smaller by 1/(2N+1)). Found by bisection at
+// compile time, so the threshold follows the scalar type.
+template <typename T>
+constexpr T series_theta_sq_limit() {
+  constexpr int n_terms = half_angle_terms<T>;
+  double factorial = 1.0;
+  for (int k = 2; k <= 2 * n_terms; ++k) factorial *= k;
+  const double target = static_cast<double>(Constants<T>::eps) / 4.0 * factorial;
+  double lo = 0.0;
+  double hi = 16.0;  // theta^2/4 = 4: far above any useful limit
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    double power = 1.0;
+    for (int k = 0; k < n_terms; ++k) power *= mid;
+    if (power <= target) lo = mid; else hi = mid;
+  }
+  return static_cast<T>(4.0 * lo);
+}
+
+template <typename T>
+struct HalfAngleSeries {
+  T cos_coeff[half_angle_terms<T>] = {};
+  T sinc_coeff[half_angle_terms<T>] = {};
+  constexpr HalfAngleSeries() {
+    // Coefficients of (theta^2)^n: (-1)^n / (4^n (2n)!) and (-1)^n / (2 * 4^n (2n+1)!).
+    double c = 1.0;
+    double s = 0.5;
+    for (int n = 0; n < half_angle_terms<T>; ++n) {
+      cos_coeff[n] = static_cast<T>(c);
+      sinc_coeff[n] = static_cast<T>(s);
+      c *= -1.0 / (4.0 * (2 * n + 1) * (2 * n + 2));
+      s *= -1.0 / (4.0 * (2 * n + 2) * (2 * n + 3));
+    }
+  }
+};
+
+}  // namespace detail
+
+/// theta^2 below which half_angle() uses the series (derived from the scalar
+/// type: about 0.74 rad^2 for float, 0.25 rad^2 for double).
+template <typename T>
+inline constexpr T half_angle_series_limit_sq = detail::series_theta_sq_limit<T>();
+
+/// Series branch only: valid for 0 <= theta_sq <= half_angle_series_limit_sq.
+/// No sqrt, no division, no trig: 2 * half_angle_terms multiply-adds.
+template <typename T>
+constexpr HalfAngle<T> half_angle_series(T theta_sq) {
+  constexpr detail::HalfAngleSeries<T> k{};
+  constexpr int last = detail::half_angle_terms<T> - 1;
+  T c = k.cos_coeff[last];
+  T s = k.sinc_coeff[last];
+  for (int n = last - 1; n >= 0; --n) {
+    c = k.cos_coeff[n] + theta_sq * c;
+    s = k.sinc_coeff[n] + theta_sq * s;
+  }
+  return {c, s};
+}
+
+/// cos(theta/2) and sin(theta/2)/theta for theta_sq = theta^2 >= 0 (finite).
+/// Series below the limit, sqrt + sincos above it. Negative or NaN theta_sq
+/// is outside the contract and returns the identity factors {1, 1/2}.
+template <typename T>
+constexpr HalfAngle<T> half_angle(T theta_sq) {
+  if (theta_sq <= half_angle_series_limit_sq<T>) {
+    if (!(theta_sq >= T(0))) return {T(1), T(0.5)};
+    return half_angle_series(theta_sq);
+  }
+  if (!is_finite(theta_sq)) return {T(1), T(0.5)};
+  const T theta = sora::sqrt(theta_sq);
+  const SinCos<T> sc = sora::sincos(T(0.5) * theta);
+  return {sc.cos, sc.sin / theta};
+}
+
+}  // namespace sora

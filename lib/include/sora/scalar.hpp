@@ -1,0 +1,274 @@
+// sora — freestanding scalar math for float and double: sqrt, sin/cos, atan2.
+//
+// The core links with -nostdlib, so it cannot call libm. These are small,
+// constexpr, branch-light implementations that are accurate to about 1 ulp over
+// the ranges the core uses (tested against libm in tests/scalar_test.cpp).
+//
+// Edge behaviour (all functions):
+//   * NaN in -> NaN out. Nothing here traps or sets errno.
+//   * sqrt(x < 0) = NaN, sqrt(+0) = +0, sqrt(-0) = -0, sqrt(+inf) = +inf.
+//   * sin/cos(+-inf) = NaN. The argument reduction is accurate for
+//     |x| <= 2^19 * pi/2 (double) and 2^11 * pi/2 (float); beyond that the
+//     result stays in [-1, 1] but loses relative accuracy. The core only calls
+//     them with |x| <= pi.
+//   * atan2 follows C's signs for zeros and infinities; atan2(0, 0) = 0.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+namespace sora {
+
+template <typename T>
+inline constexpr bool is_float_scalar_v =
+    std::is_same_v<T, float> || std::is_same_v<T, double>;
+
+template <typename T>
+struct Constants {
+  static_assert(is_float_scalar_v<T>, "sora scalars are float or double");
+  static constexpr T pi = static_cast<T>(0x1.921fb54442d18p+1);
+  static constexpr T half_pi = static_cast<T>(0x1.921fb54442d18p+0);
+  static constexpr T quarter_pi = static_cast<T>(0x1.921fb54442d18p-1);
+  static constexpr T two_over_pi = static_cast<T>(0x1.45f306dc9c883p-1);
+  static constexpr T eps = std::numeric_limits<T>::epsilon();
+};
+
+/// True for every value except NaN and +-infinity. No <cmath> needed:
+/// x - x is 0 for finite x and NaN otherwise.
+template <typename T>
+constexpr bool is_finite(T x) {
+  return (x - x) == T(0);
+}
+
+template <typename T>
+constexpr T abs(T x) {
+  return x < T(0) ? -x : x;
+}
+
+template <typename T>
+constexpr T square(T x) {
+  return x * x;
+}
+
+namespace detail {
+
+// IEEE-754 layout facts for the two supported types.
+template <typename T> struct FloatBits;
+template <> struct FloatBits<float> {
+  using U = std::uint32_t;
+  static constexpr int mantissa_bits = 23;
+  static constexpr int bias = 127;
+  static constexpr U exp_mask = 0xFFu;
+};
+template <> struct FloatBits<double> {
+  using U = std::uint64_t;
+  static constexpr int mantissa_bits = 52;
+  static constexpr int bias = 1023;
+  static constexpr U exp_mask = 0x7FFu;
+};
+
+// 2^e as T, for |e| within the normal range, built from bits (constexpr).
+template <typename T>
+constexpr T pow2(int e) {
+  using B = FloatBits<T>;
+  const auto biased = static_cast<typename B::U>(e + B::bias);
+  return __builtin_bit_cast(T, static_cast<typename B::U>(biased << B::mantissa_bits));
+}
+
+}  // namespace detail
+
+/// Square root, within 1 ulp. Splits x = m * 4^k with m in [0.5, 2), takes a
+/// linear first guess for sqrt(m) and refines it with Newton's iteration
+/// y <- (y + m/y)/2, whose error squares each step.
+template <typename T>
+constexpr T sqrt(T x) {
+  using B = detail::FloatBits<T>;
+  if (!(x > T(0))) {
+    if (x == T(0)) return x;  // keeps the sign of zero
+    return std::numeric_limits<T>::quiet_NaN();  // x < 0 or NaN
+  }
+  if (!is_finite(x)) return x;  // +inf
+  // Lift subnormals into the normal range first (2^(2*32) scales sqrt by 2^32).
+  int post_shift = 0;
+  if (x < std::numeric_limits<T>::min()) {
+    x *= detail::pow2<T>(64);
+    post_shift = -32;
+  }
+  const auto bits = __builtin_bit_cast(typename B::U, x);
+  const int e = static_cast<int>((bits >> B::mantissa_bits) & B::exp_mask) - B::bias;
+  // m = x / 2^(2k), in [0.5, 2): choose k = floor((e + 1) / 2).
+  const int k = (e >= 0) ? (e + 1) / 2 : -((-e) / 2);
+  const T m = x * detail::pow2<T>(-2 * k);
+  T y = T(0.4173) + T(0.5907) * m;  // linear fit of sqrt on [0.5, 2): 9% worst error
+  constexpr int iterations = std::is_same_v<T, float> ? 4 : 5;
+  for (int i = 0; i < iterations; ++i) y = T(0.5) * (y + m / y);
+  return y * detail::pow2<T>(k + post_shift);
+}
+
+namespace detail {
+
+// Reciprocals 1/(n(n-1)) for n = 2..max, so the polynomials below multiply
+// (an FPU divide costs 14+ cycles; soft-float divides far more).
+template <typename T, int Max>
+struct FactorStepTable {
+  T inv[Max + 1] = {};
+  constexpr FactorStepTable() {
+    for (int n = 2; n <= Max; ++n) inv[n] = T(1) / static_cast<T>(n * (n - 1));
+  }
+};
+
+// Taylor polynomials of sin and cos on |r| <= pi/4 in Horner form in r^2.
+// Truncation after r^15 (double) / r^9 (float): the first omitted term is
+// (pi/4)^17/17! = 4.6e-17 and (pi/4)^11/11! = 1.8e-9, below half an ulp of
+// the result, which is >= sin(pi/4) relative to the largest terms.
+//   sin r = r (1 - r^2/(2*3) (1 - r^2/(4*5) (1 - ...)))
+//   cos r =    1 - r^2/(1*2) (1 - r^2/(3*4) (1 - ...))
+template <typename T>
+constexpr T sin_poly(T r) {
+  constexpr int last = std::is_same_v<T, float> ? 9 : 15;  // highest odd power
+  constexpr FactorStepTable<T, last> table{};
+  const T r2 = r * r;
+  T acc = T(1);
+  for (int n = last; n >= 3; n -= 2) acc = T(1) - r2 * table.inv[n] * acc;
+  return r * acc;
+}
+
+template <typename T>
+constexpr T cos_poly(T r) {
+  constexpr int last = std::is_same_v<T, float> ? 10 : 16;  // highest even power
+  constexpr FactorStepTable<T, last> table{};
+  const T r2 = r * r;
+  T acc = T(1);
+  for (int n = last; n >= 2; n -= 2) acc = T(1) - r2 * table.inv[n] * acc;
+  return acc;
+}
+
+// Cody–Waite split of pi/2 into parts whose products with a small integer k
+// are exact (each part has only 12 (float) or 33 (double) significant bits),
+// so x - k*pi/2 loses nothing to cancellation.
+template <typename T> struct HalfPiSplit;
+template <> struct HalfPiSplit<float> {
+  static constexpr float p1 = 0x1.92p+0f;
+  static constexpr float p2 = 0x1.fb4p-12f;
+  static constexpr float p3 = 0x1.4442d0p-24f;
+  static constexpr float max_quadrant = 2048.0f;
+};
+template <> struct HalfPiSplit<double> {
+  static constexpr double p1 = 0x1.921fb544p+0;
+  static constexpr double p2 = 0x1.0b4611a6p-34;
+  static constexpr double p3 = 0x1.3198a2e037073p-69;
+  static constexpr double max_quadrant = 524288.0;
+};
+
+}  // namespace detail
+
+/// Result of sincos: both values from one argument reduction.
+template <typename T>
+struct SinCos {
+  T sin;
+  T cos;
+};
+
+/// sin(x) and cos(x) together (see the file comment for the accurate range).
+template <typename T>
+constexpr SinCos<T> sincos(T x) {
+  if (!is_finite(x)) {
+    const T nan = std::numeric_limits<T>::quiet_NaN();
+    return {nan, nan};
+  }
+  using S = detail::HalfPiSplit<T>;
+  // Quadrant k = nearest integer to x / (pi/2), clamped so that the integer
+  // conversion below is always defined.
+  T kf = x * Constants<T>::two_over_pi;
+  if (kf > S::max_quadrant) kf = S::max_quadrant;
+  if (kf < -S::max_quadrant) kf = -S::max_quadrant;
+  const auto k = static_cast<std::int32_t>(kf < T(0) ? kf - T(0.5) : kf + T(0.5));
+  const T kt = static_cast<T>(k);
+  const T r = ((x - kt * S::p1) - kt * S::p2) - kt * S::p3;
+  const T s = detail::sin_poly(r);
+  const T c = detail::cos_poly(r);
+  // Rotate (s, c) by k quarter turns. k & 3 is well defined for negative k in
+  // two's complement (C++20 guarantees it; every supported compiler does it).
+  switch (static_cast<std::uint32_t>(k) & 3u) {
+    case 0: return {s, c};
+    case 1: return {c, -s};
+    case 2: return {-s, -c};
+    default: return {-c, s};
+  }
+}
+
+template <typename T>
+constexpr T sin(T x) {
+  return sincos(x).sin;
+}
+
+template <typename T>
+constexpr T cos(T x) {
+  return sincos(x).cos;
+}
+
+namespace detail {
+
+// 1/(2n+1) for n = 0..N-1: the coefficients of the atan series.
+template <typename T, int N>
+struct OddReciprocals {
+  T v[N] = {};
+  constexpr OddReciprocals() {
+    for (int n = 0; n < N; ++n) v[n] = T(1) / static_cast<T>(2 * n + 1);
+  }
+};
+
+// atan(t) for 0 <= t <= 1. Above tan(pi/12) the identity
+// atan(t) = pi/6 + atan((sqrt3*t - 1)/(sqrt3 + t)) brings the argument into
+// |u| <= tan(pi/12) = 0.268, where the alternating series converges fast:
+// the first omitted term is 0.268^(2n+1)/(2n+1) < eps/2 for n = 13 (double)
+// and n = 6 (float).
+template <typename T>
+constexpr T atan_unit(T t) {
+  constexpr T tan_pi_12 = static_cast<T>(0x1.126145e9ecd56p-2);
+  constexpr T sqrt3 = static_cast<T>(0x1.bb67ae8584caap+0);
+  constexpr T pi_6 = static_cast<T>(0x1.0c152382d7366p-1);
+  T offset = T(0);
+  if (t > tan_pi_12) {
+    t = (sqrt3 * t - T(1)) / (sqrt3 + t);
+    offset = pi_6;
+  }
+  constexpr int terms = std::is_same_v<T, float> ? 7 : 14;
+  constexpr OddReciprocals<T, terms> inv{};
+  const T t2 = t * t;
+  T acc = T(0);
+  for (int n = terms - 1; n >= 0; --n) acc = inv.v[n] - t2 * acc;
+  return offset + t * acc;
+}
+
+}  // namespace detail
+
+/// atan2(y, x) in [-pi, pi], with C's conventions for signed zeros and
+/// infinities (atan2(+-0, +0) = +-0, atan2(+-0, -0) = +-pi).
+template <typename T>
+constexpr T atan2(T y, T x) {
+  using C = Constants<T>;
+  if (y != y || x != x) return std::numeric_limits<T>::quiet_NaN();
+  const bool y_neg = y < T(0) || (y == T(0) && T(1) / y < T(0));
+  const bool x_neg = x < T(0) || (x == T(0) && T(1) / x < T(0));
+  const T ay = abs(y);
+  const T ax = abs(x);
+  T angle;  // angle of (ax, ay) in [0, pi/2]
+  if (ay == T(0)) {
+    angle = T(0);
+  } else if (ax == T(0)) {
+    angle = C::half_pi;
+  } else if (!is_finite(ay) || !is_finite(ax)) {
+    if (!is_finite(ay) && !is_finite(ax)) angle = C::quarter_pi;
+    else angle = is_finite(ax) ? C::half_pi : T(0);
+  } else if (ay <= ax) {
+    angle = detail::atan_unit(ay / ax);
+  } else {
+    angle = C::half_pi - detail::atan_unit(ax / ay);
+  }
+  if (x_neg) angle = C::pi - angle;
+  return y_neg ? -angle : angle;
+}
+
+}  // namespace sora

@@ -1,0 +1,13 @@
+// sora — umbrella header for the floating-point core.
+#pragma once
+
+#include "sora/conventions.hpp"
+#include "sora/euler.hpp"
+#include "sora/half_angle.hpp"
+#include "sora/integrator.hpp"
+#include "sora/mat3.hpp"
+#include "sora/quat.hpp"
+#include "sora/rotation.hpp"
+#include "sora/scalar.hpp"
+#include "sora/status.hpp"
+#include "sora/vec3.hpp"

@@ -1,0 +1,2 @@
+# Host tools. Each lives in its own folder with a small library (tested in
+# tests/) and a thin main.
