@@ -1,1 +1,174 @@
+// The floating-point SORA integrator.
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
+
+#include "sora/integrator.hpp"
+#include "sora/rotation.hpp"
+#include "test_support.hpp"
+
+namespace sora {
+namespace {
+
+using test::eps_of;
+using test::reference_angle_between;
+using test::reference_exp;
+
+// Each step adds a few roundings to the attitude: N steps drift at most
+// ~N * c * eps (random-walk in practice). c = 8 covers the product, the
+// series and the renormalisation.
+constexpr double kPerStepEps = 8.0;
+// |q|^2 - 1 after renormalisation: the Newton step leaves O(eps^2), plus the
+// final rounding of the four products (<= 4 ulps).
+constexpr double kNormUlps = 4.0;
+
+template <typename T>
+class IntegratorTest : public ::testing::Test {};
+using IntegratorTypes = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(IntegratorTest, IntegratorTypes);
+
+TYPED_TEST(IntegratorTest, ConstantRateEqualsTheClosedFormForAnyStepCount) {
+  using T = TypeParam;
+  const Vec3<double> axes[] = {{1, 0, 0}, {0, 0.6, -0.8}, {0.48, -0.6, 0.64}};
+  const double rates_rad_s[] = {1e-6, 0.5, 8.0, 34.9};  // 34.9 rad/s = 2000 deg/s
+  const double dt_s = 1e-3;
+  for (const Vec3<double>& axis : axes) {
+    for (double rate : rates_rad_s) {
+      for (int steps : {1, 7, 1000, 10000}) {
+        SoraIntegrator<T> body;
+        SoraIntegrator<T> ref;
+        const Vec3<T> w = vec3_cast<T>(rate * axis);
+        for (int k = 0; k < steps; ++k) {
+          ASSERT_EQ(body.update(w, static_cast<T>(dt_s)), Status::ok);
+          ASSERT_EQ(ref.update_reference(w, static_cast<T>(dt_s)), Status::ok);
+        }
+        // Closed form from the inputs as actually seen (rounded to T).
+        const Vec3<double> w_seen = vec3_cast<double>(w);
+        const double dt_seen = static_cast<double>(static_cast<T>(dt_s));
+        const Quat<double> truth = reference_exp((steps * dt_seen) * w_seen);
+        const double tol = kPerStepEps * eps_of<T>() * (steps + 1);
+        EXPECT_LE(reference_angle_between(quat_cast<double>(body.orientation()), truth), tol)
+            << rate << " rad/s, " << steps << " steps";
+        // About a fixed axis, body and reference steps commute: same result.
+        EXPECT_LE(reference_angle_between(quat_cast<double>(ref.orientation()), truth), tol);
+      }
+    }
+  }
+}
+
+TYPED_TEST(IntegratorTest, LargePerSampleAnglesUseTheGeneralPathExactly) {
+  using T = TypeParam;
+  const Vec3<double> axis{0.0, 0.6, 0.8};
+  for (double angle : {0.9, 2.0, 3.0, M_PI, 4.0, 10.0, 100.0}) {
+    SoraIntegrator<T> integ;
+    ASSERT_EQ(integ.update(vec3_cast<T>(angle * axis), T(1)), Status::ok);
+    const Quat<double> truth = reference_exp(angle * vec3_cast<double>(vec3_cast<T>(axis)));
+    EXPECT_LE(reference_angle_between(quat_cast<double>(integ.orientation()), truth),
+              kPerStepEps * eps_of<T>() * (1 + angle))
+        << angle;
+  }
+}
+
+TYPED_TEST(IntegratorTest, BodyAndReferenceStepsAreRelatedByTheAttitude) {
+  // A body rate w_b is the reference rate w_r = q w_b q*: both updates from
+  // the same q must reach the same attitude.
+  using T = TypeParam;
+  for (int n = 0; n < 200; ++n) {
+    const Quat<T> q0 = quat_cast<T>(test::random_unit_quat());
+    const Vec3<T> w_body = vec3_cast<T>(test::uniform(0.1, 20.0) * test::random_unit_vec());
+    const Vec3<T> w_ref = rotate(q0, w_body);
+    SoraIntegrator<T> a(q0);
+    SoraIntegrator<T> b(q0);
+    ASSERT_EQ(a.update(w_body, T(0.01)), Status::ok);
+    ASSERT_EQ(b.update_reference(w_ref, T(0.01)), Status::ok);
+    EXPECT_LE(reference_angle_between(quat_cast<double>(a.orientation()),
+                                      quat_cast<double>(b.orientation())),
+              4 * kPerStepEps * eps_of<T>());
+  }
+}
+
+TYPED_TEST(IntegratorTest, BadInputIsReportedAndLeavesTheStateUnchanged) {
+  using T = TypeParam;
+  using L = std::numeric_limits<T>;
+  SoraIntegrator<T> integ(Quat<T>{T(0.5), T(0.5), T(-0.5), T(0.5)});
+  const Quat<T> before = integ.orientation();
+  const Vec3<T> ok_rate{T(1), T(2), T(3)};
+  EXPECT_EQ(integ.update(Vec3<T>{L::quiet_NaN(), 0, 0}, T(0.001)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(Vec3<T>{0, L::infinity(), 0}, T(0.001)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(Vec3<T>{0, 0, -L::infinity()}, T(0.001)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(ok_rate, T(0)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(ok_rate, -T(0)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(ok_rate, T(-0.001)), Status::invalid_argument);
+  EXPECT_EQ(integ.update(ok_rate, L::quiet_NaN()), Status::invalid_argument);
+  EXPECT_EQ(integ.update(ok_rate, L::infinity()), Status::invalid_argument);
+  EXPECT_EQ(integ.update_reference(ok_rate, T(-1)), Status::invalid_argument);
+  // Finite inputs whose product overflows, or a step past the limit.
+  EXPECT_EQ(integ.update(Vec3<T>{L::max(), 0, 0}, L::max()), Status::out_of_range);
+  EXPECT_EQ(integ.update(Vec3<T>{T(1e6), 0, 0}, T(1)), Status::out_of_range);
+  EXPECT_EQ(integ.apply_rotation_vector(Vec3<T>{L::quiet_NaN(), 0, 0}, Frame::body),
+            Status::invalid_argument);
+  EXPECT_EQ(integ.orientation(), before);
+  // A valid sample after all that still works.
+  EXPECT_EQ(integ.update(ok_rate, T(0.001)), Status::ok);
+  EXPECT_NE(integ.orientation(), before);
+}
+
+TYPED_TEST(IntegratorTest, NormStaysWithinAFewUlpsOverALongIrregularRun) {
+  using T = TypeParam;
+#ifdef SORA_SANITIZED_BUILD
+  constexpr int kSteps = 200'000;  // sanitizers are ~20x slower
+#else
+  constexpr int kSteps = 5'000'000;
+#endif
+  SoraIntegrator<T> integ;
+  double worst = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    const double t = k * 1e-3;
+    const Vec3<T> w = vec3_cast<T>(Vec3<double>{20 * std::sin(3.1 * t), 35 * std::cos(0.7 * t),
+                                                9 * std::sin(11.0 * t + 1.0)});
+    ASSERT_EQ(integ.update(w, T(1e-3)), Status::ok);
+    const double n2 = static_cast<double>(squared_norm(integ.orientation()));
+    worst = std::max(worst, std::fabs(n2 - 1.0));
+  }
+  EXPECT_LE(worst, kNormUlps * eps_of<T>());
+}
+
+TYPED_TEST(IntegratorTest, TinyRatesAreNotLost) {
+  // 1e-9 rad per sample: a series branch without any division keeps it.
+  using T = TypeParam;
+  SoraIntegrator<T> integ;
+  ASSERT_EQ(integ.update(Vec3<T>{T(1e-6), 0, 0}, T(1e-3)), Status::ok);
+  EXPECT_NEAR(static_cast<double>(integ.orientation().x), 0.5e-9, 1e-9 * eps_of<T>() * 2);
+}
+
+TYPED_TEST(IntegratorTest, ConstructorAndResetNormalise) {
+  using T = TypeParam;
+  SoraIntegrator<T> a(Quat<T>{T(2), T(0), T(0), T(0)});
+  EXPECT_EQ(a.orientation(), Quat<T>::identity());
+  SoraIntegrator<T> b(Quat<T>{T(0), T(0), T(0), T(0)});
+  EXPECT_EQ(b.orientation(), Quat<T>::identity());
+  b.reset(Quat<T>{T(0), T(0), T(3), T(4)});
+  EXPECT_NEAR(static_cast<double>(b.orientation().y), 0.6, eps_of<T>());
+  EXPECT_NEAR(static_cast<double>(b.orientation().z), 0.8, eps_of<T>());
+}
+
+TEST(IntegratorTest, FloatTracksDoubleOnVariedMotion) {
+  // The same samples through float and double; float's attitude error after
+  // 10^5 samples is the accumulated rounding (~sqrt(N) * eps for a random walk).
+  constexpr int kSteps = 100'000;
+  constexpr double kFloatDrift = 1e-4;  // the fixed-point issue's float32 target
+  SoraIntegrator<float> f;
+  SoraIntegrator<double> d;
+  for (int k = 0; k < kSteps; ++k) {
+    const double t = k * 1e-3;
+    const Vec3<float> w{static_cast<float>(5 * std::sin(t)), static_cast<float>(3 * std::cos(2.3 * t)),
+                        static_cast<float>(1.5)};
+    ASSERT_EQ(f.update(w, 1e-3f), Status::ok);
+    ASSERT_EQ(d.update(vec3_cast<double>(w), static_cast<double>(1e-3f)), Status::ok);
+  }
+  EXPECT_LE(reference_angle_between(quat_cast<double>(f.orientation()), d.orientation()), kFloatDrift);
+}
+
+}  // namespace
+}  // namespace sora

@@ -1,1 +1,261 @@
+// Conversions between rotation vector, axis-angle, quaternion and matrix.
+#include <cmath>
+
 #include <gtest/gtest.h>
+
+#include "sora/rotation.hpp"
+#include "test_support.hpp"
+
+namespace sora {
+namespace {
+
+using test::eps_of;
+using test::hard_rotation_vectors;
+using test::reference_angle_between;
+using test::reference_exp;
+
+// The paper prints eq. (24) to 6 decimals: agreement to 1e-6 is its criterion.
+// (A 40-digit computation gives R[2][2] = 0.4072792795; the paper's 0.407280
+// is 7.2e-7 away, still inside this tolerance.)
+constexpr double kPaperDecimals = 1e-6;
+// Double-precision conversions: a handful of roundings of O(1) values.
+constexpr double kDoubleRoundTrip = 16 * eps_of<double>();
+// Float conversions: the same count of roundings in float.
+constexpr double kFloatRoundTrip = 16 * eps_of<float>();
+// Near pi the rotation axis of a matrix is conditioned like 1/sin(theta):
+// the quaternion route loses ~sqrt(eps) there, so compare rotations, not
+// vectors, within this bound.
+constexpr double kNearPiAxis = 1e-7;
+
+TEST(RotationTest, PaperEquation24) {
+  const double paper[3][3] = {{0.494730, -0.149651, 0.856065},
+                              {0.732655, 0.601614, -0.318240},
+                              {-0.467395, 0.784643, 0.407280}};
+  const Vec3<double> phi{0.75, 0.90, 0.60};
+  const Mat3<double> rodrigues = matrix_from_rotation_vector(phi);
+  const Mat3<double> via_quat = matrix_from_quat(quat_from_rotation_vector(phi));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(rodrigues(i, j), paper[i][j], kPaperDecimals) << i << "," << j;
+      EXPECT_NEAR(via_quat(i, j), paper[i][j], kPaperDecimals) << i << "," << j;
+    }
+  }
+  EXPECT_LE(max_abs_difference(rodrigues, via_quat), kDoubleRoundTrip);
+  // The float path reproduces it too.
+  const Mat3<float> f = matrix_from_rotation_vector(Vec3<float>{0.75f, 0.90f, 0.60f});
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(f(i, j), paper[i][j], kPaperDecimals);
+  }
+}
+
+TEST(RotationTest, ExpMatchesLibmReferenceOnHardCases) {
+  for (const Vec3<double>& phi : hard_rotation_vectors()) {
+    const Quat<double> q = quat_from_rotation_vector(phi);
+    const Quat<double> ref = reference_exp(phi);
+    EXPECT_NEAR(q.w, ref.w, kDoubleRoundTrip);
+    EXPECT_NEAR(q.x, ref.x, kDoubleRoundTrip);
+    EXPECT_NEAR(q.y, ref.y, kDoubleRoundTrip);
+    EXPECT_NEAR(q.z, ref.z, kDoubleRoundTrip);
+    EXPECT_NEAR(squared_norm(q), 1.0, kDoubleRoundTrip);
+  }
+}
+
+TEST(RotationTest, TinyAnglesKeepFullRelativePrecision) {
+  // phi = 1e-9 rad: q = (1 - theta^2/8, phi/2) exactly to double precision.
+  const Vec3<double> phi{1e-9, -2e-9, 3e-10};
+  const Quat<double> q = quat_from_rotation_vector(phi);
+  EXPECT_DOUBLE_EQ(q.x, 0.5e-9);
+  EXPECT_DOUBLE_EQ(q.y, -1e-9);
+  EXPECT_DOUBLE_EQ(q.z, 1.5e-10);
+  const Vec3<double> back = rotation_vector_from_quat(q);
+  EXPECT_DOUBLE_EQ(back.x, phi.x);
+  EXPECT_DOUBLE_EQ(back.y, phi.y);
+  EXPECT_DOUBLE_EQ(back.z, phi.z);
+  const Vec3<double> denormal{1e-310, 0, 0};
+  // Subnormal: halving then doubling may drop the last bit, nothing more.
+  EXPECT_NEAR(rotation_vector_from_quat(quat_from_rotation_vector(denormal)).x, 1e-310,
+              2 * std::numeric_limits<double>::denorm_min());
+}
+
+TEST(RotationTest, LogOfExpIsIdentityUpToPi) {
+  for (const Vec3<double>& phi : hard_rotation_vectors()) {
+    const Vec3<double> back = rotation_vector_from_quat(quat_from_rotation_vector(phi));
+    const double theta = std::sqrt(dot(phi, phi));
+    if (theta < M_PI - 1e-9) {
+      EXPECT_NEAR(back.x, phi.x, kDoubleRoundTrip * (1 + theta));
+      EXPECT_NEAR(back.y, phi.y, kDoubleRoundTrip * (1 + theta));
+      EXPECT_NEAR(back.z, phi.z, kDoubleRoundTrip * (1 + theta));
+    } else {
+      // At pi, +phi and -phi are the same rotation; either is correct.
+      EXPECT_NEAR(std::sqrt(dot(back, back)), M_PI, kNearPiAxis);
+      EXPECT_NEAR(std::fabs(dot(back, phi)) / (theta * theta), 1.0, kNearPiAxis);
+    }
+  }
+}
+
+TEST(RotationTest, LogWrapsNegativeScalarAndAnglesBeyondPi) {
+  // -q is the same rotation: the log must not grow past pi.
+  const Vec3<double> phi{0.3, -0.2, 0.9};
+  const Quat<double> q = quat_from_rotation_vector(phi);
+  const Vec3<double> from_neg = rotation_vector_from_quat(-q);
+  EXPECT_NEAR(from_neg.x, phi.x, kDoubleRoundTrip);
+  EXPECT_NEAR(from_neg.y, phi.y, kDoubleRoundTrip);
+  EXPECT_NEAR(from_neg.z, phi.z, kDoubleRoundTrip);
+  // A rotation by 1.5 pi about n is a rotation by 0.5 pi about -n.
+  const Vec3<double> n{0, 0.6, 0.8};
+  const Vec3<double> wrapped = rotation_vector_from_quat(quat_from_rotation_vector(1.5 * M_PI * n));
+  EXPECT_NEAR(wrapped.y, -0.5 * M_PI * n.y, kDoubleRoundTrip);
+  EXPECT_NEAR(wrapped.z, -0.5 * M_PI * n.z, kDoubleRoundTrip);
+  // A full turn is the identity (exp gives -1, log gives zero).
+  const Vec3<double> full = rotation_vector_from_quat(quat_from_rotation_vector(2 * M_PI * n));
+  EXPECT_NEAR(std::sqrt(dot(full, full)), 0.0, kDoubleRoundTrip);
+}
+
+TEST(RotationTest, ExpOfLogIsTheSameRotation) {
+  for (int i = 0; i < 2000; ++i) {
+    const Quat<double> q = test::random_unit_quat();
+    const Quat<double> back = quat_from_rotation_vector(rotation_vector_from_quat(q));
+    EXPECT_LE(reference_angle_between(q, back), kDoubleRoundTrip);
+    EXPECT_GE(back.w, 0.0);  // the log chose |phi| <= pi
+  }
+  const Quat<double> minus_one{-1, 0, 0, 0};
+  EXPECT_EQ(rotation_vector_from_quat(minus_one), (Vec3<double>{0, 0, 0}));
+  const Quat<double> half_turn{0, 0, 1, 0};  // exactly pi about y
+  const Vec3<double> pi_y = rotation_vector_from_quat(half_turn);
+  EXPECT_NEAR(pi_y.y, M_PI, kDoubleRoundTrip);
+}
+
+TEST(RotationTest, NonUnitZeroAndNonFiniteInputsHaveDocumentedResults) {
+  const Quat<double> q = quat_from_rotation_vector(Vec3<double>{0.1, 0.2, -0.3});
+  const Vec3<double> a = rotation_vector_from_quat(q);
+  const Vec3<double> b = rotation_vector_from_quat(3.5 * q);
+  EXPECT_NEAR(a.x, b.x, kDoubleRoundTrip);
+  EXPECT_NEAR(a.z, b.z, kDoubleRoundTrip);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Vec3<double> zero{};
+  EXPECT_EQ(rotation_vector_from_quat(Quat<double>{0, 0, 0, 0}), zero);
+  EXPECT_EQ(rotation_vector_from_quat(Quat<double>{nan, 0, 0, 0}), zero);
+  EXPECT_EQ(quat_from_rotation_vector(Vec3<double>{inf, 0, 0}), Quat<double>::identity());
+  EXPECT_EQ(normalized(Quat<double>{0, 0, 0, 0}), Quat<double>::identity());
+  EXPECT_EQ(normalized(Quat<double>{inf, 1, 0, 0}), Quat<double>::identity());
+  const Mat3<double> eye = Mat3<double>::identity();
+  EXPECT_EQ(max_abs_difference(matrix_from_quat(Quat<double>{0, 0, 0, 0}), eye), 0.0);
+  EXPECT_EQ(max_abs_difference(matrix_from_rotation_vector(Vec3<double>{nan, 0, 0}), eye), 0.0);
+  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}}), Quat<double>::identity());
+  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{nan, 0, 0}, {0, 1, 0}, {0, 0, 1}}}), Quat<double>::identity());
+  // A scaled quaternion gives the matrix of its direction.
+  EXPECT_LE(max_abs_difference(matrix_from_quat(q), matrix_from_quat(0.01 * q)), kDoubleRoundTrip);
+}
+
+TEST(RotationTest, QuaternionAndMatrixAgreeOnEveryVector) {
+  for (int i = 0; i < 1000; ++i) {
+    const Quat<double> q = test::random_unit_quat();
+    const Mat3<double> r = matrix_from_quat(q);
+    const Vec3<double> v = test::random_unit_vec();
+    const Vec3<double> by_q = rotate(q, v);
+    const Vec3<double> by_r = r * v;
+    EXPECT_NEAR(by_q.x, by_r.x, kDoubleRoundTrip);
+    EXPECT_NEAR(by_q.y, by_r.y, kDoubleRoundTrip);
+    EXPECT_NEAR(by_q.z, by_r.z, kDoubleRoundTrip);
+    // Orthonormal with determinant +1.
+    const Mat3<double> rrt = r * transpose(r);
+    EXPECT_LE(max_abs_difference(rrt, Mat3<double>::identity()), kDoubleRoundTrip);
+    EXPECT_NEAR(dot(cross(r.column(0), r.column(1)), r.column(2)), 1.0, kDoubleRoundTrip);
+  }
+}
+
+TEST(RotationTest, MatrixToQuaternionRoundTripCoversAllFourBranches) {
+  // Rotations by near pi about each axis force the x, y and z branches; small
+  // rotations force the trace branch.
+  std::vector<Quat<double>> cases;
+  for (const Vec3<double>& phi : hard_rotation_vectors()) cases.push_back(quat_from_rotation_vector(phi));
+  for (int i = 0; i < 1000; ++i) cases.push_back(test::random_unit_quat());
+  for (const Quat<double>& q : cases) {
+    const Quat<double> back = quat_from_matrix(matrix_from_quat(q));
+    EXPECT_LE(reference_angle_between(q, back), kDoubleRoundTrip);
+    EXPECT_GE(back.w, 0.0);
+    EXPECT_NEAR(squared_norm(back), 1.0, kDoubleRoundTrip);
+  }
+}
+
+TEST(RotationTest, RodriguesAndQuaternionRoutesAgree) {
+  for (const Vec3<double>& phi : hard_rotation_vectors()) {
+    const Mat3<double> a = matrix_from_rotation_vector(phi);
+    const Mat3<double> b = matrix_from_quat(quat_from_rotation_vector(phi));
+    EXPECT_LE(max_abs_difference(a, b), kDoubleRoundTrip);
+  }
+  const Vec3<double> n{0.48, -0.6, 0.64};
+  const Vec3<double> back = rotation_vector_from_matrix(matrix_from_rotation_vector(0.7 * n));
+  EXPECT_NEAR(back.x, 0.7 * n.x, kDoubleRoundTrip);
+  EXPECT_NEAR(back.y, 0.7 * n.y, kDoubleRoundTrip);
+}
+
+TEST(RotationTest, AxisAngleRoundTrips) {
+  const AxisAngle<double> aa = axis_angle_from_rotation_vector(Vec3<double>{0, 0, -2.0});
+  EXPECT_NEAR(aa.angle_rad, 2.0, kDoubleRoundTrip);
+  EXPECT_NEAR(aa.axis.z, -1.0, kDoubleRoundTrip);
+  const AxisAngle<double> zero = axis_angle_from_rotation_vector(Vec3<double>{});
+  EXPECT_EQ(zero.angle_rad, 0.0);
+  EXPECT_EQ(zero.axis, (Vec3<double>{1, 0, 0}));  // documented choice
+  // A non-unit axis is normalised.
+  const Vec3<double> phi = rotation_vector_from_axis_angle(AxisAngle<double>{{0, 3, 4}, 0.5});
+  EXPECT_NEAR(phi.y, 0.3, kDoubleRoundTrip);
+  EXPECT_NEAR(phi.z, 0.4, kDoubleRoundTrip);
+  EXPECT_EQ(rotation_vector_from_axis_angle(AxisAngle<double>{{0, 0, 0}, 1.0}), (Vec3<double>{}));
+  for (int i = 0; i < 500; ++i) {
+    const Quat<double> q = test::random_unit_quat();
+    const AxisAngle<double> a = axis_angle_from_quat(q);
+    EXPECT_GE(a.angle_rad, 0.0);
+    EXPECT_LE(a.angle_rad, M_PI);
+    EXPECT_LE(reference_angle_between(q, quat_from_axis_angle(a)), kDoubleRoundTrip);
+  }
+}
+
+TEST(RotationTest, AngleBetweenIsAccurateNearZeroAndPi) {
+  const Quat<double> q = test::random_unit_quat();
+  for (double angle : {1e-12, 1e-8, 1e-3, 1.0, 3.0, M_PI}) {
+    const Quat<double> r = q * quat_from_rotation_vector(angle * Vec3<double>{0.6, 0.0, 0.8});
+    EXPECT_NEAR(angle_between(q, r), angle, kDoubleRoundTrip * (1 + angle)) << angle;
+    EXPECT_NEAR(angle_between(q, -r), angle, kDoubleRoundTrip * (1 + angle)) << angle;
+  }
+}
+
+TEST(RotationTest, FloatInstantiationMatchesDouble) {
+  for (const Vec3<double>& phi : hard_rotation_vectors()) {
+    const Quat<double> qd = quat_from_rotation_vector(phi);
+    const Quat<float> qf = quat_from_rotation_vector(vec3_cast<float>(phi));
+    EXPECT_LE(reference_angle_between(qd, quat_cast<double>(qf)), kFloatRoundTrip);
+    const Quat<float> qm = quat_from_matrix(matrix_from_quat(qf));
+    EXPECT_LE(reference_angle_between(qd, quat_cast<double>(qm)), kFloatRoundTrip);
+    const Vec3<float> back = rotation_vector_from_quat(qf);
+    if (dot(phi, phi) < (M_PI - 1e-3) * (M_PI - 1e-3)) {
+      EXPECT_NEAR(back.x, phi.x, kFloatRoundTrip * 4);
+      EXPECT_NEAR(back.y, phi.y, kFloatRoundTrip * 4);
+      EXPECT_NEAR(back.z, phi.z, kFloatRoundTrip * 4);
+    }
+  }
+}
+
+TEST(RotationTest, HalfAngleSeriesAndGeneralPathMeetAtTheThreshold) {
+  for (double limit : {static_cast<double>(half_angle_series_limit_sq<double>)}) {
+    const HalfAngle<double> below = half_angle_series(limit);
+    const double theta = std::sqrt(limit);
+    EXPECT_NEAR(below.cos_half, std::cos(theta / 2), eps_of<double>());
+    EXPECT_NEAR(below.sin_half_over_theta, std::sin(theta / 2) / theta, eps_of<double>());
+  }
+  const double limit_f = static_cast<double>(half_angle_series_limit_sq<float>);
+  const HalfAngle<float> f = half_angle_series(half_angle_series_limit_sq<float>);
+  EXPECT_NEAR(f.cos_half, std::cos(std::sqrt(limit_f) / 2), 2 * eps_of<float>());
+  EXPECT_NEAR(f.sin_half_over_theta, std::sin(std::sqrt(limit_f) / 2) / std::sqrt(limit_f),
+              2 * eps_of<float>());
+  // The limit is derived from the type: float covers far larger steps.
+  EXPECT_GT(half_angle_series_limit_sq<float>, 0.5f);
+  EXPECT_GT(half_angle_series_limit_sq<double>, 0.1);
+  // Out-of-contract arguments give the identity factors, never NaN.
+  EXPECT_EQ(half_angle(-1.0).cos_half, 1.0);
+  EXPECT_EQ(half_angle(std::numeric_limits<double>::quiet_NaN()).sin_half_over_theta, 0.5);
+}
+
+}  // namespace
+}  // namespace sora

@@ -99,7 +99,7 @@ constexpr T sqrt(T x) {
   const int e = static_cast<int>((bits >> B::mantissa_bits) & B::exp_mask) - B::bias;
   // m = x / 2^(2k), in [0.5, 2): choose k = floor((e + 1) / 2).
   const int k = (e >= 0) ? (e + 1) / 2 : -((-e) / 2);
-  const T m = x * detail::pow2<T>(-2 * k);
+  const T m = (x * detail::pow2<T>(-k)) * detail::pow2<T>(-k);  // 2^(-2k) may not exist
   T y = T(0.4173) + T(0.5907) * m;  // linear fit of sqrt on [0.5, 2): 9% worst error
   constexpr int iterations = std::is_same_v<T, float> ? 4 : 5;
   for (int i = 0; i < iterations; ++i) y = T(0.5) * (y + m / y);
@@ -178,11 +178,24 @@ constexpr SinCos<T> sincos(T x) {
     return {nan, nan};
   }
   using S = detail::HalfPiSplit<T>;
-  // Quadrant k = nearest integer to x / (pi/2), clamped so that the integer
-  // conversion below is always defined.
-  T kf = x * Constants<T>::two_over_pi;
-  if (kf > S::max_quadrant) kf = S::max_quadrant;
-  if (kf < -S::max_quadrant) kf = -S::max_quadrant;
+  // Outside the accurate range, fold x into it by whole turns. n * 2pi is
+  // rounded, so the folded angle is not the true residue (documented above),
+  // but each pass shrinks |x| by about eps and the result stays bounded.
+  constexpr T two_pi = T(2) * Constants<T>::pi;
+  constexpr T fold_above = S::max_quadrant * Constants<T>::half_pi;
+  for (int pass = 0; pass < 64 && abs(x) > fold_above; ++pass) {
+    T turns = x / two_pi;
+    // Round to a whole number of turns: values of 2^(digits-1) and above are
+    // whole already; below, adding and removing 1.5 * 2^(digits-1) rounds.
+    constexpr T whole_above = detail::pow2<T>(std::numeric_limits<T>::digits - 1);
+    if (abs(turns) < whole_above) {
+      constexpr T magic = T(1.5) * whole_above;
+      turns = turns < T(0) ? -((-turns + magic) - magic) : (turns + magic) - magic;
+    }
+    x -= turns * two_pi;
+  }
+  // Quadrant k = nearest integer to x / (pi/2); |kf| <= max_quadrant + 1.
+  const T kf = x * Constants<T>::two_over_pi;
   const auto k = static_cast<std::int32_t>(kf < T(0) ? kf - T(0.5) : kf + T(0.5));
   const T kt = static_cast<T>(k);
   const T r = ((x - kt * S::p1) - kt * S::p2) - kt * S::p3;
