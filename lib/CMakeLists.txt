@@ -2,6 +2,7 @@
 # sources below; links with -nostdlib (no libm, no libstdc++ runtime).
 add_library(sora_core STATIC
   src/instantiate.cpp
+  src/fixed.cpp
 )
 add_library(sora::core ALIAS sora_core)
 target_include_directories(sora_core PUBLIC

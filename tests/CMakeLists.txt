@@ -52,3 +52,8 @@ sora_add_test(core_tests SOURCES
   integrator_test.cpp
   conventions_test.cpp
 )
+
+# The fixed-point core (sora/fixed/*.hpp).
+sora_add_test(fixed_tests SOURCES
+  fixed_q_test.cpp
+)

@@ -1,0 +1,15 @@
+// Explicit instantiations of the fixed-point core: every Q alias is compiled
+// with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
+// whenever sora::core is built, host or target.
+#include "sora/fixed/q.hpp"
+
+namespace sora {
+
+template class Q<std::int16_t, 15>;
+template class Q<std::int16_t, 14>;
+template class Q<std::int32_t, 31>;
+template class Q<std::int32_t, 30>;
+template class Q<std::int32_t, 28>;
+template class Q<std::int32_t, 16>;
+
+}  // namespace sora
