@@ -52,3 +52,24 @@ sora_add_test(core_tests SOURCES
   integrator_test.cpp
   conventions_test.cpp
 )
+
+# sora-verify's library (tools/sora_verify), when the tools are built. Its
+# sanitized twin is made like sora_core_sanitized, from the library's own
+# source list.
+if(TARGET sora_verify_lib)
+  set(_verify_sanitized_lib "")
+  if(SORA_SANITIZER_TESTS)
+    get_target_property(_verify_sources sora_verify_lib SOURCES)
+    get_target_property(_verify_dir sora_verify_lib SOURCE_DIR)
+    list(TRANSFORM _verify_sources PREPEND "${_verify_dir}/")
+    add_library(sora_verify_lib_sanitized STATIC ${_verify_sources})
+    target_include_directories(sora_verify_lib_sanitized PUBLIC
+      $<TARGET_PROPERTY:sora_verify_lib,INTERFACE_INCLUDE_DIRECTORIES>)
+    target_compile_options(sora_verify_lib_sanitized PRIVATE ${SORA_SANITIZE_FLAGS})
+    target_link_libraries(sora_verify_lib_sanitized PUBLIC sora_core_sanitized
+      PRIVATE sora_warnings)
+    set(_verify_sanitized_lib sora_verify_lib_sanitized)
+  endif()
+  sora_add_test(verify_tests SOURCES verify_test.cpp
+    LIBS sora_verify_lib SANITIZED_LIBS ${_verify_sanitized_lib})
+endif()
