@@ -73,3 +73,9 @@ if(TARGET sora_verify_lib)
   sora_add_test(verify_tests SOURCES verify_test.cpp
     LIBS sora_verify_lib SANITIZED_LIBS ${_verify_sanitized_lib})
 endif()
+
+if(TARGET sora_verify)
+  add_test(NAME sora_verify.cli_exit_codes
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:sora_verify>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sora_verify_cli_test.cmake)
+endif()

@@ -1,7 +1,7 @@
 // Tests for sora-verify's library: the SORA paper's eq. (24), the 1/n
 // convergence of the approximating sequences (eq. (19)-(23)), the BCH
 // prediction of their error, the body/reference equivalences, the powers used
-// by the bisection, and the text report.
+// by the bisection, and the command-line parser.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sora/rotation.hpp"
+#include "sora_verify/options.hpp"
 #include "sora_verify/report.hpp"
 #include "sora_verify/sequences.hpp"
 
@@ -315,6 +316,98 @@ TEST(ConvergenceTable, SmallTableHasAllRowsAndSlopeMinusOne) {
   const std::string text = format_table(t);
   EXPECT_NE(text.find("R'_zyx(n)"), std::string::npos);
   EXPECT_NE(text.find("bisection on powers"), std::string::npos);
+}
+
+// ---------------------------------------------------------------- parser
+
+ParseResult parse(std::vector<std::string> args) { return parse_arguments(args); }
+
+TEST(Options, NoArgumentsRunThePaperExampleWithTheTable) {
+  const ParseResult r = parse({});
+  ASSERT_EQ(r.outcome, ParseOutcome::run);
+  EXPECT_EQ(r.options.phi_rad, paper_phi_rad);
+  EXPECT_EQ(r.options.n, paper_n);
+  EXPECT_TRUE(r.options.table);
+  EXPECT_FALSE(r.options.literal_body_table);
+}
+
+TEST(Options, PhiAndNAreParsedAndTurnTheTableOff) {
+  const ParseResult r = parse({"--phi", "0.75,0.90,0.60", "--n", "10000000"});
+  ASSERT_EQ(r.outcome, ParseOutcome::run) << r.error;
+  EXPECT_EQ(r.options.phi_rad, paper_phi_rad);
+  EXPECT_EQ(r.options.n, 10'000'000u);
+  EXPECT_FALSE(r.options.table);
+}
+
+TEST(Options, EqualsFormNegativeValuesScientificNAndTableFlags) {
+  const ParseResult r = parse({"--phi=-0.1,2e-1,-3", "--n=1e3", "--table"});
+  ASSERT_EQ(r.outcome, ParseOutcome::run) << r.error;
+  EXPECT_EQ(r.options.phi_rad, (Vec3d{-0.1, 0.2, -3.0}));
+  EXPECT_EQ(r.options.n, 1000u);
+  EXPECT_TRUE(r.options.table);
+  EXPECT_FALSE(parse({"--no-table"}).options.table);
+  const ParseResult lit = parse({"--n", "5", "--literal-body-table"});
+  EXPECT_TRUE(lit.options.table);
+  EXPECT_TRUE(lit.options.literal_body_table);
+}
+
+TEST(Options, HelpWins) {
+  EXPECT_EQ(parse({"--help"}).outcome, ParseOutcome::help);
+  EXPECT_EQ(parse({"--n", "5", "-h"}).outcome, ParseOutcome::help);
+  const std::string help = usage_text();
+  EXPECT_NE(help.find("Exit status: 0"), std::string::npos);
+  EXPECT_NE(help.find("2 bad command line"), std::string::npos);
+}
+
+struct BadCase {
+  std::vector<std::string> args;
+  const char* expected_in_message;  // the problem must be named
+};
+
+TEST(Options, EveryBadArgumentIsAUsageErrorNamingTheProblem) {
+  const BadCase cases[] = {
+      {{"--phi", "a,b,c"}, "not a number"},
+      {{"--phi", "0.1,0.2,0.3x"}, "not a number"},
+      {{"--phi", "0.1,,0.3"}, "not a number"},
+      {{"--phi", " 0.1,0.2,0.3"}, "not a number"},
+      {{"--phi", "nan,0.2,0.3"}, "not finite"},
+      {{"--phi", "0.1,inf,0.3"}, "not finite"},
+      {{"--phi", "0.1,0.2,-infinity"}, "not finite"},
+      {{"--phi", "1e400,0,0"}, "not finite"},
+      {{"--phi", "2000,0,0"}, "out of range"},
+      {{"--phi", "0.1,0.2"}, "got 2"},
+      {{"--phi", "0.1,0.2,0.3,0.4"}, "got 4"},
+      {{"--phi", ""}, "got 1"},
+      {{"--phi"}, "missing value"},
+      {{"--phi", "--n", "5"}, "missing value"},
+      {{"--n"}, "missing value"},
+      {{"--n", "0"}, "below 1"},
+      {{"--n", "-3"}, "below 1"},
+      {{"--n", "2.5"}, "not an integer"},
+      {{"--n", "ten"}, "not a number"},
+      {{"--n", "nan"}, "not finite"},
+      {{"--n", "inf"}, "not finite"},
+      {{"--n", "1e10"}, "above the limit"},
+      {{"--n", ""}, "not a number"},
+      {{"--n", "5", "--n", "6"}, "more than once"},
+      {{"--phi", "1,2,3", "--phi", "1,2,3"}, "more than once"},
+      {{"--frobnicate"}, "unknown option"},
+      {{"-n", "5"}, "unknown option"},
+      {{"stray"}, "unexpected argument"},
+      {{"--table=yes"}, "takes no value"},
+      {{"--table", "--no-table"}, "conflicts"},
+      {{"--no-table", "--literal-body-table"}, "conflicts"},
+  };
+  for (const BadCase& c : cases) {
+    std::string joined;
+    for (const std::string& a : c.args) joined += "[" + a + "]";
+    const ParseResult r = parse(c.args);
+    EXPECT_EQ(r.outcome, ParseOutcome::usage_error) << joined;
+    EXPECT_NE(r.error.find(c.expected_in_message), std::string::npos)
+        << joined << " gave: " << r.error;
+  }
+  EXPECT_EQ(exit_usage, 2);
+  EXPECT_EQ(exit_ok, 0);
 }
 
 // ---------------------------------------------------------------- report
