@@ -218,6 +218,27 @@ TEST(Bch, ErrorConstantIsTheLimitOfNTimesThePrediction) {
   }
 }
 
+TEST(Bch, ErrorConstantHoldsForLargeDrift) {
+  // |d| = 3.5e4 here: the constant's finite-difference step must follow |d|.
+  // n * prediction differs from the limit by the second-order term, relative
+  // about |d| / n (measured: 4e-7 at n = 1e9).
+  const Vec3d phi{300.0, -200.0, 100.0};
+  const std::uint64_t n = 1'000'000'000;
+  for (const Sequence seq : all_sequences()) {
+    const double scaled = static_cast<double>(n) * bch_predicted_error(phi, seq, n);
+    const double second_order = norm(bch_drift(phi, seq)) / static_cast<double>(n);
+    EXPECT_NEAR(scaled / bch_error_constant(phi, seq), 1.0, second_order) << name(seq);
+  }
+}
+
+TEST(Bch, SingleAxisRotationHasNoDrift) {
+  const Vec3d phi{0.0, 1.25, 0.0};
+  for (const Sequence seq : all_sequences()) {
+    EXPECT_EQ(bch_drift(phi, seq), (Vec3d{}));
+    EXPECT_EQ(bch_error_constant(phi, seq), 0.0);
+  }
+}
+
 // ------------------------------------------------ body-axis equivalences
 
 TEST(BodyAxes, LiteralAxisRodriguesEqualsPostMultipliedForm) {

@@ -84,7 +84,8 @@ std::string format_table(const ConvergenceTable& table) {
   out += std::string("  body rows:      ") + body_step_description(table.body_step) + "\n";
   out += "  slope: least-squares slope of log10 error vs log10 n (1/n law: -1)\n";
   out += "  n(6dp): smallest n with error < 0.5e-6 (agreement to 6 decimals), found by\n";
-  out += "          doubling + bisection on powers M^n of the one-round matrix M\n\n";
+  out += "          doubling + bisection on powers M^n of the one-round matrix M\n";
+  out += "          (none: not reached for n <= 2^40, e.g. when rounding, ~n eps, is larger)\n\n";
 
   out += format("%-10s", "sequence");
   for (const std::uint64_t n : table.n_values) out += format(" %9s", ("n=" + short_n(n)).c_str());
@@ -92,7 +93,11 @@ std::string format_table(const ConvergenceTable& table) {
   for (const ConvergenceRow& row : table.rows) {
     out += format("%-10s", sequence_name(row.seq).c_str());
     for (const double e : row.error) out += format(" %9.3e", e);
-    out += format(" %7.4f", row.fitted_slope);
+    if (row.slope_defined) {
+      out += format(" %7.4f", row.fitted_slope);
+    } else {
+      out += format(" %7s", "n/a");
+    }
     if (row.six_decimals.found) {
       out += format(" %9llu\n", static_cast<unsigned long long>(row.six_decimals.n));
     } else {

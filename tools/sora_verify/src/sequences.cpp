@@ -84,8 +84,8 @@ Mat3d sequence_literal(const Vec3d& phi_rad, Sequence seq, std::uint64_t n, Body
 
 Mat3d sequence_round(const Vec3d& phi_rad, Sequence seq, std::uint64_t n) {
   if (n == 0) return Mat3d::identity();
-  // One round of the literal recursion at step size 1/n. Built directly so
-  // the round does not depend on sequence_literal's loop count.
+  // The first round of sequence_literal (same steps, same order), written
+  // out so that it costs O(1) whatever n is.
   const AxisList ax = axes_of(seq.order);
   const double inv_n = 1.0 / static_cast<double>(n);
   Mat3d r = Mat3d::identity();
@@ -143,13 +143,16 @@ double bch_predicted_error(const Vec3d& phi_rad, Sequence seq, std::uint64_t n) 
 }
 
 double bch_error_constant(const Vec3d& phi_rad, Sequence seq) {
-  // Central difference of R_SORA along d: truncation O(h^2 |d|^2) ~ 1e-10,
-  // rounding ~ eps / h ~ 1e-11, relative to an O(0.1..1) derivative.
-  constexpr double h = 1e-5;
+  // Central difference of R_SORA along d, with a step of h rad whatever |d|
+  // is: truncation O(h^2) ~ 1e-10 and rounding ~ eps / h ~ 1e-11, relative.
+  constexpr double h_rad = 1e-5;
   const Vec3d d = bch_drift(phi_rad, seq);
-  const Mat3d plus = sora_matrix(phi_rad + h * d);
-  const Mat3d minus = sora_matrix(phi_rad - h * d);
-  return max_abs_difference(plus, minus) / (2.0 * h);
+  const double d_norm = norm(d);
+  if (!(d_norm > 0.0)) return 0.0;  // commuting rotations: no 1/n term
+  const double t = h_rad / d_norm;
+  const Mat3d plus = sora_matrix(phi_rad + t * d);
+  const Mat3d minus = sora_matrix(phi_rad - t * d);
+  return max_abs_difference(plus, minus) / (2.0 * t);
 }
 
 SmallestN smallest_matching_n(const Vec3d& phi_rad, Sequence seq, double tolerance) {
@@ -228,7 +231,8 @@ ConvergenceTable convergence_table(const Vec3d& phi_rad, int max_exponent, BodyS
       ++count;
     }
     const double denom = count * sxx - sx * sx;
-    row.fitted_slope = (count >= 2 && denom > 0.0) ? (count * sxy - sx * sy) / denom : 0.0;
+    row.slope_defined = count >= 2 && denom > 0.0;
+    row.fitted_slope = row.slope_defined ? (count * sxy - sx * sy) / denom : 0.0;
     row.bch_constant = bch_error_constant(phi_rad, seq);
     row.bch_six_decimals_n =
         static_cast<std::uint64_t>(std::floor(row.bch_constant / six_decimal_tolerance)) + 1;

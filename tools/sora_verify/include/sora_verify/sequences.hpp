@@ -105,8 +105,8 @@ enum class BodyStep : std::uint8_t {
 Mat3d sequence_literal(const Vec3d& phi_rad, Sequence seq, std::uint64_t n,
                        BodyStep body_step = BodyStep::axis_rodrigues);
 
-/// The same product as sequence_power(sequence_round(...), n): exponentiation
-/// by squaring, O(log n). Equal to sequence_literal up to rounding because
+/// matrix_power(sequence_round(phi_rad, seq, n), n): the same product by
+/// exponentiation by squaring, O(log n). Equal to sequence_literal up to rounding because
 /// every round, for either kind of axes, multiplies the running matrix by the
 /// same round matrix (for body axes on the right, see docs/sora_verify.md).
 Mat3d sequence_by_powers(const Vec3d& phi_rad, Sequence seq, std::uint64_t n);
@@ -127,7 +127,7 @@ double bch_predicted_error(const Vec3d& phi_rad, Sequence seq, std::uint64_t n);
 
 /// lim n * error(n) as n -> infinity from the BCH term: the largest element of
 /// the derivative of R_SORA along d (central difference, relative accuracy
-/// about 1e-9).
+/// about 1e-9). 0 when d = 0 (e.g. rotation about one axis only).
 double bch_error_constant(const Vec3d& phi_rad, Sequence seq);
 
 /// Result of a search for the smallest n meeting a tolerance.
@@ -179,7 +179,10 @@ ExampleRun example_run(const Vec3d& phi_rad, std::uint64_t n);
 struct ConvergenceRow {
   Sequence seq{};
   std::vector<double> error;      ///< max_abs_difference at each table n
-  double fitted_slope = 0.0;      ///< least-squares slope of log10(error) vs log10(n)
+  /// Least-squares slope of log10(error) vs log10(n) over the table n with a
+  /// positive error; slope_defined is false if fewer than two have one.
+  bool slope_defined = false;
+  double fitted_slope = 0.0;
   double bch_constant = 0.0;      ///< bch_error_constant
   /// Smallest n with bch_constant / n < six_decimal_tolerance: the BCH
   /// term's independent estimate of six_decimals.n.
