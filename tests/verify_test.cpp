@@ -44,6 +44,16 @@ constexpr double kRoundingPerRound = 3 * 4 * eps;
 // exponent term is O(|Phi|^3 / n^2) against the O(|Phi|^2 / n) drift, so the
 // relative error of the prediction is O(|Phi| / n); |Phi| = 1.32 here.
 // Measured: 0.06 / n for the matrix error, 0.25 / n for the drift vector.
+// bch_error_constant is a central difference with truncation ~1e-10 and
+// rounding ~1e-11 relative (see sequences.cpp); 100x margin.
+constexpr double kBchConstantRelative = 1e-8;
+// The three distinct constants of the paper's Phi differ by more than 0.02
+// (0.3888, 0.4223, 0.4497); anything above kBchConstantRelative separates them.
+constexpr double kDistinctConstants = 1e-3;
+// Share of the 6-decimal n that double rounding can move: the one-round
+// matrix's ~eps error grows to ~n eps ~ 1e-10 at n ~ 8e5, i.e. 2e-4 of the
+// 0.5e-6 threshold, so the found n may differ from C / 0.5e-6 by that share.
+constexpr double kRoundingShare = 1e-3;
 double bch_relative_tolerance(const Vec3d& phi, std::uint64_t n) {
   return norm(phi) / static_cast<double>(n);
 }
@@ -153,8 +163,11 @@ TEST(Convergence, ErrorTimesNIsConstantFrom1e2To1e5) {
     for (const double s : scaled) {
       EXPECT_NEAR(s / scaled.back(), 1.0, tolerance) << name(seq);
     }
-    // Equivalently, the log-log slope over three decades is -1.
-    const double slope = (std::log10(scaled.back() / 1e5) - std::log10(scaled.front() / 1e2)) / 3.0;
+    // Equivalently, the log-log slope of the error over three decades is -1.
+    const double n_first = static_cast<double>(ns[0]);
+    const double n_last = static_cast<double>(ns[3]);
+    const double slope = std::log10((scaled.back() / n_last) / (scaled.front() / n_first)) /
+                         std::log10(n_last / n_first);
     EXPECT_NEAR(slope, -1.0, tolerance) << name(seq);
   }
 }
@@ -165,11 +178,11 @@ TEST(Convergence, OrdersHaveDifferentConstantsReversedOrdersEqualOnes) {
   const Vec3d phi = paper_phi_rad;
   const auto c = [&](Order o) { return bch_error_constant(phi, {o, EulerFrame::reference}); };
   for (const Order o : all_orders) {
-    EXPECT_NEAR(c(o), c(reversed(o)), kIndependentEvaluation * 1e6) << to_string(euler_axes(o));
+    EXPECT_NEAR(c(o) / c(reversed(o)), 1.0, kBchConstantRelative) << to_string(euler_axes(o));
   }
-  EXPECT_GT(std::fabs(c(Order::xyz) - c(Order::xzy)), 1e-3);
-  EXPECT_GT(std::fabs(c(Order::xyz) - c(Order::yxz)), 1e-3);
-  EXPECT_GT(std::fabs(c(Order::xzy) - c(Order::yxz)), 1e-3);
+  EXPECT_GT(std::fabs(c(Order::xyz) - c(Order::xzy)), kDistinctConstants);
+  EXPECT_GT(std::fabs(c(Order::xyz) - c(Order::yxz)), kDistinctConstants);
+  EXPECT_GT(std::fabs(c(Order::xzy) - c(Order::yxz)), kDistinctConstants);
 }
 
 // ------------------------------------------------------------- BCH check
@@ -307,8 +320,7 @@ TEST(SmallestN, IsTheThresholdAndMatchesTheBchEstimate) {
     EXPECT_GE(max_abs_difference(sequence_by_powers(paper_phi_rad, seq, s.n - 1), target),
               six_decimal_tolerance);
     // The BCH estimate C / 0.5e-6 is off by the relative size of the omitted
-    // terms and by rounding (n * ~eps against 0.5e-6, ~1e-4 at n ~ 8e5).
-    constexpr double kRoundingShare = 1e-3;
+    // terms and by rounding.
     const double estimate = bch_error_constant(paper_phi_rad, seq) / six_decimal_tolerance;
     EXPECT_NEAR(static_cast<double>(s.n) / estimate, 1.0,
                 bch_relative_tolerance(paper_phi_rad, s.n) + kRoundingShare) << name(seq);
@@ -331,8 +343,8 @@ TEST(ConvergenceTable, SmallTableHasAllRowsAndSlopeMinusOne) {
     // Includes n = 10, where the neglected terms are |Phi|/10 ~ 13% relative.
     EXPECT_NEAR(row.fitted_slope, -1.0, bch_relative_tolerance(paper_phi_rad, 10)) << name(row.seq);
     EXPECT_TRUE(row.six_decimals.found);
-    EXPECT_NEAR(static_cast<double>(row.six_decimals.n),
-                static_cast<double>(row.bch_six_decimals_n), 1e-3 * static_cast<double>(row.bch_six_decimals_n));
+    EXPECT_NEAR(static_cast<double>(row.six_decimals.n) /
+                    static_cast<double>(row.bch_six_decimals_n), 1.0, kRoundingShare) << name(row.seq);
   }
   const std::string text = format_table(t);
   EXPECT_NE(text.find("R'_zyx(n)"), std::string::npos);
