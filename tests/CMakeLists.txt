@@ -1,24 +1,47 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# A sanitized twin of the core, built from the core's own source list so the
-# two can never drift apart.
-get_target_property(_sora_core_sources sora_core SOURCES)
-get_target_property(_sora_core_dir sora_core SOURCE_DIR)
-list(TRANSFORM _sora_core_sources PREPEND "${_sora_core_dir}/")
-
 set(SORA_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer)
 
-if(SORA_SANITIZER_TESTS)
-  add_library(sora_core_sanitized STATIC ${_sora_core_sources})
-  target_include_directories(sora_core_sanitized PUBLIC
-    $<TARGET_PROPERTY:sora_core,INTERFACE_INCLUDE_DIRECTORIES>)
-  target_compile_options(sora_core_sanitized PRIVATE -fno-exceptions -fno-rtti
-    ${SORA_SANITIZE_FLAGS})
-  target_link_libraries(sora_core_sanitized PRIVATE sora_warnings)
-  target_link_options(sora_core_sanitized INTERFACE ${SORA_SANITIZE_FLAGS})
-endif()
+# sora_sanitized_twin(<target> <out-var>): a static library built from
+# <target>'s own source list (so the two can never drift apart) with
+# ASan+UBSan, linking the sanitized twins of what <target> links. Sets
+# <out-var> to the twin's name, or to "" when SORA_SANITIZER_TESTS is off.
+function(sora_sanitized_twin target out_var)
+  if(NOT SORA_SANITIZER_TESTS)
+    set(${out_var} "" PARENT_SCOPE)
+    return()
+  endif()
+  get_target_property(_sources ${target} SOURCES)
+  get_target_property(_dir ${target} SOURCE_DIR)
+  list(TRANSFORM _sources PREPEND "${_dir}/")
+  set(_twin ${target}_sanitized)
+  add_library(${_twin} STATIC ${_sources})
+  target_include_directories(${_twin} PUBLIC
+    $<TARGET_PROPERTY:${target},INTERFACE_INCLUDE_DIRECTORIES>)
+  get_target_property(_options ${target} COMPILE_OPTIONS)
+  if(_options)
+    target_compile_options(${_twin} PRIVATE ${_options})
+  endif()
+  target_compile_options(${_twin} PRIVATE ${SORA_SANITIZE_FLAGS})
+  target_link_options(${_twin} INTERFACE ${SORA_SANITIZE_FLAGS})
+  get_target_property(_links ${target} LINK_LIBRARIES)
+  foreach(_lib IN LISTS _links)
+    if(_lib STREQUAL "sora::core" OR _lib STREQUAL "sora_core")
+      target_link_libraries(${_twin} PUBLIC sora_core_sanitized)
+    elseif(_lib MATCHES "sora_warnings")
+      target_link_libraries(${_twin} PRIVATE sora_warnings)
+    elseif(TARGET ${_lib}_sanitized)
+      target_link_libraries(${_twin} PUBLIC ${_lib}_sanitized)
+    elseif(_lib)
+      target_link_libraries(${_twin} PUBLIC ${_lib})
+    endif()
+  endforeach()
+  set(${out_var} ${_twin} PARENT_SCOPE)
+endfunction()
+
+sora_sanitized_twin(sora_core _core_sanitized_lib)
 
 # sora_add_test(<name> SOURCES <files...> [LIBS <plain libs...>]
 #               [SANITIZED_LIBS <sanitized counterparts...>])
@@ -36,7 +59,7 @@ function(sora_add_test name)
   if(SORA_SANITIZER_TESTS)
     add_executable(${name}_sanitized ${ARG_SOURCES})
     target_compile_options(${name}_sanitized PRIVATE ${SORA_SANITIZE_FLAGS})
-    target_link_libraries(${name}_sanitized PRIVATE sora_core_sanitized
+    target_link_libraries(${name}_sanitized PRIVATE ${_core_sanitized_lib}
       ${ARG_SANITIZED_LIBS} sora_warnings GTest::gtest_main)
     target_compile_definitions(${name}_sanitized PRIVATE SORA_SANITIZED_BUILD=1
       SORA_SHARED_TRACES_DIR="${PROJECT_SOURCE_DIR}/../shared/traces")
@@ -57,3 +80,16 @@ sora_add_test(core_tests SOURCES
 sora_add_test(fixed_tests SOURCES
   fixed_q_test.cpp
 )
+
+# sora-verify's library (tools/sora_verify), when the tools are built.
+if(TARGET sora_verify_lib)
+  sora_sanitized_twin(sora_verify_lib _verify_sanitized_lib)
+  sora_add_test(verify_tests SOURCES verify_test.cpp
+    LIBS sora_verify_lib SANITIZED_LIBS ${_verify_sanitized_lib})
+endif()
+
+if(TARGET sora_verify)
+  add_test(NAME sora_verify.cli_exit_codes
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:sora_verify>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sora_verify_cli_test.cmake)
+endif()
