@@ -148,6 +148,22 @@ TEST(RotationTest, NonUnitZeroAndNonFiniteInputsHaveDocumentedResults) {
   EXPECT_LE(max_abs_difference(matrix_from_quat(q), matrix_from_quat(0.01 * q)), kDoubleRoundTrip);
 }
 
+TEST(RotationTest, HugeFiniteAnglesStillGiveRotations) {
+  // |phi|^2 overflows (1e200) or sincos is past its accurate range (4e6):
+  // the angle means little, but the results must be rotations, not NaN/inf.
+  for (double big : {4e6, 1e30, 1e200, 1.7e308}) {
+    const Vec3<double> phi{big, -0.5 * big, 0.25 * big};
+    const Quat<double> q = quat_from_rotation_vector(phi);
+    EXPECT_NEAR(squared_norm(q), 1.0, kDoubleRoundTrip) << big;
+    const Mat3<double> r = matrix_from_rotation_vector(phi);
+    EXPECT_TRUE(is_finite(r)) << big;
+    EXPECT_LE(max_abs_difference(r * transpose(r), Mat3<double>::identity()), kDoubleRoundTrip)
+        << big;
+  }
+  const Quat<float> qf = quat_from_rotation_vector(Vec3<float>{1e20f, 3e20f, -1e20f});
+  EXPECT_NEAR(squared_norm(qf), 1.0f, kFloatRoundTrip);
+}
+
 TEST(RotationTest, QuaternionAndMatrixAgreeOnEveryVector) {
   for (int i = 0; i < 1000; ++i) {
     const Quat<double> q = test::random_unit_quat();

@@ -21,13 +21,27 @@ struct AxisAngle {
 };
 
 /// exp map: the unit quaternion of rotation vector phi_rad,
-/// (cos(|phi|/2), sin(|phi|/2)/|phi| * phi). Any angle is accepted (it wraps
-/// naturally: |phi| = 2*pi gives -identity, the same rotation). Non-finite
-/// phi gives the identity.
+/// (cos(|phi|/2), sin(|phi|/2)/|phi| * phi). Any finite angle is accepted (it
+/// wraps naturally: |phi| = 2*pi gives -identity, the same rotation); past the
+/// accurate range of sincos (sora/scalar.hpp) the angle is only nominal but the
+/// result is still unit. Non-finite phi gives the identity.
 template <typename T>
 constexpr Quat<T> quat_from_rotation_vector(const Vec3<T>& phi_rad) {
   if (!is_finite(phi_rad)) return Quat<T>::identity();
-  const HalfAngle<T> h = half_angle(squared_norm(phi_rad));
+  const T theta_sq = squared_norm(phi_rad);
+  if (!is_finite(theta_sq)) {
+    // |phi| beyond sqrt(max): form the axis from phi scaled by its largest
+    // component so nothing overflows. Such an angle carries no digits below
+    // a turn, but the result is still a unit quaternion, never NaN.
+    const T scale = abs(phi_rad.x) > abs(phi_rad.y)
+                        ? (abs(phi_rad.x) > abs(phi_rad.z) ? abs(phi_rad.x) : abs(phi_rad.z))
+                        : (abs(phi_rad.y) > abs(phi_rad.z) ? abs(phi_rad.y) : abs(phi_rad.z));
+    const Vec3<T> u = (T(1) / scale) * phi_rad;
+    const T u_norm = norm(u);
+    const SinCos<T> sc = sora::sincos((T(0.5) * scale) * u_norm);  // <= 0.87 max: no overflow
+    return {sc.cos, sc.sin / u_norm * u.x, sc.sin / u_norm * u.y, sc.sin / u_norm * u.z};
+  }
+  const HalfAngle<T> h = half_angle(theta_sq);
   return {h.cos_half, h.sin_half_over_theta * phi_rad.x, h.sin_half_over_theta * phi_rad.y,
           h.sin_half_over_theta * phi_rad.z};
 }
@@ -147,6 +161,7 @@ template <typename T>
 constexpr Mat3<T> matrix_from_rotation_vector(const Vec3<T>& phi_rad) {
   if (!is_finite(phi_rad)) return Mat3<T>::identity();
   const T theta_sq = squared_norm(phi_rad);
+  if (!is_finite(theta_sq)) return matrix_from_quat(quat_from_rotation_vector(phi_rad));
   // From the half-angle factors: sin(theta) = 2 sin(theta/2) cos(theta/2),
   // 1 - cos(theta) = 2 sin^2(theta/2), so with s = sin(theta/2)/theta:
   // sin(theta)/theta = 2 s c and (1 - cos(theta))/theta^2 = 2 s^2.
