@@ -267,7 +267,7 @@ constexpr T atan2(T y, T x) {
   const bool x_neg = x < T(0) || (x == T(0) && T(1) / x < T(0));
   const T ay = abs(y);
   const T ax = abs(x);
-  T angle;  // angle of (ax, ay) in [0, pi/2]
+  T angle = T(0);  // angle of (ax, ay) in [0, pi/2]
   if (ay == T(0)) {
     angle = T(0);
   } else if (ax == T(0)) {
