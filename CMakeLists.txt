@@ -11,6 +11,8 @@ endif()
 
 option(SORA_BUILD_TESTS "Build the GoogleTest host tests" ${SORA_IS_HOST_TOP_LEVEL})
 option(SORA_BUILD_TOOLS "Build the host tools (sora-verify, ...)" ${SORA_IS_HOST_TOP_LEVEL})
+option(SORA_BUILD_SIM "Build sora::host_sim (motion generators, gyro model, accuracy harness)"
+  ${SORA_IS_HOST_TOP_LEVEL})
 option(SORA_SANITIZER_TESTS "Also build every test under ASan+UBSan" ON)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -28,6 +30,11 @@ target_compile_options(sora_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
 
 add_subdirectory(lib)
+
+# Tools and tests use the simulator, so they bring it in whatever the option.
+if(SORA_BUILD_SIM OR SORA_BUILD_TOOLS OR SORA_BUILD_TESTS)
+  add_subdirectory(host_sim)
+endif()
 
 if(SORA_BUILD_TOOLS)
   add_subdirectory(tools)

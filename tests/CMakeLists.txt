@@ -52,3 +52,28 @@ sora_add_test(core_tests SOURCES
   integrator_test.cpp
   conventions_test.cpp
 )
+
+# A sanitized twin of sora::host_sim from the same source list and compile
+# options, linked to the sanitized core (the same pattern as above).
+get_target_property(_sora_sim_sources sora_host_sim SOURCES)
+get_target_property(_sora_sim_dir sora_host_sim SOURCE_DIR)
+get_target_property(_sora_sim_options sora_host_sim COMPILE_OPTIONS)
+list(TRANSFORM _sora_sim_sources PREPEND "${_sora_sim_dir}/")
+
+if(SORA_SANITIZER_TESTS)
+  add_library(sora_host_sim_sanitized STATIC ${_sora_sim_sources})
+  target_include_directories(sora_host_sim_sanitized PUBLIC
+    $<TARGET_PROPERTY:sora_host_sim,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_options(sora_host_sim_sanitized PRIVATE ${_sora_sim_options}
+    ${SORA_SANITIZE_FLAGS})
+  target_link_libraries(sora_host_sim_sanitized PUBLIC sora_core_sanitized
+    PRIVATE sora_warnings)
+endif()
+
+sora_add_test(sim_tests
+  SOURCES
+    motion_test.cpp
+    quantize_test.cpp
+  LIBS sora::host_sim
+  SANITIZED_LIBS sora_host_sim_sanitized
+)
