@@ -74,6 +74,7 @@ sora_add_test(sim_tests
   SOURCES
     motion_test.cpp
     quantize_test.cpp
+    accuracy_test.cpp
   LIBS sora::host_sim
   SANITIZED_LIBS sora_host_sim_sanitized
 )
