@@ -1,2 +1,4 @@
 # Host tools. Each lives in its own folder with a small library (tested in
 # tests/) and a thin main.
+
+add_subdirectory(accuracy)
