@@ -261,8 +261,8 @@ TEST_F(AccuracyClaim, ReferenceIsExactOnTheConstantRateCheck) {
   // The stream's closed form is the start attitude after 1000 whole turns.
   Scenario spin;
   ASSERT_EQ(ConstantRateCheck{}.scenario(SampleFormat{}, spin), Status::ok);
-  const Quatd after = spin.initial_attitude() *
-                      spin.segment(0).relative_attitude_at(spin.segment(0).duration_s);
+  const Quatd after =
+      spin.initial_attitude() * spin.segment(0).relative_attitude_at(spin.segment(0).duration_s);
   EXPECT_LE(sora::angle_between(after, spin.initial_attitude()), kReferenceVsExactTolRad);
   EXPECT_LE(float64(constant_).vs_truth.final_rad, kReferenceVsExactTolRad);
 }

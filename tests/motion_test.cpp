@@ -41,7 +41,9 @@ constexpr bool kSanitized = true;
 constexpr bool kSanitized = false;
 #endif
 
-double angle(const Quatd& a, const Quatd& b) { return sora::angle_between(a, b); }
+double angle(const Quatd& a, const Quatd& b) {
+  return sora::angle_between(a, b);
+}
 
 // ---------------------------------------------------------------------------
 // Independent reference: RK4 on q' = 1/2 q (x) (0, omega(t)), renormalised
@@ -71,7 +73,9 @@ Quatd rk4(const RateFn& rate, Quatd q, double t0, double t1, int steps) {
 
 // Steps of 1e-5 s: the RK4 reference's error is roundoff-limited (above).
 constexpr double kRk4StepS = 1e-5;
-int rk4_steps(double span_s) { return static_cast<int>(std::ceil(span_s / kRk4StepS)); }
+int rk4_steps(double span_s) {
+  return static_cast<int>(std::ceil(span_s / kRk4StepS));
+}
 
 // Closed-form truth vs RK4 over seconds of motion: both are roundoff-limited,
 // ~1e-16 per step over 10^5..10^6 steps; 1e-11 leaves room for a random walk
@@ -95,9 +99,8 @@ TEST(Prng, Xoshiro256StarStarMatchesIndependentImplementation) {
   // From a separate Python transcription of Vigna's xoshiro256starstar.c,
   // state = first four splitmix64(42) outputs.
   Xoshiro256StarStar g(42u);
-  const std::uint64_t expected[] = {0x15780b2e0c2ec716u, 0x6104d9866d113a7eu,
-                                    0xae17533239e499a1u, 0xecb8ad4703b360a1u,
-                                    0xfde6dc7fe2ec5e64u};
+  const std::uint64_t expected[] = {0x15780b2e0c2ec716u, 0x6104d9866d113a7eu, 0xae17533239e499a1u,
+                                    0xecb8ad4703b360a1u, 0xfde6dc7fe2ec5e64u};
   for (const std::uint64_t e : expected) EXPECT_EQ(g.next(), e);
 }
 
@@ -138,7 +141,9 @@ TEST(Prng, SequenceIsDeterminedBySeed) {
 // exp_rotation_vector against (cos(t/2), sin(t/2) n) from libm: both sides are
 // within a few ulps; the angle argument's own rounding grows with |phi|, so
 // the tolerance is a few ulps of the angle.
-double exp_tolerance(double theta) { return 8.0 * kEps * (1.0 + theta); }
+double exp_tolerance(double theta) {
+  return 8.0 * kEps * (1.0 + theta);
+}
 
 Quatd cmath_exp(const Vec3d& phi) {
   const double theta = std::sqrt(phi.x * phi.x + phi.y * phi.y + phi.z * phi.z);
@@ -176,8 +181,8 @@ TEST(ConstantRate, AttitudeIsTheClosedForm) {
 TEST(ConstantRate, TruthMatchesFineIntegrationOfItsRate) {
   const ConstantRate spin{{0.3, 17.0, -8.0}};
   const double t1 = 2.0;
-  const Quatd integrated = rk4([&](double t) { return spin.rate_at(t); }, Quatd::identity(), 0.0,
-                               t1, rk4_steps(t1));
+  const Quatd integrated =
+      rk4([&](double t) { return spin.rate_at(t); }, Quatd::identity(), 0.0, t1, rk4_steps(t1));
   EXPECT_LE(angle(spin.attitude_at(t1), integrated), kTruthVsRk4TolRad);
 }
 
@@ -233,9 +238,10 @@ TEST(Coning, AttitudeMatchesFineIntegrationOfItsRate) {
   const double t1 = kSanitized ? 0.5 : 2.0;
   for (const ConeCase& c : kCones) {
     for (const bool mounted : {false, true}) {
-      const Coning cone = make_cone(c, mounted ? sora::sim::random_attitude(rng) : Quatd::identity());
-      const Quatd integrated = rk4([&](double t) { return cone.rate_at(t); }, Quatd::identity(),
-                                   0.0, t1, rk4_steps(t1));
+      const Coning cone =
+          make_cone(c, mounted ? sora::sim::random_attitude(rng) : Quatd::identity());
+      const Quatd integrated =
+          rk4([&](double t) { return cone.rate_at(t); }, Quatd::identity(), 0.0, t1, rk4_steps(t1));
       EXPECT_LE(angle(cone.attitude_at(t1), integrated), kTruthVsRk4TolRad)
           << "alpha " << c.half_angle_deg << " deg, f " << c.frequency_hz << " Hz, mounted "
           << mounted;
@@ -326,8 +332,10 @@ TEST(Magnus4, IsFourthOrder) {
   const auto rate = [&](double t) { return m.rate_at(t); };
   const double t1 = 1.0;
   const Quatd truth = rk4(rate, Quatd::identity(), 0.0, t1, rk4_steps(t1));
-  const double e1 = angle(sora::sim::integrate_magnus4(rate, Quatd::identity(), 0.0, t1, 50), truth);
-  const double e2 = angle(sora::sim::integrate_magnus4(rate, Quatd::identity(), 0.0, t1, 100), truth);
+  const double e1 =
+      angle(sora::sim::integrate_magnus4(rate, Quatd::identity(), 0.0, t1, 50), truth);
+  const double e2 =
+      angle(sora::sim::integrate_magnus4(rate, Quatd::identity(), 0.0, t1, 100), truth);
   ASSERT_GT(e2, 1e-11) << "errors too small to measure the order";
   EXPECT_GT(e1 / e2, 12.0) << e1 << " " << e2;
   EXPECT_LT(e1 / e2, 20.0) << e1 << " " << e2;

@@ -75,7 +75,8 @@ Vec3d SmoothRandom::rate_at(double tau_s) const {
   for (int i = 0; i < 3; ++i) {
     double sum = 0.0;
     for (const Sinusoid& term : terms[i]) {
-      sum += term.amplitude_rad_s * sora::sin(term.angular_frequency_rad_s * tau_s + term.phase_rad);
+      sum +=
+          term.amplitude_rad_s * sora::sin(term.angular_frequency_rad_s * tau_s + term.phase_rad);
     }
     rate[i] = sum;
   }
@@ -88,20 +89,28 @@ Vec3d SmoothRandom::rate_at(double tau_s) const {
 
 Vec3d Segment::rate_at(double tau_s) const {
   switch (kind) {
-    case SegmentKind::rest: return {};
-    case SegmentKind::constant_rate: return constant.rate_at(tau_s);
-    case SegmentKind::coning: return coning.rate_at(tau_s);
-    case SegmentKind::smooth_random: return random.rate_at(tau_s);
+    case SegmentKind::rest:
+      return {};
+    case SegmentKind::constant_rate:
+      return constant.rate_at(tau_s);
+    case SegmentKind::coning:
+      return coning.rate_at(tau_s);
+    case SegmentKind::smooth_random:
+      return random.rate_at(tau_s);
   }
   return {};
 }
 
 Quatd Segment::relative_attitude_at(double tau_s) const {
   switch (kind) {
-    case SegmentKind::rest: return Quatd::identity();
-    case SegmentKind::constant_rate: return constant.attitude_at(tau_s);
-    case SegmentKind::coning: return coning.attitude_at(tau_s);
-    case SegmentKind::smooth_random: return Quatd::identity();
+    case SegmentKind::rest:
+      return Quatd::identity();
+    case SegmentKind::constant_rate:
+      return constant.attitude_at(tau_s);
+    case SegmentKind::coning:
+      return coning.attitude_at(tau_s);
+    case SegmentKind::smooth_random:
+      return Quatd::identity();
   }
   return Quatd::identity();
 }
@@ -136,8 +145,7 @@ Quatd MotionStream::truth_in_segment(double t_s) const {
   // to the fraction of a sample interval covered, at least one.
   const double span_s = t_s - truth_t_s_;
   const int steps =
-      dt_s_ > 0.0 ? ceil_positive(static_cast<double>(truth_substeps_) * span_s / dt_s_ - 1e-9)
-                  : 1;
+      dt_s_ > 0.0 ? ceil_positive(static_cast<double>(truth_substeps_) * span_s / dt_s_ - 1e-9) : 1;
   return integrate_magnus4([&seg](double tau) { return seg.rate_at(tau); }, truth_q_,
                            truth_t_s_ - segment_start_s_, tau_s, steps < 1 ? 1 : steps);
 }

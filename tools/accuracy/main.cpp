@@ -50,8 +50,8 @@ void print_varied(const AccuracyReport<N>& r, const char* title) {
               ", rotation turned %.0f rad\n\n",
               r.peak_rate_rad_s * rad_to_deg, r.peak_abs_counts, r.clipped_samples,
               r.rotation_angle_rad);
-  std::printf("  %-12s %11s %11s %11s  %9s  %s\n", "integrator", "final", "max", "rms",
-              "target", "vs double reference of the same samples [rad]");
+  std::printf("  %-12s %11s %11s %11s  %9s  %s\n", "integrator", "final", "max", "rms", "target",
+              "vs double reference of the same samples [rad]");
   for (const CandidateResult& c : r.candidates) {
     std::printf("  %-12s %11.3e %11.3e %11.3e", c.name, c.vs_reference.final_rad,
                 c.vs_reference.max_rad, c.vs_reference.rms_rad());
@@ -80,9 +80,10 @@ void print_constant(const AccuracyReport<N>& r, const sora::sim::ConstantRateChe
     const char* verdict = c.target_rad > 0.0 ? "ok" : "";
     std::printf("  %s\n", c.meets_target_vs_exact_truth() ? verdict : "MISSED");
   }
-  std::printf("  (rad; closed form: after %.0f whole turns the attitude is the start attitude,\n"
-              "   exact for these counts, so the first column is the integrator's own error)\n",
-              check.turns);
+  std::printf(
+      "  (rad; closed form: after %.0f whole turns the attitude is the start attitude,\n"
+      "   exact for these counts, so the first column is the integrator's own error)\n",
+      check.turns);
 }
 
 }  // namespace
@@ -104,11 +105,11 @@ int main(int argc, char** argv) {
 
   const SampleFormat format{};  // 16.4 LSB/dps, 1 kHz
   std::printf("sora-accuracy: SORA integrators vs a double-precision reference, same samples\n");
-  std::printf("gyro: 16-bit, %.1f LSB/(deg/s), clips above %.2f deg/s; point samples at %.0f Hz,\n"
-              "      each held over the next interval; k = rad/LSB * dt = %.6e rad\n\n",
-              format.gyro.sensitivity_lsb_per_dps(),
-              format.gyro.max_unclipped_rate_rad_s() * rad_to_deg, 1.0 / format.dt_s,
-              format.rad_per_count());
+  std::printf(
+      "gyro: 16-bit, %.1f LSB/(deg/s), clips above %.2f deg/s; point samples at %.0f Hz,\n"
+      "      each held over the next interval; k = rad/LSB * dt = %.6e rad\n\n",
+      format.gyro.sensitivity_lsb_per_dps(), format.gyro.max_unclipped_rate_rad_s() * rad_to_deg,
+      1.0 / format.dt_s, format.rad_per_count());
 
   // The integrators under test. Every run below starts each one afresh.
   sora::sim::SoraCandidate<float> float32("float32", sora::sim::float32_target_rad);
@@ -149,9 +150,10 @@ int main(int argc, char** argv) {
   {
     sora::sim::MotionStream stream(spin, format.dt_s);
     const auto report = sora::sim::run_accuracy(stream, check.samples, format, float32, float64);
-    std::printf("\n2. Constant rate: %.0f turns about (1,4,8)/9 at 360 deg/s, counts (%d, %d, %d),"
-                " %" PRIu64 " samples\n",
-                check.turns, check.counts[0], check.counts[1], check.counts[2], check.samples);
+    std::printf(
+        "\n2. Constant rate: %.0f turns about (1,4,8)/9 at 360 deg/s, counts (%d, %d, %d),"
+        " %" PRIu64 " samples\n",
+        check.turns, check.counts[0], check.counts[1], check.counts[2], check.samples);
     print_constant(report, check);
     for (const CandidateResult& c : report.candidates) {
       all_met = all_met && c.meets_target_vs_exact_truth();

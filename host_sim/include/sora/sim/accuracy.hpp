@@ -64,8 +64,8 @@ inline constexpr double claim_dt_s = 1e-3;
 /// Running error statistics of one comparison (angles in rad).
 struct ErrorStats {
   std::uint64_t count = 0;
-  double final_rad = 0.0;   ///< error after the last sample
-  double max_rad = 0.0;     ///< largest error over the run
+  double final_rad = 0.0;    ///< error after the last sample
+  double max_rad = 0.0;      ///< largest error over the run
   double sum_sq_rad2 = 0.0;  ///< sum of squared errors
 
   constexpr void add(double error_rad) {
@@ -165,8 +165,7 @@ class CallableCandidate {
 };
 
 template <typename Factory, typename Feed, typename Read>
-constexpr CallableCandidate<Factory, Feed, Read> make_candidate(const char* name,
-                                                                double target_rad,
+constexpr CallableCandidate<Factory, Feed, Read> make_candidate(const char* name, double target_rad,
                                                                 Factory factory, Feed feed,
                                                                 Read read) {
   return {name, target_rad, std::move(factory), std::move(feed), std::move(read)};
@@ -179,8 +178,8 @@ constexpr CallableCandidate<Factory, Feed, Read> make_candidate(const char* name
 struct CandidateResult {
   const char* name = "";
   double target_rad = 0.0;
-  ErrorStats vs_reference;  ///< the integrator's numerical error
-  ErrorStats vs_truth;      ///< including quantisation and sampling
+  ErrorStats vs_reference;           ///< the integrator's numerical error
+  ErrorStats vs_truth;               ///< including quantisation and sampling
   std::uint64_t failed_updates = 0;  ///< updates that returned a non-ok status
   Status first_failure = Status::ok;
 
@@ -307,8 +306,7 @@ struct ConstantRateCheck {
   /// Status as Scenario::add.
   [[nodiscard]] Status scenario(const SampleFormat& format, Scenario& out) const {
     out = Scenario(initial_attitude);
-    return out.add(Segment::spin(rate_rad_s(format),
-                                 static_cast<double>(samples) * format.dt_s));
+    return out.add(Segment::spin(rate_rad_s(format), static_cast<double>(samples) * format.dt_s));
   }
 };
 

@@ -77,8 +77,8 @@ struct ConstantRate {
 /// (for q' = q (x) B: q'* q'' = B* (q* q') B). With B = identity the coning
 /// axis is body x.
 struct Coning {
-  double half_angle_rad = 0.0;     ///< alpha
-  double coning_rate_rad_s = 0.0;  ///< Omega (2 pi times the coning frequency)
+  double half_angle_rad = 0.0;         ///< alpha
+  double coning_rate_rad_s = 0.0;      ///< Omega (2 pi times the coning frequency)
   Quatd mounting = Quatd::identity();  ///< B, unit
 
   /// q_c(t) above (not relative: q_c(0) = [cos(a/2), 0, sin(a/2), 0]).
@@ -138,8 +138,8 @@ struct SmoothRandom {
 /// earlier increment crosses the later.) Global error O(h^4); the tests
 /// measure the order and the error of MotionStream's truth.
 template <typename RateFn>
-constexpr Quatd integrate_magnus4(const RateFn& rate_fn, Quatd q, double tau_begin,
-                                  double tau_end, int substeps) {
+constexpr Quatd integrate_magnus4(const RateFn& rate_fn, Quatd q, double tau_begin, double tau_end,
+                                  int substeps) {
   constexpr double sqrt3 = 0x1.bb67ae8584caap+0;
   constexpr double c1 = 0.5 - sqrt3 / 6.0;
   constexpr double c2 = 0.5 + sqrt3 / 6.0;
@@ -263,8 +263,7 @@ class MotionStream {
 
   /// Preconditions: dt_s finite and > 0, truth_substeps >= 1 (smaller values
   /// are clamped to 1; a bad dt_s makes every sample sit at t = 0).
-  MotionStream(const Scenario& scenario, double dt_s,
-               int truth_substeps = default_truth_substeps);
+  MotionStream(const Scenario& scenario, double dt_s, int truth_substeps = default_truth_substeps);
 
   const Quatd& initial_attitude() const { return scenario_.initial_attitude(); }
   double dt_s() const { return dt_s_; }

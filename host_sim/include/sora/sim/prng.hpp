@@ -59,17 +59,13 @@ class Xoshiro256StarStar {
 
   /// Uniform double in [0, 1): the top 53 bits times 2^-53, so every value is
   /// a multiple of 2^-53 and the conversion is exact.
-  constexpr double uniform01() {
-    return static_cast<double>(next() >> 11) * 0x1.0p-53;
-  }
+  constexpr double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
   /// Uniform double in [lo, hi) (lo + (hi - lo) u; for lo < hi).
   constexpr double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
 
  private:
-  static constexpr std::uint64_t rotl(std::uint64_t x, int k) {
-    return (x << k) | (x >> (64 - k));
-  }
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
   std::uint64_t s_[4] = {};
 };

@@ -78,8 +78,7 @@ class GyroQuantizer {
  public:
   /// Precondition: sensitivity_lsb_per_dps > 0 and finite (quantize() returns
   /// failed_precondition otherwise).
-  explicit constexpr GyroQuantizer(
-      double sensitivity_lsb_per_dps = fs2000_sensitivity_lsb_per_dps)
+  explicit constexpr GyroQuantizer(double sensitivity_lsb_per_dps = fs2000_sensitivity_lsb_per_dps)
       : sensitivity_lsb_per_dps_(sensitivity_lsb_per_dps),
         lsb_per_rad_s_(sensitivity_lsb_per_dps * (180.0 / Constants<double>::pi)),
         rad_s_per_lsb_((Constants<double>::pi / 180.0) / sensitivity_lsb_per_dps) {}
@@ -97,8 +96,7 @@ class GyroQuantizer {
   /// clipped (saturated values written); invalid_argument if any axis is NaN
   /// (that axis reads 0), which takes precedence over data_loss;
   /// failed_precondition for an invalid sensitivity (all axes 0).
-  [[nodiscard]] constexpr Status quantize(const Vec3<double>& rate_rad_s,
-                                          RawCounts& counts) const {
+  [[nodiscard]] constexpr Status quantize(const Vec3<double>& rate_rad_s, RawCounts& counts) const {
     if (!(lsb_per_rad_s_ > 0.0) || !is_finite(lsb_per_rad_s_)) {
       counts = {0, 0, 0};
       return Status::failed_precondition;
