@@ -93,3 +93,14 @@ if(TARGET sora_verify)
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:sora_verify>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sora_verify_cli_test.cmake)
 endif()
+
+# sora::host_sim: generators, gyro model and accuracy harness.
+sora_sanitized_twin(sora_host_sim _sim_sanitized_lib)
+sora_add_test(sim_tests
+  SOURCES
+    motion_test.cpp
+    quantize_test.cpp
+    accuracy_test.cpp
+  LIBS sora::host_sim
+  SANITIZED_LIBS ${_sim_sanitized_lib}
+)

@@ -1,3 +1,4 @@
 # Host tools. Each lives in its own folder with a small library (tested in
 # tests/) and a thin main.
 add_subdirectory(sora_verify)
+add_subdirectory(accuracy)
