@@ -56,4 +56,12 @@ sora_add_test(core_tests SOURCES
 # The fixed-point core (sora/fixed/*.hpp).
 sora_add_test(fixed_tests SOURCES
   fixed_q_test.cpp
+  fixed_trig_test.cpp
 )
+# fixed_trig_test.cpp runs the same header-only error sweep as the
+# sora-trig-error tool, so the figures quoted in trig.hpp are the tested ones.
+foreach(_t fixed_tests fixed_tests_sanitized)
+  if(TARGET ${_t})
+    target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/tools/trig_error)
+  endif()
+endforeach()

@@ -1,2 +1,3 @@
 # Host tools. Each lives in its own folder with a small library (tested in
 # tests/) and a thin main.
+add_subdirectory(trig_error)
