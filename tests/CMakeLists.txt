@@ -57,6 +57,7 @@ sora_add_test(core_tests SOURCES
 sora_add_test(fixed_tests SOURCES
   fixed_q_test.cpp
   fixed_trig_test.cpp
+  fixed_math_test.cpp
 )
 # fixed_trig_test.cpp runs the same header-only error sweep as the
 # sora-trig-error tool, so the figures quoted in trig.hpp are the tested ones.

@@ -1,6 +1,7 @@
 // Explicit instantiations of the fixed-point core: every Q alias is compiled
 // with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
 // whenever sora::core is built, host or target.
+#include "sora/fixed/fixed_math.hpp"  // builds the constexpr CORDIC table under the core flags
 #include "sora/fixed/q.hpp"
 #include "sora/fixed/trig.hpp"  // builds the constexpr sine table under the core flags
 
