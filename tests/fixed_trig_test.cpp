@@ -37,12 +37,9 @@ constexpr double kQuotedRmsLsb = 0.409;
 constexpr std::uint32_t kQuarter = std::uint32_t{1} << 30;
 constexpr std::uint32_t kSegment = std::uint32_t{1} << 23;  // one table step, 90/128 deg
 
-double rad_of_bam32(std::uint32_t a) { return static_cast<double>(a) * std::ldexp(2.0 * std::acos(-1.0), -32); }
+using sora_tools::error_lsb;
 
-// Error of one raw Q1.31 value against a double reference, in LSB.
-double err_lsb(std::int32_t raw, double reference) {
-  return std::fabs(static_cast<double>(raw) - std::ldexp(reference, 31));
-}
+double rad_of_bam32(std::uint32_t a) { return static_cast<double>(a) * sora_tools::rad_per_lsb(32); }
 
 std::string describe(std::uint32_t angle, const SinCosQ31& r) {
   return "angle " + uraw_str(angle) + ": sin " + raw_str(r.sin.raw()) + " (ref " +
@@ -111,8 +108,8 @@ TEST(FixedTrig, QuadrantBoundaries) {
       const std::uint32_t a = e.angle + static_cast<std::uint32_t>(off);  // wraps mod 2^32
       const SinCosQ31 n = sincos_bam32(a);
       const double rad = rad_of_bam32(a);
-      EXPECT_LE(err_lsb(n.sin.raw(), std::sin(rad)), kQuotedMaxLsb) << describe(a, n);
-      EXPECT_LE(err_lsb(n.cos.raw(), std::cos(rad)), kQuotedMaxLsb) << describe(a, n);
+      EXPECT_LE(error_lsb(n.sin.raw(), std::sin(rad)), kQuotedMaxLsb) << describe(a, n);
+      EXPECT_LE(error_lsb(n.cos.raw(), std::cos(rad)), kQuotedMaxLsb) << describe(a, n);
       EXPECT_NE(n.sin.raw(), std::numeric_limits<std::int32_t>::min()) << describe(a, n);
       EXPECT_NE(n.cos.raw(), std::numeric_limits<std::int32_t>::min()) << describe(a, n);
     }

@@ -28,12 +28,20 @@ struct SinCosErrors {
   ErrorStats cos;
 };
 
+/// Radians per LSB of a binary angle whose full turn is 2^bits.
+inline double rad_per_lsb(int bits) { return std::ldexp(2.0 * std::acos(-1.0), -bits); }
+
+/// |raw * 2^-31 - reference| in LSB of Q1.31.
+inline double error_lsb(std::int32_t raw, double reference) {
+  return std::fabs(static_cast<double>(raw) - std::ldexp(reference, 31));
+}
+
 namespace detail {
 
 class Accumulator {
  public:
   void add(std::uint32_t angle, std::int32_t raw, double reference) {
-    const double err = std::fabs(static_cast<double>(raw) - std::ldexp(reference, 31));
+    const double err = error_lsb(raw, reference);
     sum_sq_ += err * err;
     ++stats_.count;
     if (raw == INT32_MIN) ++stats_.int32_min_count;
@@ -55,9 +63,6 @@ class Accumulator {
   double sum_sq_ = 0.0;
 };
 
-// Radians per LSB of a binary angle with a full turn of 2^bits.
-inline double rad_per_lsb(int bits) { return std::ldexp(2.0 * std::acos(-1.0), -bits); }
-
 }  // namespace detail
 
 /// sincos_bam32 at the `count` angles first + k * stride (k = 0..count-1,
@@ -65,7 +70,7 @@ inline double rad_per_lsb(int bits) { return std::ldexp(2.0 * std::acos(-1.0), -
 inline SinCosErrors measure_bam32(std::uint32_t first, std::uint32_t stride, std::uint64_t count) {
   detail::Accumulator s;
   detail::Accumulator c;
-  const double scale = detail::rad_per_lsb(32);
+  const double scale = rad_per_lsb(32);
   std::uint32_t angle = first;
   for (std::uint64_t k = 0; k < count; ++k, angle += stride) {
     const sora::SinCosQ31 r = sora::sincos_bam32(angle);
@@ -80,7 +85,7 @@ inline SinCosErrors measure_bam32(std::uint32_t first, std::uint32_t stride, std
 inline SinCosErrors measure_bam16() {
   detail::Accumulator s;
   detail::Accumulator c;
-  const double scale = detail::rad_per_lsb(16);
+  const double scale = rad_per_lsb(16);
   for (std::uint32_t a = 0; a <= 0xFFFFu; ++a) {
     const auto angle = static_cast<std::uint16_t>(a);
     const sora::SinCosQ31 r = sora::sincos_bam16(angle);
