@@ -20,15 +20,16 @@
 // entry) cannot happen.
 //
 // Cost per call: 6 multiplies 32x32->64 (delta, delta^2, and the four products
-// with S and C), 3 multiplies 32x32->32 (on 16-bit halves: delta^2/6, delta^4,
-// delta^3), no division, two table reads. On Cortex-M0 each 64-bit product is
+// with S and C), 3 multiplies 32x32->32 (of operands cut to ~16 bits:
+// delta^2/6, delta^4, delta^3), no division, two table reads. On Cortex-M0 each 64-bit product is
 // a __aeabi_lmul call; on M3/M4/M7 it is one UMULL.
 //
 // Output. Q1.31 cannot hold +1.0, so the result is clamped to
 // [-INT32_MAX, INT32_MAX] = [-(1 - 2^-31), 1 - 2^-31]: sin(90 deg) = cos(0) =
 // INT32_MAX, and sin(270 deg) = cos(180 deg) = -INT32_MAX (not INT32_MIN, so
 // the output keeps the exact symmetries below and any result can be negated
-// safely). Exact for every input (bit for bit, by construction and tested):
+// safely). Exact for every input (bit for bit, by construction; checked once
+// on all 2^32 inputs, and tested on a sweep plus every tie point):
 //   sin(-a) = -sin(a), cos(-a) = cos(a), sin(a + 2^31) = -sin(a),
 //   sin(2^30 - a) = cos(a)   (angles mod 2^32).
 //
@@ -120,36 +121,38 @@ constexpr SinCosQ31 sincos_bam32(std::uint32_t angle) {
   const bool delta_negative = x < x_i;
   const std::uint32_t m = delta_negative ? x_i - x : x - x_i;  // |delta| in angle LSB, <= 2^22
 
-  const std::uint64_t s = table[i];                                  // sin theta_i, Q1.31
-  const std::uint64_t c = table[detail::kQuarterSineSegments - i];   // cos theta_i, Q1.31
+  const std::uint32_t s = table[i];                                  // sin theta_i, Q1.31
+  const std::uint32_t c = table[detail::kQuarterSineSegments - i];   // cos theta_i, Q1.31
 
+  // Every factor below is held in 32 bits and widened only in the product,
+  // so each 64-bit product is a 32x32->64 multiply (UMULL where it exists).
   // |delta| in rad, units 2^-38: d = m * 2pi/2^32 * 2^38 = m * K / 2^22 with
-  // K = round(pi * 2^29) (|d| < 1.69e9 < 2^31; K's rounding moves d by < 2^-38).
-  constexpr std::uint64_t kRadScale = static_cast<std::uint64_t>(Constants<double>::pi * 0x1p29 + 0.5);
-  const std::uint64_t d = (m * kRadScale + (std::uint64_t{1} << 21)) >> 22;
+  // K = round(pi * 2^29) (d < 1.69e9 < 2^31; K's rounding moves d by < 2^-38).
+  constexpr std::uint32_t kRadScale = static_cast<std::uint32_t>(Constants<double>::pi * 0x1p29 + 0.5);
+  const auto d = static_cast<std::uint32_t>((std::uint64_t{m} * kRadScale + (std::uint64_t{1} << 21)) >> 22);
   // h2 = delta^2 / 2 in units 2^-46 (d^2 * 2^-76 / 2 = (d^2 >> 31) * 2^-46), < 1.32e9.
-  const std::uint64_t h2 = (d * d + (std::uint64_t{1} << 30)) >> 31;
+  const auto h2 = static_cast<std::uint32_t>((std::uint64_t{d} * d + (std::uint64_t{1} << 30)) >> 31);
   // g = delta^2 / 6 = h2 / 3 in units 2^-48: (h2 >> 14) * (2^16 / 3), < 1.77e9.
-  // The 16x16-bit product fits 32 bits; its truncation error is < 2^-33 rad^2.
-  const std::uint32_t g = static_cast<std::uint32_t>(h2 >> 14) * 21845u;
+  // A 17x15-bit product, fits 32 bits; its truncation error is < 2^-33 rad^2.
+  const std::uint32_t g = (h2 >> 14) * 21845u;
   // h = 1 - cos delta = h2 - h2 * g / 2 (delta^4/24), units 2^-46:
   // (h2 >> 15) [2^-31] * (g >> 16) [2^-32] = 2^-63; halved = 2^-64; >> 18 -> 2^-46.
-  const std::uint32_t quartic = static_cast<std::uint32_t>(h2 >> 15) * (g >> 16);
-  const std::uint64_t h = h2 - ((quartic + (std::uint32_t{1} << 17)) >> 18);
+  const std::uint32_t quartic = (h2 >> 15) * (g >> 16);  // < 1.1e9
+  const std::uint32_t h = h2 - ((quartic + (std::uint32_t{1} << 17)) >> 18);
   // sd = sin |delta| = d - d * g (delta^3/6), units 2^-38:
   // (d >> 15) [2^-23] * (g >> 16) [2^-32] = 2^-55; >> 17 -> 2^-38.
-  const std::uint32_t cubic = static_cast<std::uint32_t>(d >> 15) * (g >> 16);
-  const std::uint64_t sd = d - ((cubic + (std::uint32_t{1} << 16)) >> 17);
+  const std::uint32_t cubic = (d >> 15) * (g >> 16);  // < 1.4e9
+  const std::uint32_t sd = d - ((cubic + (std::uint32_t{1} << 16)) >> 17);
 
   // Accumulate in units 2^-62: S << 31, S*h [2^-77] >> 15, C*sd [2^-69] >> 7.
   // Both sums are sin/cos of an angle in [0, 90 deg] and so non-negative; the
   // subtrahends never exceed the minuends (h < 2^-15, and the sd term is only
   // subtracted from the larger of S and C by at most sin|delta| of it), so
   // the unsigned arithmetic never wraps.
-  const std::uint64_t s_cos = (s << 31) - ((s * h) >> 15);  // S (1 - h)
-  const std::uint64_t c_cos = (c << 31) - ((c * h) >> 15);  // C (1 - h)
-  const std::uint64_t c_sin = (c * sd) >> 7;                // C sin|delta|
-  const std::uint64_t s_sin = (s * sd) >> 7;                // S sin|delta|
+  const std::uint64_t s_cos = (std::uint64_t{s} << 31) - ((std::uint64_t{s} * h) >> 15);  // S (1 - h)
+  const std::uint64_t c_cos = (std::uint64_t{c} << 31) - ((std::uint64_t{c} * h) >> 15);  // C (1 - h)
+  const std::uint64_t c_sin = (std::uint64_t{c} * sd) >> 7;  // C sin|delta|
+  const std::uint64_t s_sin = (std::uint64_t{s} * sd) >> 7;  // S sin|delta|
   const std::uint64_t sin_acc = delta_negative ? s_cos - c_sin : s_cos + c_sin;
   const std::uint64_t cos_acc = delta_negative ? c_cos + s_sin : c_cos - s_sin;
 
