@@ -2,3 +2,4 @@
 # tests/) and a thin main.
 add_subdirectory(sora_verify)
 add_subdirectory(accuracy)
+add_subdirectory(trig_error)
