@@ -142,6 +142,34 @@ TYPED_TEST(IntegratorTest, TinyRatesAreNotLost) {
   EXPECT_NEAR(static_cast<double>(integ.orientation().x), 0.5e-9, 1e-9 * eps_of<T>() * 2);
 }
 
+TYPED_TEST(IntegratorTest, RawFastPathIsScaleTimesCountsAndReportsClipping) {
+  using T = TypeParam;
+  SoraIntegrator<T> integ;
+  const Vec3<std::int16_t> raw{1000, -2000, 300};
+  // No scale yet: refused, nothing changes.
+  EXPECT_EQ(integ.update_raw(raw), Status::failed_precondition);
+  EXPECT_EQ(integ.orientation(), Quat<T>::identity());
+  EXPECT_EQ(integ.set_raw_scale(T(0)), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(-T(1e-6)), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(std::numeric_limits<T>::quiet_NaN()), Status::invalid_argument);
+  const T k = T(1.0642251536550792e-06);  // 2000 dps full scale at 1 kHz, rad per LSB
+  ASSERT_EQ(integ.set_raw_scale(k), Status::ok);
+  EXPECT_EQ(integ.raw_scale(), k);
+  ASSERT_EQ(integ.update_raw(raw), Status::ok);
+  const double kd = static_cast<double>(k);
+  const Quat<double> truth = reference_exp(Vec3<double>{1000 * kd, -2000 * kd, 300 * kd});
+  EXPECT_LE(reference_angle_between(quat_cast<double>(integ.orientation()), truth),
+            kPerStepEps * eps_of<T>());
+  // A sample at a rail is integrated (best value there is) but reported.
+  const Quat<T> before = integ.orientation();
+  EXPECT_EQ(integ.update_raw(Vec3<std::int16_t>{INT16_MAX, 0, 0}), Status::data_loss);
+  EXPECT_EQ(integ.update_raw(Vec3<std::int16_t>{0, 0, INT16_MIN}), Status::data_loss);
+  EXPECT_EQ(integ.clipped_samples(), 2u);
+  EXPECT_NE(integ.orientation(), before);
+  EXPECT_EQ(integ.update_raw_reference(Vec3<std::int16_t>{-32767, 32766, 0}), Status::ok);
+  EXPECT_EQ(integ.clipped_samples(), 2u);
+}
+
 TYPED_TEST(IntegratorTest, ConstructorAndResetNormalise) {
   using T = TypeParam;
   SoraIntegrator<T> a(Quat<T>{T(2), T(0), T(0), T(0)});

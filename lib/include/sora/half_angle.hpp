@@ -19,6 +19,10 @@ template <typename T>
 struct HalfAngle {
   T cos_half;            ///< cos(theta/2)
   T sin_half_over_theta; ///< sin(theta/2)/theta, -> 1/2 as theta -> 0
+  /// 1 - cos(theta/2) to full relative precision (not cos_half's rounding
+  /// of it): the integrator adds q * (this) instead of multiplying q by a
+  /// cos_half that is 1 - a few ulps, whose rounding would not average out.
+  T one_minus_cos_half;
 };
 
 namespace detail {
@@ -80,28 +84,35 @@ template <typename T>
 constexpr HalfAngle<T> half_angle_series(T theta_sq) {
   constexpr detail::HalfAngleSeries<T> k{};
   constexpr int last = detail::half_angle_terms<T> - 1;
-  T c = k.cos_coeff[last];
+  // 1 - cos(theta/2) = -sum_{n>=1} cos_coeff[n] theta^(2n): Horner without
+  // the constant term, so tiny angles keep every significant bit.
+  T a = -k.cos_coeff[last];
   T s = k.sinc_coeff[last];
-  for (int n = last - 1; n >= 0; --n) {
-    c = k.cos_coeff[n] + theta_sq * c;
+  for (int n = last - 1; n >= 1; --n) {
+    a = -k.cos_coeff[n] + theta_sq * a;
     s = k.sinc_coeff[n] + theta_sq * s;
   }
-  return {c, s};
+  a = theta_sq * a;
+  s = k.sinc_coeff[0] + theta_sq * s;
+  return {T(1) - a, s, a};
 }
 
 /// cos(theta/2) and sin(theta/2)/theta for theta_sq = theta^2 >= 0 (finite).
 /// Series below the limit, sqrt + sincos above it. Negative or NaN theta_sq
-/// is outside the contract and returns the identity factors {1, 1/2}.
+/// is outside the contract and returns the identity factors {1, 1/2, 0}.
 template <typename T>
 constexpr HalfAngle<T> half_angle(T theta_sq) {
   if (theta_sq <= half_angle_series_limit_sq<T>) {
-    if (!(theta_sq >= T(0))) return {T(1), T(0.5)};
+    if (!(theta_sq >= T(0))) return {T(1), T(0.5), T(0)};
     return half_angle_series(theta_sq);
   }
-  if (!is_finite(theta_sq)) return {T(1), T(0.5)};
+  if (!is_finite(theta_sq)) return {T(1), T(0.5), T(0)};
   const T theta = sora::sqrt(theta_sq);
   const SinCos<T> sc = sora::sincos(T(0.5) * theta);
-  return {sc.cos, sc.sin / theta};
+  // 1 - cos = sin^2 / (1 + cos) keeps relative precision while cos > 0; for
+  // cos <= 0 the difference 1 - cos >= 1 has no cancellation.
+  const T one_minus_cos = sc.cos > T(0) ? sc.sin * sc.sin / (T(1) + sc.cos) : T(1) - sc.cos;
+  return {sc.cos, sc.sin / theta, one_minus_cos};
 }
 
 }  // namespace sora

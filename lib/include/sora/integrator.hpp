@@ -8,10 +8,20 @@
 // above sqrt(half_angle_series_limit_sq) (0.86 rad float, 0.49 rad double)
 // take the general sqrt + sincos path.
 //
-// Renormalisation: after each product, q <- q (3 - |q|^2)/2, one Newton step
-// towards 1/|q| from 1. A product of unit quaternions is off by O(eps), and
-// the step leaves O(eps^2), so |q| stays within a few ulps of 1 indefinitely.
+// The step is written as an increment, q <- q + q (x) (-a, s phi) with
+// a = 1 - cos(|phi|/2) and s = sin(|phi|/2)/|phi| (sora/half_angle.hpp), not
+// as q (x) (cos, s phi): cos(|phi|/2) of a real gyro sample is 1 - a few ulps,
+// and the rounding of q_i * cos, nearly the same from one sample to the next,
+// accumulates instead of averaging out (measured by tools/accuracy: 2.8e-3 rad
+// after 10^6 float samples in the product form).
+//
+// Renormalisation: after each step, q <- q + q (1 - |q|^2)/2, one Newton step
+// towards 1/|q| from 1, again as an increment. A step is off unit by O(eps),
+// the Newton step leaves O(eps^2), so |q| stays within a few ulps of 1
+// indefinitely.
 #pragma once
+
+#include <cstdint>
 
 #include "sora/conventions.hpp"
 #include "sora/half_angle.hpp"
@@ -69,12 +79,38 @@ class SoraIntegrator {
     constexpr T max_sq = max_step_angle_rad<T> * max_step_angle_rad<T>;
     if (!(theta_sq <= max_sq)) return Status::out_of_range;
     const HalfAngle<T> h = half_angle(theta_sq);
-    const Quat<T> dq{h.cos_half, h.sin_half_over_theta * phi_rad.x,
-                     h.sin_half_over_theta * phi_rad.y, h.sin_half_over_theta * phi_rad.z};
-    const Quat<T> q = frame == Frame::body ? q_ * dq : dq * q_;
-    q_ = (T(1.5) - T(0.5) * squared_norm(q)) * q;
+    const Quat<T> d{-h.one_minus_cos_half, h.sin_half_over_theta * phi_rad.x,
+                    h.sin_half_over_theta * phi_rad.y, h.sin_half_over_theta * phi_rad.z};
+    const Quat<T> q = q_ + (frame == Frame::body ? q_ * d : d * q_);
+    q_ = q + (T(0.5) * (T(1) - squared_norm(q))) * q;
     return Status::ok;
   }
+
+  /// Sets the fast path's scale k = (rad/s per LSB) * dt_s in rad per LSB, so
+  /// that a raw sample's rotation vector is phi = k * raw (one rounding, not
+  /// two as in (raw * lsb) * dt). Returns ok, or invalid_argument (k kept)
+  /// for k NaN, Inf or <= 0.
+  [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
+    if (!(rad_per_lsb > T(0)) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
+    raw_scale_rad_per_lsb_ = rad_per_lsb;
+    return Status::ok;
+  }
+  constexpr T raw_scale() const { return raw_scale_rad_per_lsb_; }
+
+  /// Fast path: one raw 16-bit gyro sample (body frame) with the scale from
+  /// set_raw_scale(). Returns ok; failed_precondition (no scale set, state
+  /// unchanged); or data_loss when a component sits at a rail (+32767 or
+  /// -32768: the sensor clipped): that sample is still integrated, as the
+  /// best value there is, and counted in clipped_samples().
+  [[nodiscard]] constexpr Status update_raw(const Vec3<std::int16_t>& raw) {
+    return step_raw(raw, Frame::body);
+  }
+  [[nodiscard]] constexpr Status update_raw_reference(const Vec3<std::int16_t>& raw) {
+    return step_raw(raw, Frame::reference);
+  }
+
+  /// Raw samples that were clipped at a rail (see update_raw). Wraps at 2^32.
+  constexpr std::uint32_t clipped_samples() const { return clipped_samples_; }
 
  private:
   constexpr Status step(const Vec3<T>& rate_rad_s, T dt_s, Frame frame) {
@@ -86,7 +122,24 @@ class SoraIntegrator {
     return apply_rotation_vector(phi_rad, frame);
   }
 
+  constexpr Status step_raw(const Vec3<std::int16_t>& raw, Frame frame) {
+    if (!(raw_scale_rad_per_lsb_ > T(0))) return Status::failed_precondition;
+    const T k = raw_scale_rad_per_lsb_;
+    const Vec3<T> phi_rad{k * static_cast<T>(raw.x), k * static_cast<T>(raw.y),
+                          k * static_cast<T>(raw.z)};
+    const Status s = apply_rotation_vector(phi_rad, frame);
+    if (s != Status::ok) return s;
+    if (is_clipped(raw.x) || is_clipped(raw.y) || is_clipped(raw.z)) {
+      ++clipped_samples_;
+      return Status::data_loss;
+    }
+    return Status::ok;
+  }
+  static constexpr bool is_clipped(std::int16_t v) { return v == INT16_MAX || v == INT16_MIN; }
+
   Quat<T> q_ = Quat<T>::identity();
+  T raw_scale_rad_per_lsb_ = T(0);
+  std::uint32_t clipped_samples_ = 0;
 };
 
 }  // namespace sora

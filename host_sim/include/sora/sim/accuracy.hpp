@@ -95,9 +95,10 @@ struct SampleFormat {
 };
 
 /// SoraIntegrator<T> as a candidate, fed the way firmware holding its
-/// constants in T would: update(T(counts) * T(rad_per_lsb), T(dt)). The
-/// start attitude is rounded to T too. Its error therefore includes the
-/// representation of the scale and of dt in T, as it would on a target.
+/// constants in T would: through the raw-count fast path, with the scale
+/// k = rad_per_lsb * dt rounded to T once (phi = k * counts). The start
+/// attitude is rounded to T too, so the error includes the representation of
+/// k and q0 in T, as it would on a target.
 template <typename T>
 class SoraCandidate {
  public:
@@ -108,20 +109,21 @@ class SoraCandidate {
   constexpr double target_rad() const { return target_rad_; }
 
   constexpr void start(const Quat<double>& q0, const SampleFormat& format) {
-    format_ = format;
-    dt_s_ = static_cast<T>(format.dt_s);
     integrator_.reset(quat_cast<T>(q0));
+    scale_status_ = integrator_.set_raw_scale(static_cast<T>(format.rad_per_count()));
   }
+  /// The integrator's own status: ok, data_loss for a clipped sample (still
+  /// integrated), or the set_raw_scale() failure of start().
   constexpr Status update(const RawCounts& counts) {
-    return integrator_.update(format_.gyro.template rate_rad_s<T>(counts), dt_s_);
+    if (scale_status_ != Status::ok) return scale_status_;
+    return integrator_.update_raw(Vec3<std::int16_t>{counts[0], counts[1], counts[2]});
   }
   constexpr Quat<double> attitude() const { return quat_cast<double>(integrator_.orientation()); }
 
  private:
   const char* name_;
   double target_rad_;
-  SampleFormat format_{};
-  T dt_s_ = T(0);
+  Status scale_status_ = Status::failed_precondition;
   SoraIntegrator<T> integrator_{};
 };
 
