@@ -81,6 +81,7 @@ sora_add_test(fixed_tests SOURCES
   fixed_q_test.cpp
   fixed_trig_test.cpp
   fixed_math_test.cpp
+  fixed_integrator_test.cpp
 )
 
 # sora-verify's library (tools/sora_verify), when the tools are built.

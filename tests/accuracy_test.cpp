@@ -216,28 +216,30 @@ class AccuracyClaim : public ::testing::Test {
     const SampleFormat format{};
     sora::sim::SoraCandidate<float> float32("float32", sora::sim::float32_target_rad);
     sora::sim::SoraCandidate<double> float64("float64", kFloat64VsReferenceTolRad);
+    sora::sim::FixedCandidate q30("q2.30", sora::sim::fixed_q30_target_rad);
 
     Scenario varied;
     ASSERT_EQ(sora::sim::make_varied_scenario(0x50A420240001u, varied), Status::ok);
     MotionStream varied_stream(varied, format.dt_s);
-    varied_ = sora::sim::run_accuracy(varied_stream, kVariedSamples, format, float32, float64);
+    varied_ = sora::sim::run_accuracy(varied_stream, kVariedSamples, format, float32, float64, q30);
 
     const ConstantRateCheck check{};
     Scenario spin;
     ASSERT_EQ(check.scenario(format, spin), Status::ok);
     MotionStream spin_stream(spin, format.dt_s);
-    constant_ = sora::sim::run_accuracy(spin_stream, check.samples, format, float32, float64);
+    constant_ = sora::sim::run_accuracy(spin_stream, check.samples, format, float32, float64, q30);
   }
 
-  static const CandidateResult& float32(const AccuracyReport<2>& r) { return r.candidates[0]; }
-  static const CandidateResult& float64(const AccuracyReport<2>& r) { return r.candidates[1]; }
+  static const CandidateResult& float32(const AccuracyReport<3>& r) { return r.candidates[0]; }
+  static const CandidateResult& float64(const AccuracyReport<3>& r) { return r.candidates[1]; }
+  static const CandidateResult& q30(const AccuracyReport<3>& r) { return r.candidates[2]; }
 
-  static AccuracyReport<2> varied_;
-  static AccuracyReport<2> constant_;
+  static AccuracyReport<3> varied_;
+  static AccuracyReport<3> constant_;
 };
 
-AccuracyReport<2> AccuracyClaim::varied_;
-AccuracyReport<2> AccuracyClaim::constant_;
+AccuracyReport<3> AccuracyClaim::varied_;
+AccuracyReport<3> AccuracyClaim::constant_;
 
 TEST_F(AccuracyClaim, VariedRunDoesNotClip) {
   EXPECT_EQ(varied_.samples, kVariedSamples);
@@ -292,6 +294,26 @@ TEST_F(AccuracyClaim, Float32StaysWithinItsScaleFloorOnTheVariedRun) {
   EXPECT_EQ(r.failed_updates, 0u);
   EXPECT_LE(r.vs_reference.final_rad, float32_bound(varied_.rotation_angle_rad));
   EXPECT_LE(r.vs_reference.max_rad, float32_bound(varied_.rotation_angle_rad));
+}
+
+// The fixed-point claims of the issue: Q2.30 within 1e-5 rad of the double
+// reference at the end and throughout the varied run, and after 1000 turns
+// of the constant-rate check (measured: 1.0e-6 max and 8.5e-7), and better
+// than float32 on both.
+TEST_F(AccuracyClaim, FixedMeetsItsTargetOnTheVariedRun) {
+  const CandidateResult& r = q30(varied_);
+  EXPECT_EQ(r.failed_updates, 0u);
+  EXPECT_LE(r.vs_reference.final_rad, sora::sim::fixed_q30_target_rad);
+  EXPECT_LE(r.vs_reference.max_rad, sora::sim::fixed_q30_target_rad);
+  EXPECT_TRUE(r.meets_target());
+  EXPECT_LT(r.vs_reference.max_rad, float32(varied_).vs_reference.max_rad);
+}
+
+TEST_F(AccuracyClaim, FixedMeetsItsTargetAfterAThousandTurns) {
+  const CandidateResult& r = q30(constant_);
+  EXPECT_EQ(r.failed_updates, 0u);
+  EXPECT_LE(r.vs_truth.final_rad, sora::sim::fixed_q30_target_rad);
+  EXPECT_LT(r.vs_truth.final_rad, float32(constant_).vs_truth.final_rad);
 }
 
 }  // namespace

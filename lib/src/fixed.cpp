@@ -2,6 +2,7 @@
 // with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
 // whenever sora::core is built, host or target.
 #include "sora/fixed/fixed_math.hpp"  // builds the constexpr CORDIC table under the core flags
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/q.hpp"
 #include "sora/fixed/trig.hpp"  // builds the constexpr sine table under the core flags
 

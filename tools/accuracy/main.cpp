@@ -114,12 +114,7 @@ int main(int argc, char** argv) {
   // The integrators under test. Every run below starts each one afresh.
   sora::sim::SoraCandidate<float> float32("float32", sora::sim::float32_target_rad);
   sora::sim::SoraCandidate<double> float64("float64", 0.0);
-  // FIXED-POINT INTEGRATOR: add it here, e.g. through its raw-count path:
-  //   auto q30 = sora::sim::make_candidate("q2.30", sora::sim::fixed_q30_target_rad,
-  //       [](const sora::Quat<double>& q0, const SampleFormat& f) { return /* integrator */; },
-  //       [](auto& i, const sora::sim::RawCounts& c) { return i.update_raw(c.data()); },
-  //       [](const auto& i) { return /* i.orientation() as Quat<double> */; });
-  // and append `q30` to both run_accuracy() calls below.
+  sora::sim::FixedCandidate q30("q2.30", sora::sim::fixed_q30_target_rad);
 
   bool all_met = true;
 
@@ -130,7 +125,7 @@ int main(int argc, char** argv) {
   }
   {
     sora::sim::MotionStream stream(varied, format.dt_s);
-    const auto report = sora::sim::run_accuracy(stream, samples, format, float32, float64);
+    const auto report = sora::sim::run_accuracy(stream, samples, format, q30, float32, float64);
     char title[160];
     std::snprintf(title, sizeof title,
                   "1. Varied motion: %" PRIu64 " samples (%.0f s), seed 0x%" PRIx64
@@ -149,7 +144,7 @@ int main(int argc, char** argv) {
   }
   {
     sora::sim::MotionStream stream(spin, format.dt_s);
-    const auto report = sora::sim::run_accuracy(stream, check.samples, format, float32, float64);
+    const auto report = sora::sim::run_accuracy(stream, check.samples, format, q30, float32, float64);
     std::printf(
         "\n2. Constant rate: %.0f turns about (1,4,8)/9 at 360 deg/s, counts (%d, %d, %d),"
         " %" PRIu64 " samples\n",

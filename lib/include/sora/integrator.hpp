@@ -37,6 +37,10 @@ namespace sora {
 template <typename T>
 inline constexpr T max_step_angle_rad = T(1024) * Constants<T>::pi;
 
+/// True for a raw 16-bit gyro value at a rail (+32767 or -32768): the sensor
+/// clipped, so the true rate was at or beyond full scale.
+constexpr bool is_clipped_sample(std::int16_t raw) { return raw == INT16_MAX || raw == INT16_MIN; }
+
 template <typename T>
 class SoraIntegrator {
   static_assert(is_float_scalar_v<T>, "SoraIntegrator<T> needs float or double");
@@ -53,8 +57,26 @@ class SoraIntegrator {
   /// Sets the attitude (normalised, as in the constructor).
   constexpr void reset(const Quat<T>& q0 = Quat<T>::identity()) { q_ = normalized(q0); }
 
+  /// Sets the attitude from a quaternion of any scalar type (normalised in T).
+  template <typename U>
+  constexpr void reset_to(const Quat<U>& q0) {
+    reset(quat_cast<T>(q0));
+  }
+
   /// Current attitude, body -> reference, |q| = 1 within a few ulps.
   constexpr const Quat<T>& orientation() const { return q_; }
+
+  /// The attitude converted to another floating-point type.
+  template <typename U>
+  constexpr Quat<U> orientation_as() const {
+    return quat_cast<U>(q_);
+  }
+
+  /// The raw-path scale type, and the scale for k rad per LSB (config time).
+  using RawScale = T;
+  static constexpr RawScale make_raw_scale(double rad_per_lsb) {
+    return static_cast<T>(rad_per_lsb);
+  }
 
   /// Applies one gyro sample: body-frame rate (rad/s) held for dt_s seconds.
   /// Returns ok; invalid_argument for a NaN/Inf rate or a dt_s that is NaN,
@@ -129,14 +151,12 @@ class SoraIntegrator {
                           k * static_cast<T>(raw.z)};
     const Status s = apply_rotation_vector(phi_rad, frame);
     if (s != Status::ok) return s;
-    if (is_clipped(raw.x) || is_clipped(raw.y) || is_clipped(raw.z)) {
+    if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
       ++clipped_samples_;
       return Status::data_loss;
     }
     return Status::ok;
   }
-  static constexpr bool is_clipped(std::int16_t v) { return v == INT16_MAX || v == INT16_MIN; }
-
   Quat<T> q_ = Quat<T>::identity();
   T raw_scale_rad_per_lsb_ = T(0);
   std::uint32_t clipped_samples_ = 0;

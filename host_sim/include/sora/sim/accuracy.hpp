@@ -31,6 +31,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
 #include "sora/quat.hpp"
 #include "sora/rotation.hpp"
@@ -94,23 +95,25 @@ struct SampleFormat {
   constexpr double rad_per_count() const { return gyro.rad_s_per_lsb() * dt_s; }
 };
 
-/// SoraIntegrator<T> as a candidate, fed the way firmware holding its
-/// constants in T would: through the raw-count fast path, with the scale
-/// k = rad_per_lsb * dt rounded to T once (phi = k * counts). The start
-/// attitude is rounded to T too, so the error includes the representation of
-/// k and q0 in T, as it would on a target.
-template <typename T>
-class SoraCandidate {
+/// Any sora integrator (SoraIntegrator<T>, SoraIntegratorFixed: they share
+/// reset_to, set_raw_scale, make_raw_scale, update_raw, orientation_as) as a
+/// candidate, fed the way firmware would: through the raw-count fast path,
+/// with the scale k = rad_per_lsb * dt converted once to the integrator's own
+/// scale type (phi = k * counts). The start attitude is converted too, so the
+/// error includes the representation of k and q0, as it would on a target.
+template <typename Integrator>
+class IntegratorCandidate {
  public:
-  constexpr SoraCandidate(const char* name, double target_rad)
+  constexpr IntegratorCandidate(const char* name, double target_rad)
       : name_(name), target_rad_(target_rad) {}
 
   constexpr const char* name() const { return name_; }
   constexpr double target_rad() const { return target_rad_; }
 
   constexpr void start(const Quat<double>& q0, const SampleFormat& format) {
-    integrator_.reset(quat_cast<T>(q0));
-    scale_status_ = integrator_.set_raw_scale(static_cast<T>(format.rad_per_count()));
+    integrator_.reset_to(q0);
+    scale_status_ =
+        integrator_.set_raw_scale(Integrator::make_raw_scale(format.rad_per_count()));
   }
   /// The integrator's own status: ok, data_loss for a clipped sample (still
   /// integrated), or the set_raw_scale() failure of start().
@@ -118,14 +121,18 @@ class SoraCandidate {
     if (scale_status_ != Status::ok) return scale_status_;
     return integrator_.update_raw(Vec3<std::int16_t>{counts[0], counts[1], counts[2]});
   }
-  constexpr Quat<double> attitude() const { return quat_cast<double>(integrator_.orientation()); }
+  constexpr Quat<double> attitude() const { return integrator_.template orientation_as<double>(); }
 
  private:
   const char* name_;
   double target_rad_;
   Status scale_status_ = Status::failed_precondition;
-  SoraIntegrator<T> integrator_{};
+  Integrator integrator_{};
 };
+
+template <typename T>
+using SoraCandidate = IntegratorCandidate<SoraIntegrator<T>>;
+using FixedCandidate = IntegratorCandidate<SoraIntegratorFixed>;
 
 /// A candidate made of three callables, for plugging in an integrator with
 /// one expression (e.g. the fixed-point one through its raw-count path):
