@@ -74,7 +74,7 @@ struct HalfAngleSeries {
 }  // namespace detail
 
 /// theta^2 below which half_angle() uses the series (derived from the scalar
-/// type: about 0.74 rad^2 for float, 0.25 rad^2 for double).
+/// type: about 0.74 rad^2 for float, 0.22 rad^2 for double).
 template <typename T>
 inline constexpr T half_angle_series_limit_sq = detail::series_theta_sq_limit<T>();
 

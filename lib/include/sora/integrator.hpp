@@ -5,7 +5,7 @@
 // map (sora/conventions.hpp, item 5). The per-sample path has no sqrt, no
 // division and no trig call: cos(|phi|/2) and sin(|phi|/2)/|phi| come from
 // |phi|^2 by a short series (sora/half_angle.hpp); only per-sample angles
-// above sqrt(half_angle_series_limit_sq) (0.86 rad float, 0.49 rad double)
+// above sqrt(half_angle_series_limit_sq) (0.86 rad float, 0.47 rad double)
 // take the general sqrt + sincos path.
 //
 // The step is written as an increment, q <- q + q (x) (-a, s phi) with
