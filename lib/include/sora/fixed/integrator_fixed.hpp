@@ -77,6 +77,13 @@ constexpr std::uint64_t magnitude(std::int64_t v) {
   return v < 0 ? static_cast<std::uint64_t>(-v) : static_cast<std::uint64_t>(v);
 }
 
+// num / d rounded to nearest (ties away from zero), for d > 0 and |num| < 2^63.
+constexpr std::int64_t round_div(std::int64_t num, std::int64_t d) {
+  const auto mag = static_cast<std::int64_t>((magnitude(num) + static_cast<std::uint64_t>(d / 2)) /
+                                             static_cast<std::uint64_t>(d));
+  return num < 0 ? -mag : mag;
+}
+
 // Number of significant bits of v > 0 (1..64), by binary search: Cortex-M0
 // has no CLZ instruction and this stays constexpr without builtins.
 constexpr int bit_length(std::uint64_t v) {
@@ -351,8 +358,7 @@ class SoraIntegratorFixed {
     const auto d = static_cast<std::int64_t>(theta_m);
     for (int i = 0; i < 3; ++i) {
       const std::int64_t num = std::int64_t{sc.sin.raw()} * m[i];  // |num| <= 2^62
-      const std::int64_t mag = (static_cast<std::int64_t>(detail::magnitude(num)) + d / 2) / d;
-      v[i] = detail::saturate<std::int32_t>(num < 0 ? -mag : mag);
+      v[i] = detail::saturate<std::int32_t>(detail::round_div(num, d));
     }
     // q (x) (cos, v) at 2^-61: |q| |(cos, v)| <= 2^61.01.
     const detail::Wide4 r = detail::hamilton_wide(q_, sc.cos.raw(), v, frame);
@@ -441,8 +447,7 @@ class SoraIntegratorFixed {
     const auto r = static_cast<std::int64_t>(isqrt64_rounded(static_cast<std::uint64_t>(n2)));
     auto scale = [r](Q2_30 word) {
       const std::int64_t num = std::int64_t{word.raw()} * (std::int64_t{1} << 30);  // |num| <= 2^60
-      const std::int64_t mag = (static_cast<std::int64_t>(detail::magnitude(num)) + r / 2) / r;
-      return Q2_30::from_raw(detail::saturate<std::int32_t>(num < 0 ? -mag : mag));
+      return Q2_30::from_raw(detail::saturate<std::int32_t>(detail::round_div(num, r)));
     };
     q_ = {scale(q_.w), scale(q_.x), scale(q_.y), scale(q_.z)};
   }
