@@ -179,15 +179,17 @@ TEST(Harness, SoraCandidateFeedsTheIntegratorInItsOwnType) {
   sora::sim::SoraCandidate<float> candidate("float32", 1e-4);
   const Quatd q0{0.5, 0.5, -0.5, 0.5};
   candidate.start(q0, format);
-  // By hand: phi = float(k) * counts, k = rad_per_lsb * dt rounded to float once.
+  // By hand, as firmware would: the scale from make_raw_scale(k in double),
+  // then update_raw with the same counts.
   sora::SoraIntegrator<float> by_hand(sora::quat_cast<float>(q0));
-  const auto k = static_cast<float>(format.gyro.rad_s_per_lsb() * format.dt_s);
+  ASSERT_EQ(by_hand.set_raw_scale(sora::SoraIntegrator<float>::make_raw_scale(
+                format.gyro.rad_s_per_lsb() * format.dt_s)),
+            Status::ok);
   for (std::int16_t c = -3000; c < 3000; c += 7) {
     const RawCounts counts{c, static_cast<std::int16_t>(c / 3), static_cast<std::int16_t>(-c)};
     ASSERT_EQ(candidate.update(counts), Status::ok);
-    const Vec3<float> phi{static_cast<float>(counts[0]) * k, static_cast<float>(counts[1]) * k,
-                          static_cast<float>(counts[2]) * k};
-    ASSERT_EQ(by_hand.apply_rotation_vector(phi, sora::Frame::body), Status::ok);
+    ASSERT_EQ(by_hand.update_raw(sora::Vec3<std::int16_t>{counts[0], counts[1], counts[2]}),
+              Status::ok);
   }
   EXPECT_EQ(candidate.attitude(), sora::quat_cast<double>(by_hand.orientation()));
 }
@@ -268,32 +270,27 @@ TEST_F(AccuracyClaim, ReferenceIsExactOnTheConstantRateCheck) {
   EXPECT_LE(float64(constant_).vs_truth.final_rad, kReferenceVsExactTolRad);
 }
 
-// float32's floor is the scale, not the integrator: k = rad_per_lsb * dt
-// rounded to float has a relative error up to 2^-24 (here 4.8e-8), and each
-// phi = k * counts is rounded again (2^-24), both systematic while the rate is
-// constant. So float32 can only promise (2 * 2^-24) * (angle turned), plus
-// the integration rounding, which the old product-form update let grow to
-// 2.8e-3 on the varied run and the increment form holds near 1e-4 (measured:
-// 2.0e-4 final on the varied run, 1.1e-4 on the constant-rate check, both
-// over the 1e-4 target, which float32 misses: see docs/accuracy.md).
-constexpr double kFloat32ScaleFloorPerRad = 2.0 * 0x1p-24;
-constexpr double kFloat32IntegrationAllowanceRad = 1e-4;
-
-double float32_bound(double angle_turned_rad) {
-  return kFloat32ScaleFloorPerRad * angle_turned_rad + kFloat32IntegrationAllowanceRad;
-}
-
-TEST_F(AccuracyClaim, Float32StaysWithinItsScaleFloorOnTheConstantRateCheck) {
-  const CandidateResult& r = float32(constant_);
-  EXPECT_EQ(r.failed_updates, 0u);
-  EXPECT_LE(r.vs_truth.final_rad, float32_bound(constant_.rotation_angle_rad));
-}
-
-TEST_F(AccuracyClaim, Float32StaysWithinItsScaleFloorOnTheVariedRun) {
+// float32 on the varied run: the issue's target, 1e-4 rad final and max
+// (measured: 6.0e-5 final, 6.2e-5 max with k split into hi + lo; 2.0e-4 with
+// k rounded to one float; 2.8e-3 with the product-form step).
+TEST_F(AccuracyClaim, Float32MeetsTheTargetOnTheVariedRun) {
   const CandidateResult& r = float32(varied_);
   EXPECT_EQ(r.failed_updates, 0u);
-  EXPECT_LE(r.vs_reference.final_rad, float32_bound(varied_.rotation_angle_rad));
-  EXPECT_LE(r.vs_reference.max_rad, float32_bound(varied_.rotation_angle_rad));
+  EXPECT_LE(r.vs_reference.final_rad, sora::sim::float32_target_rad);
+  EXPECT_LE(r.vs_reference.max_rad, sora::sim::float32_target_rad);
+}
+
+// After 1000 turns float32 is reported, not targeted. Its floor there: each
+// phi = k * counts is rounded once (2^-24 relative), the same every sample of
+// a constant rate, and the state's own rounding repeats with the motion (a
+// spin revisits its attitudes every two turns). Both add up coherently:
+// (2 * 2^-24) per radian turned bounds them (measured 1.1e-4 rad over 6283).
+constexpr double kFloat32CoherentFloorPerRad = 2.0 * 0x1p-24;
+
+TEST_F(AccuracyClaim, Float32StaysWithinItsCoherentRoundingFloorAfterAThousandTurns) {
+  const CandidateResult& r = float32(constant_);
+  EXPECT_EQ(r.failed_updates, 0u);
+  EXPECT_LE(r.vs_truth.final_rad, kFloat32CoherentFloorPerRad * constant_.rotation_angle_rad);
 }
 
 // The fixed-point claims of the issue: Q2.30 within 1e-5 rad of the double

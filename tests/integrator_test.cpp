@@ -170,6 +170,30 @@ TYPED_TEST(IntegratorTest, RawFastPathIsScaleTimesCountsAndReportsClipping) {
   EXPECT_EQ(integ.clipped_samples(), 2u);
 }
 
+TYPED_TEST(IntegratorTest, RawScaleIsSplitSoThatTheFirstProductIsExact) {
+  using T = TypeParam;
+  constexpr double k = 1.0642251536550792e-06;  // 2000 dps at 1 kHz, rad per LSB
+  const typename SoraIntegrator<T>::RawScale split = SoraIntegrator<T>::make_raw_scale(k);
+  // hi * counts exact for every int16 count: compare with the double product.
+  for (int c : {-32768, -32767, -12345, -1, 1, 3, 32767}) {
+    EXPECT_EQ(static_cast<double>(split.hi * static_cast<T>(c)),
+              static_cast<double>(split.hi) * c) << c;
+  }
+  // hi + lo holds k far better than one T: the error of lo's own rounding,
+  // |lo| * eps/2 with |lo| < 2^-(digits-15) * k.
+  const double held = static_cast<double>(split.hi) + static_cast<double>(split.lo);
+  EXPECT_LE(std::fabs(held - k) / k,
+            std::ldexp(0.5 * eps_of<T>(), -(std::numeric_limits<T>::digits - 16)));
+  SoraIntegrator<T> integ;
+  EXPECT_EQ(integ.set_raw_scale(split), Status::ok);
+  EXPECT_EQ(integ.set_raw_scale(typename SoraIntegrator<T>::RawScale{T(0), T(1)}),
+            Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(
+                typename SoraIntegrator<T>::RawScale{T(1), std::numeric_limits<T>::quiet_NaN()}),
+            Status::invalid_argument);
+  EXPECT_EQ(static_cast<double>(integ.raw_scale()), static_cast<double>(split.hi + split.lo));
+}
+
 TYPED_TEST(IntegratorTest, ConstructorAndResetNormalise) {
   using T = TypeParam;
   SoraIntegrator<T> a(Quat<T>{T(2), T(0), T(0), T(0)});

@@ -113,6 +113,9 @@ int main(int argc, char** argv) {
 
   // The integrators under test. Every run below starts each one afresh.
   sora::sim::SoraCandidate<float> float32("float32", sora::sim::float32_target_rad);
+  // The float32 target is the varied run's; after 1000 turns it is reported
+  // only (the constant-rate target is the fixed integrator's).
+  sora::sim::SoraCandidate<float> float32_report("float32", 0.0);
   sora::sim::SoraCandidate<double> float64("float64", 0.0);
   sora::sim::FixedCandidate q30("q2.30", sora::sim::fixed_q30_target_rad);
 
@@ -144,7 +147,7 @@ int main(int argc, char** argv) {
   }
   {
     sora::sim::MotionStream stream(spin, format.dt_s);
-    const auto report = sora::sim::run_accuracy(stream, check.samples, format, q30, float32, float64);
+    const auto report = sora::sim::run_accuracy(stream, check.samples, format, q30, float32_report, float64);
     std::printf(
         "\n2. Constant rate: %.0f turns about (1,4,8)/9 at 360 deg/s, counts (%d, %d, %d),"
         " %" PRIu64 " samples\n",

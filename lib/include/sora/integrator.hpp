@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include "sora/conventions.hpp"
 #include "sora/half_angle.hpp"
@@ -72,10 +73,22 @@ class SoraIntegrator {
     return quat_cast<U>(q_);
   }
 
-  /// The raw-path scale type, and the scale for k rad per LSB (config time).
-  using RawScale = T;
+  /// The raw path's scale k, held as hi + lo: hi has at most digits - 15
+  /// significant bits, so hi * counts is exact for every int16 count, and
+  /// lo carries the rest. phi = hi * counts + lo * counts is then rounded
+  /// once, and k itself is held to ~2^-33 (float) instead of 2^-24: float's
+  /// rounding of k alone would be a scale error of up to 6e-8, 4e-4 rad
+  /// after 1000 turns (measured by tools/accuracy, docs/accuracy.md).
+  struct RawScale {
+    T hi;
+    T lo;
+  };
+
+  /// The RawScale of k rad per LSB given in double (config time; on a core
+  /// without a double FPU this is a soft-float call, never per sample).
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
-    return static_cast<T>(rad_per_lsb);
+    const double hi = detail_round_to_bits(rad_per_lsb, kScaleHiBits);
+    return {static_cast<T>(hi), static_cast<T>(rad_per_lsb - hi)};
   }
 
   /// Applies one gyro sample: body-frame rate (rad/s) held for dt_s seconds.
@@ -114,10 +127,19 @@ class SoraIntegrator {
   /// for k NaN, Inf or <= 0.
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
     if (!(rad_per_lsb > T(0)) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
-    raw_scale_rad_per_lsb_ = rad_per_lsb;
+    // The split of a T is exact: hi + lo == rad_per_lsb.
+    const T hi = static_cast<T>(detail_round_to_bits(static_cast<double>(rad_per_lsb), kScaleHiBits));
+    return set_raw_scale(RawScale{hi, rad_per_lsb - hi});
+  }
+  /// As above with a scale from make_raw_scale() (more precise than one T).
+  /// invalid_argument (scale kept) unless hi > 0 and both parts are finite.
+  [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
+    if (!(k.hi > T(0)) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
+    raw_scale_ = k;
     return Status::ok;
   }
-  constexpr T raw_scale() const { return raw_scale_rad_per_lsb_; }
+  /// k rounded to T (hi + lo).
+  constexpr T raw_scale() const { return raw_scale_.hi + raw_scale_.lo; }
 
   /// Fast path: one raw 16-bit gyro sample (body frame) with the scale from
   /// set_raw_scale(). Returns ok; failed_precondition (no scale set, state
@@ -145,10 +167,12 @@ class SoraIntegrator {
   }
 
   constexpr Status step_raw(const Vec3<std::int16_t>& raw, Frame frame) {
-    if (!(raw_scale_rad_per_lsb_ > T(0))) return Status::failed_precondition;
-    const T k = raw_scale_rad_per_lsb_;
-    const Vec3<T> phi_rad{k * static_cast<T>(raw.x), k * static_cast<T>(raw.y),
-                          k * static_cast<T>(raw.z)};
+    if (!(raw_scale_.hi > T(0))) return Status::failed_precondition;
+    auto phi = [this](std::int16_t c) {
+      const T counts = static_cast<T>(c);
+      return raw_scale_.hi * counts + raw_scale_.lo * counts;  // first product exact
+    };
+    const Vec3<T> phi_rad{phi(raw.x), phi(raw.y), phi(raw.z)};
     const Status s = apply_rotation_vector(phi_rad, frame);
     if (s != Status::ok) return s;
     if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
@@ -157,8 +181,22 @@ class SoraIntegrator {
     }
     return Status::ok;
   }
+  // hi * counts must be exact for |counts| <= 2^15.
+  static constexpr int kScaleHiBits = std::numeric_limits<T>::digits - 15;
+
+  // x rounded to `bits` significant bits (x > 0 finite; else returned as is).
+  static constexpr double detail_round_to_bits(double x, int bits) {
+    if (!(x > 0.0) || !is_finite(x)) return x;
+    double scale = 1.0;
+    const double lo = static_cast<double>(std::uint64_t{1} << (bits - 1));
+    while (x * scale >= 2.0 * lo) scale *= 0.5;
+    while (x * scale < lo) scale *= 2.0;
+    const double m = static_cast<double>(static_cast<std::uint64_t>(x * scale + 0.5));
+    return m / scale;  // scale is a power of two: exact
+  }
+
   Quat<T> q_ = Quat<T>::identity();
-  T raw_scale_rad_per_lsb_ = T(0);
+  RawScale raw_scale_{T(0), T(0)};
   std::uint32_t clipped_samples_ = 0;
 };
 
