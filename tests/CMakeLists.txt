@@ -82,6 +82,7 @@ sora_add_test(fixed_tests SOURCES
   fixed_trig_test.cpp
   fixed_math_test.cpp
   fixed_integrator_test.cpp
+  fixed_rotation_test.cpp
 )
 
 # sora-verify's library (tools/sora_verify), when the tools are built.
