@@ -84,6 +84,17 @@ constexpr double kEulerToQuatTolLsb = 2.0;
 // Round trips, rad: a few LSB of Q2.30 (9.3e-10) or Q4.28 (3.7e-9).
 constexpr double kRoundTripTolRad = 4 * 3.7e-9;
 
+// The conversions are constexpr: a few edge cases evaluated at compile time.
+static_assert(sora::rotation_vector_from_quat(Quat<Q2_30>::identity()).x.raw() == 0);
+static_assert(sora::rotation_vector_from_quat(Quat<Q2_30>{Q2_30(), Q2_30(), Q2_30(1), Q2_30()}).y ==
+              sora::kPiQ4_28);
+static_assert(sora::quat_from_rotation_vector(Vec3<Q4_28>{}) == Quat<Q2_30>::identity());
+static_assert(sora::matrix_from_quat(Quat<Q2_30>::identity()).m[1][1].raw() == 1 << 30);
+static_assert(sora::quat_from_matrix(Mat3<Q2_30>::identity()) == Quat<Q2_30>::identity());
+static_assert(sora::euler_bam_from_quat(Quat<Q2_30>::identity(), {EulerAxes::zyx, EulerFrame::body}).a2 == 0);
+static_assert(sora::quat_from_euler_bam(EulerBam{}, {EulerAxes::zyz, EulerFrame::reference}) ==
+              Quat<Q2_30>::identity());
+
 // ----------------------------------------------------------------- helpers
 
 Quat<Q2_30> to_q(const Quat<double>& q) { return {Q2_30(q.w), Q2_30(q.x), Q2_30(q.y), Q2_30(q.z)}; }
@@ -213,6 +224,7 @@ TEST(FixedRotationLog, HardCases) {
     check_log(raw_q(kI32Max, v, -v, v), kLogMapTolLsb, &worst);
     check_log(raw_q(1, 0, v, 0), kLogMapTolLsb, &worst);  // w tiny: an angle near pi
   }
+  check_log(raw_q(3, 1, -2, 0), kLogMapTolLsb, &worst);  // a tiny, coarse direction
   // Near pi and the extremes of the raw range (UBSan: nothing overflows).
   for (const auto& q : {raw_q(1, 1 << 30, 0, 0), raw_q(-1, 1 << 30, 0, 0), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
                         raw_q(kI32Max, kI32Max, kI32Max, kI32Max), raw_q(kI32Min, kI32Max, kI32Min, kI32Max),
@@ -420,6 +432,14 @@ TEST(FixedRotationEuler, RangesAndRoundTripsIncludingNearLock) {
   double worst = 0;
   for_each_convention([&worst](EulerConvention conv) {
     const bool proper = sora::axis_indices(conv.axes).proper();
+    // Raw extremes and tiny norms (only the direction is used).
+    for (const auto& q : {raw_q(1, 0, 0, 0), raw_q(3, 1, -2, 5), raw_q(0, 0, 0, -1), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
+                          raw_q(kI32Max, kI32Max, kI32Max, kI32Max), raw_q(kI32Min, 0, kI32Max, 0)}) {
+      const EulerBam e = sora::euler_bam_from_quat(q, conv);
+      const Quat<Q2_30> back = sora::quat_from_euler_bam(e, conv);
+      EXPECT_LE(sora::test::reference_angle_between(to_d(q), to_d(back)), kRoundTripTolRad)
+          << conv_name(conv) << ": " << show_q(q) << " -> " << show_e(e) << " -> " << show_q(back);
+    }
     for (int n = 0; n < kRandomCases / 24; ++n) {
       Quat<double> qd = sora::test::random_unit_quat();
       if (n % 4 == 1) {
@@ -465,11 +485,15 @@ TEST(FixedRotationEuler, GimbalLockInEveryConventionSetsA3ToZero) {
         EXPECT_LE(err, double(sora::kGimbalLockToleranceBam))
             << conv_name(conv) << " lock " << lock << " a1 " << a1 << ": " << show_q(q) << " -> " << show_e(e);
         // The float core on the same input: the same rotation, and where it
-        // too sees the lock, the same angles.
+        // too sees the lock (a3 = 0), the same angles.
         const EulerAngles<double> f = sora::euler_from_quat(to_d(q), conv);
         const Quat<Q2_30> back = sora::quat_from_euler_bam(e, conv);
         EXPECT_LE(sora::test::reference_angle_between(to_d(back), sora::quat_from_euler(f, conv)), kRoundTripTolRad)
             << conv_name(conv) << ": " << show_e(e);
+        if (f.a3 == 0.0) {
+          EXPECT_LE(std::fmax(bam_err(e.a1, f.a1), bam_err(e.a2, f.a2)), double(sora::kGimbalLockToleranceBam))
+              << conv_name(conv) << ": " << show_e(e) << " vs (" << f.a1 << ", " << f.a2 << ", 0)";
+        }
       }
     }
   });

@@ -2,8 +2,10 @@
 // with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
 // whenever sora::core is built, host or target.
 #include "sora/fixed/fixed_math.hpp"  // builds the constexpr CORDIC table under the core flags
+#include "sora/fixed/euler_fixed.hpp"  // the conversions, under the core flags too
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/q.hpp"
+#include "sora/fixed/rotation_fixed.hpp"
 #include "sora/fixed/trig.hpp"  // builds the constexpr sine table under the core flags
 
 namespace sora {

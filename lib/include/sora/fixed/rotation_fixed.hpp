@@ -189,28 +189,44 @@ constexpr std::uint64_t times_two33_over_pi(std::uint64_t x) {
   return x * kTwo33OverPiInt + ((x * kTwo33OverPiFrac) >> 32);
 }
 
-/// sin and cos in Q1.31 units, clamped to [-INT32_MAX, INT32_MAX].
+/// sin and cos in Q1.31 units, in [-2^31, 2^31] (so +-1 is exact).
 struct SinCos64 {
   std::int64_t sin;
   std::int64_t cos;
 };
 
+/// Within this many LSB of a multiple of 90 degrees, the component of
+/// sincos_bam32 that is +-INT32_MAX (its clamp of +-1) is exactly +-1 when
+/// rounded: 1 - cos(14000 * 2pi/2^32) = 2.1e-10 = 0.45 LSB of Q1.31 < 1/2.
+inline constexpr std::uint32_t kSinCosUnclampLsb = 14000;
+
 /// sin and cos of the binary angle a + frac * 2^-16 (|frac| <= 2^16, i.e.
-/// within one LSB): sincos_bam32(a) turned by delta = frac 2^-16 2pi/2^32 rad
-/// to first order, sin(x + delta) = s + c delta, cos(x + delta) = c - s delta
-/// (the delta^2/2 term is below 1.1e-18, 2^-29 LSB). Keeps a half angle that
-/// falls between two binary angles from costing up to 0.5 LSB of angle
-/// (0.8 LSB of Q2.30).
+/// within one LSB): sincos_bam32(a) with its clamp undone near the axes
+/// (kSinCosUnclampLsb: so angle 0 gives exactly (0, 1) and products of such
+/// rotations stay exact), turned by delta = frac 2^-16 2pi/2^32 rad to first
+/// order, sin(x + delta) = s + c delta, cos(x + delta) = c - s delta (the
+/// delta^2/2 term is below 1.1e-18, 2^-29 LSB). The fraction keeps a half
+/// angle that falls between two binary angles from costing up to 0.5 LSB of
+/// angle (0.8 LSB of Q2.30).
 constexpr SinCos64 sincos_bam32_fine(std::uint32_t a, std::int32_t frac) {
   const SinCosQ31 sc = sincos_bam32(a);
-  const std::int64_t s = sc.sin.raw(), c = sc.cos.raw();
+  std::int64_t s = sc.sin.raw(), c = sc.cos.raw();
+  const std::uint32_t in_quadrant = a & 0x3FFFFFFFu;
+  const std::uint32_t to_axis = in_quadrant < (1u << 29) ? in_quadrant : (1u << 30) - in_quadrant;
+  if (to_axis <= kSinCosUnclampLsb) {
+    constexpr std::int64_t one = std::int64_t{1} << 31;
+    auto unclamp = [](std::int64_t v) { return v == 0x7FFFFFFF ? one : (v == -0x7FFFFFFF ? -one : v); };
+    s = unclamp(s);
+    c = unclamp(c);
+  }
   // v delta in Q1.31 = v frac pi / 2^47 = ((v frac) / 2^16) (pi 2^29) / 2^60;
   // |v frac| <= 2^47, so the first factor is <= 2^31 and the product < 2^62.
   auto turn = [frac](std::int64_t v) {
     return round_shift<std::int64_t>(round_shift<std::int64_t>(v * frac, 16) * kPiQ29, 60);
   };
   auto clamp = [](std::int64_t v) {
-    return v > 0x7FFFFFFF ? std::int64_t{0x7FFFFFFF} : (v < -0x7FFFFFFF ? -std::int64_t{0x7FFFFFFF} : v);
+    constexpr std::int64_t one = std::int64_t{1} << 31;
+    return v > one ? one : (v < -one ? -one : v);
   };
   return {clamp(s + turn(c)), clamp(c - turn(s))};
 }
@@ -309,7 +325,7 @@ constexpr Quat<Q2_30> quat_from_rotation_vector(const Vec3<Q4_28>& phi_rad) {
   const auto frac = static_cast<std::int32_t>((below + (std::uint64_t{1} << (down - 17))) >> (down - 16));
   const detail::SinCos64 sc = detail::sincos_bam32_fine(half, frac);
   // q_i = sin * c_i / |c|, Q1.31 -> Q2.30: / (2|c|), |c| to nearest (a
-  // relative error below 2^-32, < 0.25 LSB). |sin * c_i| < 2^31 * 2^32 = 2^63.
+  // relative error below 2^-32, < 0.25 LSB). |sin * c_i| <= 2^31 (2^32 - 1) < 2^63.
   Quat<Q2_30> out;
   out.w = detail::q2_30_raw(detail::round_shift<std::int64_t>(sc.cos, 1));
   out.x = detail::q2_30_raw(detail::div_round(sc.sin * p.c[0], 2 * r_nearest));
