@@ -135,7 +135,9 @@ constexpr EulerBam euler_bam_from_quat(const Quat<Q2_30>& q_in, EulerConvention 
   const int j = ax.second;
   const bool proper = ax.proper();
   const int k = proper ? 3 - i - j : (body ? ax.first : ax.third);
-  const bool cyclic = (j - i + 3) % 3 == 1;  // sign of the permutation (i, j, k)
+  // Sign of the permutation (i, j, k): + for the cyclic orders xy, yz, zx
+  // (the float core's (j - i + 3) % 3 == 1, without a library division call).
+  const bool cyclic = j == (i == 2 ? 0 : i + 1);
   const std::int64_t qi = detail::component(q, i);
   const std::int64_t qj = detail::component(q, j);
   const std::int64_t qk = cyclic ? detail::component(q, k) : -detail::component(q, k);
