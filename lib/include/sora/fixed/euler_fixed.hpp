@@ -121,7 +121,8 @@ constexpr Quat<Q2_30> quat_from_euler_bam(const EulerBam& e, EulerConvention con
 /// Euler angles (binary) of q in the given convention, as euler_from_quat:
 /// q need not be unit (only its direction is used); the zero quaternion gives
 /// all zeros. Ranges and gimbal lock: see the top of this file.
-/// Cost: 2 isqrt64, 3 atan2_bam32 (2 + a product and a sincos at lock).
+/// Cost: 2 isqrt64 and 3 atan2_bam32; at gimbal lock 2 atan2_bam32, a sincos
+/// and a quaternion product instead. No division.
 constexpr EulerBam euler_bam_from_quat(const Quat<Q2_30>& q_in, EulerConvention conv) {
   const std::int64_t in[4] = {q_in.w.raw(), q_in.x.raw(), q_in.y.raw(), q_in.z.raw()};
   const detail::Scaled<4> p = detail::prescale(in);  // max |c| in [2^29, 2^30]
