@@ -15,3 +15,6 @@ target_compile_options(sora_host_sim PRIVATE -fno-exceptions -fno-rtti -ffp-cont
 target_link_libraries(sora_host_sim
   PUBLIC sora::core
   PRIVATE $<BUILD_INTERFACE:sora_warnings>)
+
+# Host-only I/O beside the models: trace readers, replay, metrics, writers.
+add_subdirectory(io)

@@ -1,0 +1,17 @@
+# sora::sim_io — host-only trace readers, replay pipeline, metrics and
+# writers (CSV, TUM, SVG, summary). Kept apart from sora::host_sim, whose
+# models stay heap-free and free of I/O so they also build for a target:
+# this library uses std::string, std::vector, files and virtual calls.
+add_library(sora_sim_io STATIC
+  src/trace_reader.cpp
+  src/metrics.cpp
+  src/replay.cpp
+  src/outputs.cpp
+)
+add_library(sora::sim_io ALIAS sora_sim_io)
+target_include_directories(sora_sim_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(sora_sim_io PUBLIC cxx_std_17)
+target_link_libraries(sora_sim_io
+  PUBLIC sora::host_sim
+  PRIVATE $<BUILD_INTERFACE:sora_warnings>)

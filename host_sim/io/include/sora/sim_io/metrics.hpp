@@ -1,0 +1,81 @@
+// sora::sim_io — orientation error metrics for replayed traces.
+//
+// Error angle: the angle of the rotation q_est (x) q_truth*, in [0, pi]. It
+// is the same for q and -q on either side (the |w| below), so a truth whose
+// sign flips across a tracking gap needs no special care.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sora/sim/accuracy.hpp"
+#include "sora/sim_io/trace.hpp"
+
+namespace sora::sim_io {
+
+/// Angle (rad, [0, pi]) of q_est (x) q_truth*; both need not be unit.
+/// Computed as 2 atan2(|vec(d)|, |w(d)|) so that small angles keep their
+/// relative precision (2 acos(|w|) would lose half the digits).
+double error_angle_rad(const Quatd& q_est, const Quatd& q_truth);
+
+/// The error at one checkpoint of ErrorTrack.
+struct Checkpoint {
+  double t_s = 0.0;
+  double error_rad = 0.0;
+};
+
+/// Final / max / RMS error angle over a run, the time of the max, and the
+/// error every `every_s` seconds (the first comparison at or after each
+/// multiple of every_s since start_s; every_s <= 0: none). Memory grows only
+/// with the number of checkpoints.
+class ErrorTrack {
+ public:
+  ErrorTrack() : ErrorTrack(0.0, 0.0) {}
+  ErrorTrack(double every_s, double start_s)
+      : every_s_(every_s), next_checkpoint_s_(start_s) {}
+
+  void add(double t_s, double error_rad);
+
+  const sim::ErrorStats& stats() const { return stats_; }
+  std::uint64_t count() const { return stats_.count; }
+  double final_rad() const { return stats_.final_rad; }
+  double max_rad() const { return stats_.max_rad; }
+  double rms_rad() const { return stats_.rms_rad(); }
+  double final_t_s() const { return final_t_s_; }
+  double max_t_s() const { return max_t_s_; }
+  const std::vector<Checkpoint>& checkpoints() const { return checkpoints_; }
+
+ private:
+  sim::ErrorStats stats_;
+  double final_t_s_ = 0.0;
+  double max_t_s_ = 0.0;
+  double every_s_;
+  double next_checkpoint_s_;
+  std::uint64_t checkpoint_index_ = 0;
+  std::vector<Checkpoint> checkpoints_;
+};
+
+/// Gyro bias from an opening rest period: the mean rate of the samples with
+/// t_s < rest_s (t_s since the trace's start). Also the RMS deviation from
+/// that mean, to show whether the "rest" was one.
+class RestBiasEstimator {
+ public:
+  explicit RestBiasEstimator(double rest_s) : rest_s_(rest_s) {}
+
+  /// Adds a sample; returns false (and ignores it) once t_s >= rest_s.
+  bool add(double t_s, const Vec3d& rate_rad_s);
+
+  std::uint64_t count() const { return count_; }
+  /// Mean rate (rad/s); zero before the first sample.
+  Vec3d bias_rad_s() const;
+  /// RMS of |rate - mean| over the period (rad/s).
+  double rms_deviation_rad_s() const;
+
+ private:
+  double rest_s_;
+  std::uint64_t count_ = 0;
+  Vec3d sum_{};
+  Vec3d sum_sq_{};
+};
+
+}  // namespace sora::sim_io

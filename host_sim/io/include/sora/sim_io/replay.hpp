@@ -1,0 +1,250 @@
+// sora::sim_io — replay a trace through the gyro path into the integrators,
+// with metrics against truth and against an exact double integration.
+//
+// Per sample k of the source (times t_k since the trace's start):
+//   counts_k  = gyro path(rate_k)            16-bit counts (see GyroPath)
+//   rate'_k   = counts_k * rad/s per LSB - bias          (double)
+//   sample k is held over [t_k, t_{k+1}) (dt_k = t_{k+1} - t_k), so it is
+//   applied when sample k+1 arrives; the last sample has no interval and is
+//   not applied. Then, at t_{k+1}:
+//     * every integrator lane is compared with the exact lane (its own
+//       numerical error: same samples, same dt);
+//     * where the source has truth at t_{k+1}, every lane and the exact lane
+//       are compared with it (sensor + integration error).
+//
+// Integrator lanes, each fed as firmware would be:
+//   fixed   SoraIntegratorFixed (Q2.30)   float   SoraIntegrator<float>
+//   double  SoraIntegrator<double>
+// When there is no bias to remove and dt_k equals the nominal dt (the first
+// step's, within ReplayConfig::dt_tolerance relative), a lane takes its
+// update_raw fast path with k = rad/s per LSB * nominal dt; otherwise (a
+// varying dt, or a bias that is not a whole number of counts) it takes
+// update(rate, dt) with the rate and dt in its own types (fixed: rate in
+// Q8.24 rad/s, dt as FixedScale::from_double). The exact lane is
+// sora::sim::ReferenceIntegrator on rate'_k in double: exp map per sample,
+// independent of the core's implementation.
+//
+// Start: at the first sample, from the identity; or, with start_from_truth,
+// at the first sample that has truth, from that truth (earlier samples are
+// read, counted and not integrated).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sora/sim/quantize.hpp"
+#include "sora/sim_io/metrics.hpp"
+#include "sora/sim_io/trace.hpp"
+#include "sora/status.hpp"
+
+namespace sora::sim_io {
+
+enum class IntegratorKind : std::uint8_t { fixed = 0, float32 = 1, float64 = 2 };
+inline constexpr std::size_t integrator_kinds = 3;
+
+/// "fixed", "float", "double".
+const char* to_string(IntegratorKind kind);
+
+// ---------------------------------------------------------------------------
+// The gyro path: physical rate in, what the firmware reads out
+// ---------------------------------------------------------------------------
+
+/// What the integrators receive for one sample.
+struct GyroReading {
+  sim::RawCounts counts{};  ///< x, y, z output registers (LSB)
+};
+
+/// SEAM (issue 4, chip models + drivers): the one place where a sample's
+/// physical rate becomes what the firmware reads. Today QuantizerPath rounds
+/// the rate to 16-bit counts directly. The mocked-chip path plugs in here as
+/// another GyroPath: read() sets the chip model's physical input to
+/// sample.rate_rad_s at sample.t_s, advances the model's virtual clock, lets
+/// the driver read the output registers through the bus, and returns those
+/// counts; rad_s_per_lsb() is the driver's configured sensitivity. (A chip
+/// running at its own ODR produces samples on its own clock: that path will
+/// pair with ResampledSource at the chip's ODR.)
+class GyroPath {
+ public:
+  virtual ~GyroPath() = default;
+  /// Returns ok; data_loss when an axis clipped at a rail (counts saturated,
+  /// still usable); invalid_argument for a rate the path cannot take (NaN);
+  /// any other status for a failed transfer (the replay stops).
+  virtual Status read(const TraceSample& sample, GyroReading& out) = 0;
+  /// Sensitivity of the counts, rad/s per LSB.
+  virtual double rad_s_per_lsb() const = 0;
+  virtual std::string description() const = 0;
+};
+
+/// A 16-bit gyro without a chip model: sora::sim::GyroQuantizer (round to
+/// nearest, saturate at the rails) at the given sensitivity.
+class QuantizerPath final : public GyroPath {
+ public:
+  explicit QuantizerPath(double sensitivity_lsb_per_dps = sim::fs2000_sensitivity_lsb_per_dps)
+      : gyro_(sensitivity_lsb_per_dps) {}
+  Status read(const TraceSample& sample, GyroReading& out) override {
+    return gyro_.quantize(sample.rate_rad_s, out.counts);
+  }
+  double rad_s_per_lsb() const override { return gyro_.rad_s_per_lsb(); }
+  std::string description() const override;
+  const sim::GyroQuantizer& gyro() const { return gyro_; }
+
+ private:
+  sim::GyroQuantizer gyro_;
+};
+
+// ---------------------------------------------------------------------------
+// Resampling to an output data rate
+// ---------------------------------------------------------------------------
+
+/// Resamples a source to t_n = n / odr_hz (n = 0, 1, ...; t since the
+/// source's first sample) by linear interpolation of the rate between the
+/// two bracketing samples; truth is interpolated (normalised linear blend,
+/// signs aligned) where both bracketing samples have it, and is a gap
+/// otherwise. Stops at the source's last sample. Errors pass through.
+class ResampledSource final : public TraceSource {
+ public:
+  /// Precondition: odr_hz finite and > 0 (otherwise next() returns an error).
+  ResampledSource(TraceSource& source, double odr_hz) : source_(source), odr_hz_(odr_hz) {}
+
+  ReadResult next(TraceSample& out) override;
+  const TraceError& error() const override { return error_; }
+  bool has_truth_columns() const override { return source_.has_truth_columns(); }
+  double start_time_s() const override { return source_.start_time_s(); }
+  double progress() const override { return source_.progress(); }
+  std::string description() const override;
+
+ private:
+  TraceSource& source_;
+  double odr_hz_;
+  TraceError error_;
+  bool started_ = false;
+  bool ended_ = false;
+  std::uint64_t n_ = 0;
+  TraceSample a_{};
+  TraceSample b_{};
+};
+
+// ---------------------------------------------------------------------------
+// A plot series of bounded size
+// ---------------------------------------------------------------------------
+
+/// One plotted instant. NaN marks "no value" (no truth there, lane not run).
+struct PlotPoint {
+  double t_s = 0.0;
+  double rate_dps[3] = {};                      ///< rate'_k held over the step ending here
+  double truth_error_deg[integrator_kinds + 1] = {};  ///< lanes, then exact, vs truth
+  double exact_error_rad[integrator_kinds] = {};      ///< lanes vs the exact lane
+};
+
+/// Keeps at most `capacity` points of a stream of unknown length: every
+/// stride-th point is kept, and when the buffer fills, every other kept
+/// point is dropped and the stride doubles. Memory is bounded; the points
+/// stay evenly spaced in sample index.
+class PlotSeries {
+ public:
+  PlotSeries() : PlotSeries(2048) {}
+  explicit PlotSeries(std::size_t capacity) : capacity_(capacity < 2 ? 2 : capacity) {}
+  void add(const PlotPoint& p);
+  const std::vector<PlotPoint>& points() const { return points_; }
+  std::uint64_t stride() const { return stride_; }
+
+ private:
+  std::size_t capacity_;
+  std::uint64_t stride_ = 1;
+  std::uint64_t seen_ = 0;
+  std::vector<PlotPoint> points_;
+};
+
+// ---------------------------------------------------------------------------
+// The replay
+// ---------------------------------------------------------------------------
+
+struct ReplayConfig {
+  /// Lanes to run, indexed by IntegratorKind.
+  std::array<bool, integrator_kinds> run{{true, true, false}};
+  bool start_from_truth = false;
+  Vec3d bias_rad_s{};        ///< subtracted from every dequantised rate
+  double every_s = 0.0;      ///< error checkpoints every this many seconds (0: none)
+  std::size_t plot_points = 2048;
+  double dt_tolerance = 1e-6;  ///< relative: |dt - nominal| within this takes the raw path
+};
+
+struct LaneReport {
+  IntegratorKind kind = IntegratorKind::fixed;
+  bool active = false;
+  ErrorTrack vs_truth;
+  ErrorTrack vs_exact;
+  std::uint64_t raw_steps = 0;   ///< steps through update_raw
+  std::uint64_t rate_steps = 0;  ///< steps through update(rate, dt)
+  std::uint64_t failed_updates = 0;  ///< updates that returned an error (not data_loss)
+  Status first_failure = Status::ok;
+  Quatd final_attitude{};
+};
+
+struct ReplayReport {
+  std::string source;            ///< source description
+  std::string gyro;              ///< gyro path description
+  bool has_truth = false;        ///< the source has truth columns
+  bool started_from_truth = false;
+  std::uint64_t samples = 0;     ///< samples read from the source
+  std::uint64_t skipped_before_start = 0;  ///< read before the first truth (start_from_truth)
+  std::uint64_t steps = 0;       ///< samples integrated
+  std::uint64_t clipped_samples = 0;
+  double start_time_s = 0.0;     ///< absolute time of the source's first sample
+  double t_start_s = 0.0;        ///< integration start (since the first sample)
+  double t_end_s = 0.0;          ///< time of the last attitude
+  double nominal_dt_s = 0.0;     ///< the first step's dt
+  double min_dt_s = 0.0;
+  double max_dt_s = 0.0;
+  double peak_rate_rad_s = 0.0;  ///< largest |rate'| integrated
+  double rotation_rad = 0.0;     ///< sum of |rate'| dt (exact lane)
+  Vec3d bias_rad_s{};
+  std::array<LaneReport, integrator_kinds> lanes{};
+  ErrorTrack exact_vs_truth;
+  Quatd exact_final{};
+  PlotSeries plot;
+  TraceError error;              ///< why the replay stopped, when it did
+
+  const LaneReport& lane(IntegratorKind k) const { return lanes[static_cast<std::size_t>(k)]; }
+};
+
+/// The attitudes after one step, for writers.
+struct ReplayStep {
+  double t_s = 0.0;  ///< since the first sample
+  const std::array<Quatd, integrator_kinds>* attitudes = nullptr;  ///< by IntegratorKind
+  const std::array<bool, integrator_kinds>* active = nullptr;
+  Quatd exact{};
+};
+
+using StepObserver = std::function<void(const ReplayStep&)>;
+/// Called every `progress_every` samples with the samples read so far and
+/// the source's progress() (negative when unknown).
+using ProgressObserver = std::function<void(std::uint64_t samples, double fraction)>;
+
+struct ReplayHooks {
+  StepObserver on_step;   ///< after the start (t_start) and after every step; may be empty
+  ProgressObserver on_progress;
+  std::uint64_t progress_every = 1u << 16;
+};
+
+/// Runs the replay. Returns ok; invalid_argument when the source reported an
+/// error (report.error holds it) or two samples were not increasing in time;
+/// failed_precondition when nothing could be integrated (fewer than two
+/// samples from the start, or start_from_truth with no truth in the trace;
+/// report.error says which); or the gyro path's failure status.
+[[nodiscard]] Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
+                                ReplayReport& report, const ReplayHooks& hooks = {});
+
+/// Mean rate over the first rest_s seconds of a source (rate'_k before bias,
+/// i.e. through the same gyro path, as firmware calibrating at rest would
+/// see it). Reads the source only as far as it needs. Returns ok;
+/// invalid_argument for a source error (error holds it); failed_precondition
+/// for no sample in the period.
+[[nodiscard]] Status estimate_rest_bias(TraceSource& source, GyroPath& gyro, double rest_s,
+                                        RestBiasEstimator& out, TraceError& error);
+
+}  // namespace sora::sim_io

@@ -1,0 +1,68 @@
+// sora::sim_io — host-only trace input: one gyro sample with optional truth,
+// and the source interface every reader and generator stream implements.
+//
+// Host only (std::string, virtual calls): the heap-free models of
+// sora::host_sim never include this. Conventions (sora/conventions.hpp):
+// rates are body-frame rad/s; truth is a Hamilton quaternion, scalar first,
+// body -> reference. Sample k is held over [t_k, t_{k+1}) (zero-order hold,
+// the convention of sora/sim/quantize.hpp), and its truth is the attitude at
+// t_k itself.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "sora/quat.hpp"
+#include "sora/vec3.hpp"
+
+namespace sora::sim_io {
+
+using Vec3d = Vec3<double>;
+using Quatd = Quat<double>;
+
+/// One trace row.
+struct TraceSample {
+  double t_s = 0.0;      ///< time since the trace's first sample (s), increasing
+  Vec3d rate_rad_s{};    ///< body-frame angular rate (rad/s), finite
+  bool has_truth = false;
+  Quatd truth{};         ///< unit truth attitude at t_s; meaningful iff has_truth
+};
+
+/// Where and why a trace could not be read. line and column are 1-based;
+/// 0 means "not about one line / column" (e.g. a file that cannot be opened).
+struct TraceError {
+  std::string file;
+  std::uint64_t line = 0;
+  std::uint32_t column = 0;
+  std::string message;
+
+  /// "file:line:column: message", leaving out the parts that are 0.
+  std::string to_string() const;
+};
+
+enum class [[nodiscard]] ReadResult : std::uint8_t {
+  sample,        ///< the out-parameter holds the next sample
+  end_of_trace,  ///< no more samples (the out-parameter is unchanged)
+  error,         ///< malformed input: error() says where; the stream stops
+};
+
+/// A stream of samples: a file reader, or a generator (sora-sim's default
+/// scenario). Single pass; a source cannot be rewound.
+class TraceSource {
+ public:
+  virtual ~TraceSource() = default;
+  virtual ReadResult next(TraceSample& out) = 0;
+  /// The error of the last next() that returned ReadResult::error.
+  virtual const TraceError& error() const = 0;
+  /// True when the source carries truth columns (individual samples may still
+  /// lack truth: has_truth == false marks a gap).
+  virtual bool has_truth_columns() const = 0;
+  /// Absolute time (s) of the first sample, as recorded (t_s is relative to it).
+  virtual double start_time_s() const { return 0.0; }
+  /// Fraction of the input consumed, in [0, 1]; negative when unknown.
+  virtual double progress() const { return -1.0; }
+  /// Short description for summaries ("file.csv (csv)").
+  virtual std::string description() const = 0;
+};
+
+}  // namespace sora::sim_io

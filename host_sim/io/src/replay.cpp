@@ -1,0 +1,344 @@
+#include "sora/sim_io/replay.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "sora/fixed/integrator_fixed.hpp"
+#include "sora/integrator.hpp"
+#include "sora/sim/reference.hpp"
+
+namespace sora::sim_io {
+
+namespace {
+
+constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
+constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
+
+/// The fixed lane's rate type on the update(rate, dt) path: Q8.24 rad/s,
+/// range +-128 rad/s (+-7300 deg/s, above any 16-bit gyro's full scale),
+/// resolution 6e-8 rad/s, far below one count (~1e-3 rad/s at 2000 deg/s).
+using RateQ = Q<std::int32_t, 24>;
+
+Vec3<std::int16_t> raw_of(const sim::RawCounts& c) { return {c[0], c[1], c[2]}; }
+
+Status feed(SoraIntegratorFixed& integ, const GyroReading& r, const Vec3d& rate, double dt,
+            bool raw_path) {
+  if (raw_path) return integ.update_raw(raw_of(r.counts));
+  const Vec3<RateQ> rq{RateQ(rate.x), RateQ(rate.y), RateQ(rate.z)};
+  return integ.update(rq, FixedScale::from_double(dt));
+}
+
+template <typename T>
+Status feed(SoraIntegrator<T>& integ, const GyroReading& r, const Vec3d& rate, double dt,
+            bool raw_path) {
+  if (raw_path) return integ.update_raw(raw_of(r.counts));
+  const Vec3<T> rt{static_cast<T>(rate.x), static_cast<T>(rate.y), static_cast<T>(rate.z)};
+  return integ.update(rt, static_cast<T>(dt));
+}
+
+// Normalised linear blend of two unit quaternions, b's sign aligned with a.
+Quatd nlerp(const Quatd& a, const Quatd& b, double f) {
+  const double s = dot(a, b) < 0.0 ? -1.0 : 1.0;
+  const Quatd q{a.w + f * (s * b.w - a.w), a.x + f * (s * b.x - a.x), a.y + f * (s * b.y - a.y),
+                a.z + f * (s * b.z - a.z)};
+  return sim::unit(q);
+}
+
+}  // namespace
+
+const char* to_string(IntegratorKind kind) {
+  switch (kind) {
+    case IntegratorKind::fixed: return "fixed";
+    case IntegratorKind::float32: return "float";
+    case IntegratorKind::float64: return "double";
+  }
+  return "unknown";
+}
+
+std::string QuantizerPath::description() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "16-bit gyro model, %.4g LSB/(deg/s) (+-%.0f deg/s), no chip model",
+                gyro_.sensitivity_lsb_per_dps(), 32768.0 / gyro_.sensitivity_lsb_per_dps());
+  return buf;
+}
+
+// ---------------------------------------------------------------------------
+
+ReadResult ResampledSource::next(TraceSample& out) {
+  if (ended_) return ReadResult::end_of_trace;
+  if (!(odr_hz_ > 0.0) || !std::isfinite(odr_hz_)) {
+    error_ = {"", 0, 0, "output data rate must be finite and > 0"};
+    return ReadResult::error;
+  }
+  auto pull = [&](TraceSample& s) {
+    const ReadResult r = source_.next(s);
+    if (r == ReadResult::error) error_ = source_.error();
+    return r;
+  };
+  if (!started_) {
+    started_ = true;
+    ReadResult r = pull(a_);
+    if (r != ReadResult::sample) {
+      ended_ = true;
+      return r;
+    }
+    r = pull(b_);
+    if (r == ReadResult::error) return r;
+    if (r == ReadResult::end_of_trace) {
+      ended_ = true;  // a single sample: it is its own resampling
+      out = a_;
+      return ReadResult::sample;
+    }
+  }
+  const double t = a_.t_s + static_cast<double>(n_) / odr_hz_;
+  while (t > b_.t_s) {
+    a_ = b_;
+    const ReadResult r = pull(b_);
+    if (r == ReadResult::error) return r;
+    if (r == ReadResult::end_of_trace) {
+      ended_ = true;
+      return r;
+    }
+  }
+  const double f = (t - a_.t_s) / (b_.t_s - a_.t_s);
+  out.t_s = t;
+  out.rate_rad_s = a_.rate_rad_s + f * (b_.rate_rad_s - a_.rate_rad_s);
+  out.has_truth = a_.has_truth && b_.has_truth;
+  out.truth = out.has_truth ? nlerp(a_.truth, b_.truth, f) : Quatd::identity();
+  ++n_;
+  return ReadResult::sample;
+}
+
+std::string ResampledSource::description() const {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, ", resampled to %.6g Hz", odr_hz_);
+  return source_.description() + buf;
+}
+
+// ---------------------------------------------------------------------------
+
+void PlotSeries::add(const PlotPoint& p) {
+  // Kept points have sample indices 0, stride, 2 stride, ...: buffer position
+  // i holds index i * stride, so the even positions are the multiples of
+  // 2 stride, the set to keep when the stride doubles.
+  const std::uint64_t index = seen_++;
+  if (index % stride_ != 0) return;
+  points_.push_back(p);
+  if (points_.size() >= capacity_) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points_.size(); i += 2) points_[kept++] = points_[i];
+    points_.resize(kept);
+    stride_ *= 2;
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+Status estimate_rest_bias(TraceSource& source, GyroPath& gyro, double rest_s,
+                          RestBiasEstimator& out, TraceError& error) {
+  out = RestBiasEstimator(rest_s);
+  const double k = gyro.rad_s_per_lsb();
+  TraceSample s;
+  while (true) {
+    const ReadResult r = source.next(s);
+    if (r == ReadResult::error) {
+      error = source.error();
+      return Status::invalid_argument;
+    }
+    if (r == ReadResult::end_of_trace) break;
+    GyroReading reading;
+    const Status st = gyro.read(s, reading);
+    if (st != Status::ok && st != Status::data_loss) {
+      error = {"", 0, 0, std::string("gyro path failed: ") + sora::to_string(st)};
+      return st;
+    }
+    const Vec3d rate{k * reading.counts[0], k * reading.counts[1], k * reading.counts[2]};
+    if (!out.add(s.t_s, rate)) break;
+  }
+  if (out.count() == 0) {
+    error = {"", 0, 0, "no sample in the rest period"};
+    return Status::failed_precondition;
+  }
+  return Status::ok;
+}
+
+Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
+                  ReplayReport& report, const ReplayHooks& hooks) {
+  report = ReplayReport{};
+  report.plot = PlotSeries(config.plot_points);
+  report.source = source.description();
+  report.gyro = gyro.description();
+  report.has_truth = source.has_truth_columns();
+  report.start_time_s = source.start_time_s();
+  report.bias_rad_s = config.bias_rad_s;
+  const bool has_bias = !(config.bias_rad_s == Vec3d{});
+  const double lsb = gyro.rad_s_per_lsb();
+
+  SoraIntegratorFixed fixed;
+  SoraIntegrator<float> f32;
+  SoraIntegrator<double> f64;
+  sim::ReferenceIntegrator exact;
+  std::array<Quatd, integrator_kinds> attitudes{};
+  std::array<bool, integrator_kinds> active = config.run;
+  for (std::size_t i = 0; i < integrator_kinds; ++i) {
+    report.lanes[i].kind = static_cast<IntegratorKind>(i);
+    report.lanes[i].active = active[i];
+  }
+
+  bool started = false;
+  TraceSample s;
+  TraceSample pending;
+  GyroReading pending_reading;
+  Vec3d pending_rate{};
+  auto read_attitudes = [&] {
+    attitudes[0] = fixed.orientation_as<double>();
+    attitudes[1] = f32.orientation_as<double>();
+    attitudes[2] = f64.orientation_as<double>();
+  };
+  auto emit = [&](double t_s) {
+    if (!hooks.on_step) return;
+    ReplayStep step;
+    step.t_s = t_s;
+    step.attitudes = &attitudes;
+    step.active = &active;
+    step.exact = exact.orientation();
+    hooks.on_step(step);
+  };
+
+  while (true) {
+    const ReadResult r = source.next(s);
+    if (r == ReadResult::error) {
+      report.error = source.error();
+      return Status::invalid_argument;
+    }
+    if (r == ReadResult::end_of_trace) break;
+    ++report.samples;
+    if (hooks.on_progress && hooks.progress_every != 0 && report.samples % hooks.progress_every == 0) {
+      hooks.on_progress(report.samples, source.progress());
+    }
+
+    if (!started) {
+      if (config.start_from_truth && !s.has_truth) {
+        ++report.skipped_before_start;
+        continue;
+      }
+      started = true;
+      report.started_from_truth = config.start_from_truth;
+      const Quatd q0 = config.start_from_truth ? s.truth : Quatd::identity();
+      fixed.reset_to(q0);
+      f32.reset_to(q0);
+      f64.reset_to(q0);
+      exact = sim::ReferenceIntegrator(q0);
+      report.t_start_s = s.t_s;
+      report.t_end_s = s.t_s;
+      for (LaneReport& lane : report.lanes) {
+        lane.vs_truth = ErrorTrack(config.every_s, s.t_s);
+        lane.vs_exact = ErrorTrack(config.every_s, s.t_s);
+      }
+      report.exact_vs_truth = ErrorTrack(config.every_s, s.t_s);
+      read_attitudes();
+      emit(s.t_s);
+    } else {
+      const double dt = s.t_s - pending.t_s;
+      if (!(dt > 0.0) || !std::isfinite(dt)) {
+        report.error = {"", 0, 0, "samples not increasing in time"};
+        return Status::invalid_argument;
+      }
+      if (report.steps == 0) {
+        report.nominal_dt_s = dt;
+        report.min_dt_s = dt;
+        const double k = lsb * dt;
+        // k > 0 and finite for any valid path: these cannot fail then.
+        const bool scales_ok = fixed.set_raw_scale(SoraIntegratorFixed::make_raw_scale(k)) == Status::ok &&
+                               f32.set_raw_scale(SoraIntegrator<float>::make_raw_scale(k)) == Status::ok &&
+                               f64.set_raw_scale(SoraIntegrator<double>::make_raw_scale(k)) == Status::ok;
+        if (!scales_ok) {
+          report.error = {"", 0, 0, "gyro scale * dt is not a valid raw scale"};
+          return Status::failed_precondition;
+        }
+      }
+      if (dt < report.min_dt_s) report.min_dt_s = dt;
+      if (dt > report.max_dt_s) report.max_dt_s = dt;
+      const bool raw_path =
+          !has_bias && std::fabs(dt - report.nominal_dt_s) <= config.dt_tolerance * report.nominal_dt_s;
+
+      auto run_lane = [&](std::size_t i, auto& integ) {
+        if (!active[i]) return;
+        LaneReport& lane = report.lanes[i];
+        const Status st = feed(integ, pending_reading, pending_rate, dt, raw_path);
+        ++(raw_path ? lane.raw_steps : lane.rate_steps);
+        if (st != Status::ok && st != Status::data_loss) {
+          if (lane.failed_updates == 0) lane.first_failure = st;
+          ++lane.failed_updates;
+        }
+      };
+      run_lane(0, fixed);
+      run_lane(1, f32);
+      run_lane(2, f64);
+      if (exact.update(pending_rate, dt) == Status::ok) {
+        report.rotation_rad += dt * norm(pending_rate);
+      }
+      ++report.steps;
+      report.t_end_s = s.t_s;
+      read_attitudes();
+
+      PlotPoint p;
+      p.t_s = s.t_s;
+      for (int a = 0; a < 3; ++a) p.rate_dps[a] = pending_rate[a] * rad_to_deg;
+      const Quatd& qe = exact.orientation();
+      for (std::size_t i = 0; i < integrator_kinds; ++i) {
+        p.truth_error_deg[i] = nan_v;
+        p.exact_error_rad[i] = nan_v;
+        if (!active[i]) continue;
+        const double e = error_angle_rad(attitudes[i], qe);
+        report.lanes[i].vs_exact.add(s.t_s, e);
+        p.exact_error_rad[i] = e;
+        if (s.has_truth) {
+          const double et = error_angle_rad(attitudes[i], s.truth);
+          report.lanes[i].vs_truth.add(s.t_s, et);
+          p.truth_error_deg[i] = et * rad_to_deg;
+        }
+      }
+      p.truth_error_deg[integrator_kinds] = nan_v;
+      if (s.has_truth) {
+        const double et = error_angle_rad(qe, s.truth);
+        report.exact_vs_truth.add(s.t_s, et);
+        p.truth_error_deg[integrator_kinds] = et * rad_to_deg;
+      }
+      report.plot.add(p);
+      emit(s.t_s);
+    }
+
+    // This sample becomes the one held over the next interval.
+    pending = s;
+    const Status st = gyro.read(s, pending_reading);
+    if (st == Status::data_loss) {
+      ++report.clipped_samples;
+    } else if (st != Status::ok) {
+      report.error = {"", 0, 0, std::string("gyro path failed: ") + sora::to_string(st)};
+      return st;
+    }
+    pending_rate = Vec3d{lsb * pending_reading.counts[0], lsb * pending_reading.counts[1],
+                         lsb * pending_reading.counts[2]} -
+                   config.bias_rad_s;
+    const double rate_norm = norm(pending_rate);
+    if (rate_norm > report.peak_rate_rad_s) report.peak_rate_rad_s = rate_norm;
+  }
+
+  for (std::size_t i = 0; i < integrator_kinds; ++i) report.lanes[i].final_attitude = attitudes[i];
+  report.exact_final = exact.orientation();
+  if (!started) {
+    report.error = {"", 0, 0,
+                    config.start_from_truth ? "no sample with truth: cannot start from truth"
+                                            : "no samples"};
+    return Status::failed_precondition;
+  }
+  if (report.steps == 0) {
+    report.error = {"", 0, 0, "only one sample from the start: nothing to integrate"};
+    return Status::failed_precondition;
+  }
+  return Status::ok;
+}
+
+}  // namespace sora::sim_io

@@ -1,0 +1,601 @@
+// sora-sim: the host simulator's command line.
+//
+//   sora-sim                 the default scenario: 180 s of the project's
+//                            varied motion at 1 kHz, fixed and float side by
+//                            side, against exact truth and the exact double
+//                            integration of the same samples
+//   sora-sim run --trace FILE [options]   replay a recorded trace
+//   sora-sim gen --motion KIND [options] --out FILE   write a synthetic trace
+//   sora-sim [run|gen] --help
+//
+// Exit status: 0 success; 1 an output file could not be written; 2 bad usage
+// (unknown option, bad value); 3 bad input data (unreadable or malformed
+// trace, nothing to integrate); 4 an accuracy check (--max-error-deg,
+// --max-numerical-rad, or the default scenario's targets) failed.
+#include <unistd.h>  // isatty: the progress line only goes to a terminal
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sora/sim/accuracy.hpp"
+#include "sora/sim/motion.hpp"
+#include "sora/sim_io/motion_source.hpp"
+#include "sora/sim_io/outputs.hpp"
+#include "sora/sim_io/replay.hpp"
+#include "sora/sim_io/trace_reader.hpp"
+
+namespace {
+
+using sora::Status;
+using namespace sora::sim_io;
+
+constexpr int exit_ok = 0;
+constexpr int exit_output = 1;
+constexpr int exit_usage = 2;
+constexpr int exit_data = 3;
+constexpr int exit_accuracy = 4;
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double deg = pi / 180.0;
+constexpr std::uint64_t default_seed = 0x50A4'2024'0001ULL;  // sora-accuracy's
+
+const char* const main_help =
+    "usage: sora-sim                      run the default scenario\n"
+    "       sora-sim run --trace FILE [options]\n"
+    "       sora-sim gen --motion constant|coning|random|varied [options] --out FILE\n"
+    "       sora-sim [run|gen] --help\n"
+    "\n"
+    "With no arguments: 180 s of varied motion (spins to 2000 deg/s, coning, smooth\n"
+    "random) at 1 kHz through a 16-bit gyro model at 16.4 LSB/(deg/s), fixed and float\n"
+    "integrators side by side, compared with exact truth and with an exact double\n"
+    "integration of the same samples; fails (exit 4) if either misses its target.\n"
+    "\n"
+    "exit status: 0 ok, 1 output not written, 2 bad usage, 3 bad input data,\n"
+    "             4 accuracy check failed\n";
+
+const char* const run_help =
+    "usage: sora-sim run --trace FILE [options]\n"
+    "  --trace FILE            the trace (generic CSV, EuRoC imu0/data.csv, x-io CSV)\n"
+    "  --format F              auto (default), csv, euroc or xio\n"
+    "  --integrator LIST       fixed, float, double or all; a comma list (default fixed,float)\n"
+    "  --start-from-truth      start at the first sample with truth, from that truth\n"
+    "  --rest-bias SECONDS     remove the mean rate of the first SECONDS (opening rest)\n"
+    "  --bias X,Y,Z            remove this bias (rad/s) instead, e.g. from a calibration\n"
+    "  --odr HZ                resample to HZ by interpolating the rate (default: as recorded)\n"
+    "  --full-scale-dps DPS    gyro range 125|250|500|1000|2000|4000 (default 2000: 16.4 LSB/dps)\n"
+    "  --sensitivity LSB_DPS   gyro sensitivity in LSB/(deg/s) (overrides --full-scale-dps)\n"
+    "  --every SECONDS         list the error every SECONDS\n"
+    "  --strict-duplicates     a duplicated row is an error (default: dropped and counted)\n"
+    "  --csv OUT               write t_s and each integrator's quaternion\n"
+    "  --tum OUT               write the first integrator's trajectory in TUM format\n"
+    "  --svg OUT               plot error angle and rate over time\n"
+    "  --max-error-deg D       exit 4 if any integrator's final or max error vs truth > D\n"
+    "  --max-numerical-rad R   exit 4 if any integrator's max error vs exact double > R\n"
+    "  --progress              show a progress line on stderr (default: only on a terminal)\n";
+
+const char* const gen_help =
+    "usage: sora-sim gen --motion KIND [options] --out FILE\n"
+    "  --motion KIND           constant, coning, random or varied\n"
+    "  --out FILE              the trace to write (t_s,gx,gy,gz,qw,qx,qy,qz; rad/s, exact truth)\n"
+    "  --duration S            seconds of motion (default 60; varied: at most 1000)\n"
+    "  --rate-hz HZ            sample rate (default 1000)\n"
+    "  --seed N                seed of every random choice (default sora-accuracy's)\n"
+    "  --rate-dps X,Y,Z        constant: body rate (default 30,-20,90)\n"
+    "  --half-angle-deg A      coning: cone half-angle (default 5)\n"
+    "  --coning-hz F           coning: coning frequency (default 2)\n"
+    "  --max-rate-dps D        random: largest sum of amplitudes per axis (default 500)\n";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "sora-sim: %s (see sora-sim --help)\n", message.c_str());
+  return exit_usage;
+}
+
+bool parse_double(const char* text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end != text && *end == '\0' && std::isfinite(out);
+}
+
+bool parse_u64(const char* text, std::uint64_t& out) {
+  char* end = nullptr;
+  if (*text == '-') return false;
+  out = std::strtoull(text, &end, 0);
+  return end != text && *end == '\0';
+}
+
+bool parse_vec3(const std::string& text, sora::Vec3<double>& out) {
+  double v[3] = {};
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = text.find(',', start);
+    if ((i < 2) != (comma != std::string::npos)) return false;
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!parse_double(part.c_str(), v[i])) return false;
+    start = comma + 1;
+  }
+  out = {v[0], v[1], v[2]};
+  return true;
+}
+
+// Argument cursor: `value()` takes the next argument as the current option's value.
+struct Args {
+  int argc;
+  char** argv;
+  int i;
+  bool value(const char*& out) {
+    if (i + 1 >= argc) return false;
+    out = argv[++i];
+    return true;
+  }
+};
+
+// The progress line: stderr only, only when it is a terminal or forced.
+struct Progress {
+  bool enabled = false;
+  bool shown = false;
+  void update(std::uint64_t samples, double fraction) {
+    if (!enabled) return;
+    if (fraction >= 0.0) {
+      std::fprintf(stderr, "\rsora-sim: %5.1f%%  %" PRIu64 " samples", 100.0 * fraction, samples);
+    } else {
+      std::fprintf(stderr, "\rsora-sim: %" PRIu64 " samples", samples);
+    }
+    std::fflush(stderr);
+    shown = true;
+  }
+  void done() {
+    if (shown) std::fputs("\r\033[K", stderr);
+    shown = false;
+  }
+};
+
+struct Checks {
+  double max_error_deg = -1.0;
+  double max_numerical_rad = -1.0;
+  // Per-lane numerical targets (the default scenario's claims), by kind.
+  double lane_target_rad[integrator_kinds] = {-1.0, -1.0, -1.0};
+};
+
+// Returns exit_ok or exit_accuracy, printing each failure to stderr.
+int check_accuracy(const ReplayReport& r, const Checks& c) {
+  int code = exit_ok;
+  for (const LaneReport& l : r.lanes) {
+    if (!l.active) continue;
+    const char* name = to_string(l.kind);
+    if (l.failed_updates != 0) {
+      std::fprintf(stderr, "sora-sim: accuracy check failed: %s: %" PRIu64 " updates failed (%s)\n",
+                   name, l.failed_updates, sora::to_string(l.first_failure));
+      code = exit_accuracy;
+    }
+    if (c.max_error_deg >= 0.0) {
+      const double worst = std::fmax(l.vs_truth.final_rad(), l.vs_truth.max_rad()) / deg;
+      if (!(worst <= c.max_error_deg)) {
+        std::fprintf(stderr, "sora-sim: accuracy check failed: %s: error vs truth %.4f deg > %g deg\n",
+                     name, worst, c.max_error_deg);
+        code = exit_accuracy;
+      }
+    }
+    double target = c.max_numerical_rad;
+    const double lane_target = c.lane_target_rad[static_cast<std::size_t>(l.kind)];
+    if (lane_target >= 0.0) target = lane_target;
+    if (target >= 0.0 && !(l.vs_exact.max_rad() <= target)) {
+      std::fprintf(stderr,
+                   "sora-sim: accuracy check failed: %s: numerical error %.3e rad > %.3e rad\n",
+                   name, l.vs_exact.max_rad(), target);
+      code = exit_accuracy;
+    }
+  }
+  return code;
+}
+
+// ---------------------------------------------------------------------------
+// sora-sim (default scenario)
+// ---------------------------------------------------------------------------
+
+int run_default() {
+  constexpr double seconds = 180.0;
+  constexpr double dt_s = 1e-3;
+  sora::sim::Scenario scenario;
+  if (sora::sim::make_varied_scenario(default_seed, scenario) != Status::ok) {
+    std::fprintf(stderr, "sora-sim: could not build the varied scenario\n");
+    return exit_data;
+  }
+  const auto samples = static_cast<std::uint64_t>(seconds / dt_s) + 1;
+  MotionSource source(scenario, dt_s, samples, "default scenario: varied motion, 180 s at 1 kHz, exact truth");
+  QuantizerPath gyro;
+  ReplayConfig config;
+  config.run = {{true, true, false}};
+  config.start_from_truth = true;
+  config.every_s = 30.0;
+  ReplayReport report;
+  Progress progress;
+  progress.enabled = isatty(fileno(stderr)) != 0;
+  ReplayHooks hooks;
+  hooks.on_progress = [&](std::uint64_t n, double f) { progress.update(n, f); };
+  const Status st = run_replay(source, gyro, config, report, hooks);
+  progress.done();
+  if (st != Status::ok) {
+    std::fprintf(stderr, "sora-sim: %s\n", report.error.to_string().c_str());
+    return exit_data;
+  }
+  std::printf("sora-sim: default scenario (seed 0x%" PRIx64 ")\n", default_seed);
+  std::fputs(format_summary(report, {"targets vs exact double: fixed 1e-5 rad, float 1e-4 rad "
+                                     "(sora/sim/accuracy.hpp)"})
+                 .c_str(),
+             stdout);
+  Checks checks;
+  checks.lane_target_rad[0] = sora::sim::fixed_q30_target_rad;
+  checks.lane_target_rad[1] = sora::sim::float32_target_rad;
+  const int code = check_accuracy(report, checks);
+  std::printf("%s\n", code == exit_ok ? "all targets met" : "TARGET MISSED");
+  return code;
+}
+
+// ---------------------------------------------------------------------------
+// sora-sim run
+// ---------------------------------------------------------------------------
+
+bool parse_integrators(const std::string& list, std::array<bool, integrator_kinds>& run) {
+  run = {{false, false, false}};
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name == "all") {
+      run = {{true, true, true}};
+    } else if (name == "fixed") {
+      run[0] = true;
+    } else if (name == "float") {
+      run[1] = true;
+    } else if (name == "double") {
+      run[2] = true;
+    } else {
+      return false;
+    }
+    if (comma == std::string::npos) return true;
+    start = comma + 1;
+  }
+}
+
+bool sensitivity_for_full_scale(double dps, double& lsb_per_dps) {
+  // TDK InvenSense ICM-42688-P (DS-000347 Table 1) / MPU-6500 figures; 4000
+  // deg/s is the ICM-42686-P's and LSM6DSO's largest range, 8.2 LSB/dps.
+  const struct {
+    double dps, lsb;
+  } table[] = {{125, 262.0}, {250, 131.0}, {500, 65.5}, {1000, 32.8}, {2000, 16.4}, {4000, 8.2}};
+  for (const auto& e : table) {
+    if (dps == e.dps) {
+      lsb_per_dps = e.lsb;
+      return true;
+    }
+  }
+  return false;
+}
+
+int run_trace(Args a) {
+  std::string trace;
+  TraceFormat format = TraceFormat::auto_detect;
+  ReplayConfig config;
+  double rest_bias_s = -1.0;
+  bool bias_given = false;
+  double odr_hz = 0.0;
+  double sensitivity = sora::sim::fs2000_sensitivity_lsb_per_dps;
+  bool sensitivity_given = false;
+  double full_scale = 2000.0;
+  DuplicatePolicy duplicates = DuplicatePolicy::drop;
+  std::string csv_out, tum_out, svg_out;
+  Checks checks;
+  bool force_progress = false;
+
+  for (++a.i; a.i < a.argc; ++a.i) {
+    const std::string opt = a.argv[a.i];
+    const char* v = nullptr;
+    auto need = [&](const char* what) -> bool {
+      if (a.value(v)) return true;
+      usage_error(opt + " needs " + what);
+      return false;
+    };
+    if (opt == "--help" || opt == "-h") {
+      std::fputs(run_help, stdout);
+      return exit_ok;
+    } else if (opt == "--trace") {
+      if (!need("a file")) return exit_usage;
+      trace = v;
+    } else if (opt == "--format") {
+      if (!need("a format")) return exit_usage;
+      if (!parse_trace_format(v, format)) return usage_error(std::string("unknown format '") + v + "'");
+    } else if (opt == "--integrator") {
+      if (!need("fixed, float, double or all")) return exit_usage;
+      if (!parse_integrators(v, config.run)) {
+        return usage_error(std::string("unknown integrator in '") + v + "'");
+      }
+    } else if (opt == "--start-from-truth") {
+      config.start_from_truth = true;
+    } else if (opt == "--rest-bias") {
+      if (!need("seconds")) return exit_usage;
+      if (!parse_double(v, rest_bias_s) || !(rest_bias_s > 0.0)) {
+        return usage_error(std::string("--rest-bias needs seconds > 0, not '") + v + "'");
+      }
+    } else if (opt == "--bias") {
+      if (!need("X,Y,Z in rad/s")) return exit_usage;
+      if (!parse_vec3(v, config.bias_rad_s)) {
+        return usage_error(std::string("--bias needs X,Y,Z in rad/s, not '") + v + "'");
+      }
+      bias_given = true;
+    } else if (opt == "--odr") {
+      if (!need("a rate in Hz")) return exit_usage;
+      if (!parse_double(v, odr_hz) || !(odr_hz > 0.0)) {
+        return usage_error(std::string("--odr needs a rate > 0, not '") + v + "'");
+      }
+    } else if (opt == "--full-scale-dps") {
+      if (!need("a range")) return exit_usage;
+      if (!parse_double(v, full_scale) || !sensitivity_for_full_scale(full_scale, sensitivity)) {
+        return usage_error(std::string("--full-scale-dps: not one of 125 250 500 1000 2000 4000: '") + v + "'");
+      }
+      sensitivity_given = false;
+    } else if (opt == "--sensitivity") {
+      if (!need("LSB per deg/s")) return exit_usage;
+      // Below 4.5 LSB/dps the full scale passes 7300 deg/s, beyond the fixed
+      // lane's Q8.24 rate range (sora/sim_io/replay.hpp).
+      if (!parse_double(v, sensitivity) || !(sensitivity >= 4.5)) {
+        return usage_error(std::string("--sensitivity needs LSB/(deg/s) >= 4.5, not '") + v + "'");
+      }
+      sensitivity_given = true;
+    } else if (opt == "--every") {
+      if (!need("seconds")) return exit_usage;
+      if (!parse_double(v, config.every_s) || !(config.every_s > 0.0)) {
+        return usage_error(std::string("--every needs seconds > 0, not '") + v + "'");
+      }
+    } else if (opt == "--strict-duplicates") {
+      duplicates = DuplicatePolicy::error;
+    } else if (opt == "--csv") {
+      if (!need("a file")) return exit_usage;
+      csv_out = v;
+    } else if (opt == "--tum") {
+      if (!need("a file")) return exit_usage;
+      tum_out = v;
+    } else if (opt == "--svg") {
+      if (!need("a file")) return exit_usage;
+      svg_out = v;
+    } else if (opt == "--max-error-deg") {
+      if (!need("degrees")) return exit_usage;
+      if (!parse_double(v, checks.max_error_deg) || checks.max_error_deg < 0.0) {
+        return usage_error(std::string("--max-error-deg needs degrees >= 0, not '") + v + "'");
+      }
+    } else if (opt == "--max-numerical-rad") {
+      if (!need("radians")) return exit_usage;
+      if (!parse_double(v, checks.max_numerical_rad) || checks.max_numerical_rad < 0.0) {
+        return usage_error(std::string("--max-numerical-rad needs radians >= 0, not '") + v + "'");
+      }
+    } else if (opt == "--progress") {
+      force_progress = true;
+    } else {
+      return usage_error("unknown option '" + opt + "' for run");
+    }
+  }
+  if (trace.empty()) return usage_error("run needs --trace FILE");
+  if (bias_given && rest_bias_s > 0.0) return usage_error("--bias and --rest-bias exclude each other");
+  (void)sensitivity_given;
+
+  QuantizerPath gyro(sensitivity);
+  std::vector<std::string> notes;
+
+  // A source: the file, resampled when --odr is given. Built twice when the
+  // rest bias is estimated (a first pass over the opening rest only), so
+  // memory stays constant however long the trace.
+  struct Pipeline {
+    TraceReader reader;
+    std::unique_ptr<ResampledSource> resampled;
+    TraceSource* source = nullptr;
+  };
+  auto open_pipeline = [&](Pipeline& p) -> int {
+    if (p.reader.open(trace, format, duplicates) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: %s\n", p.reader.error().to_string().c_str());
+      return exit_data;
+    }
+    p.source = &p.reader;
+    if (odr_hz > 0.0) {
+      p.resampled = std::make_unique<ResampledSource>(p.reader, odr_hz);
+      p.source = p.resampled.get();
+    }
+    return exit_ok;
+  };
+
+  if (rest_bias_s > 0.0) {
+    Pipeline first;
+    if (const int code = open_pipeline(first); code != exit_ok) return code;
+    RestBiasEstimator bias(rest_bias_s);
+    TraceError error;
+    if (estimate_rest_bias(*first.source, gyro, rest_bias_s, bias, error) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: rest bias: %s\n", error.to_string().c_str());
+      return exit_data;
+    }
+    config.bias_rad_s = bias.bias_rad_s();
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "  bias: mean of the first %g s (%" PRIu64 " samples, rms deviation %.3g rad/s)",
+                  rest_bias_s, bias.count(), bias.rms_deviation_rad_s());
+    notes.push_back(buf);
+  }
+
+  Pipeline pipeline;
+  if (const int code = open_pipeline(pipeline); code != exit_ok) return code;
+
+  std::string why;
+  TrajectoryCsvWriter csv;
+  TumWriter tum;
+  IntegratorKind first_lane = IntegratorKind::fixed;
+  for (std::size_t i = 0; i < integrator_kinds; ++i) {
+    if (config.run[i]) {
+      first_lane = static_cast<IntegratorKind>(i);
+      break;
+    }
+  }
+  if (!csv_out.empty() && csv.open(csv_out, config.run, why) != Status::ok) {
+    std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+    return exit_output;
+  }
+  if (!tum_out.empty() &&
+      tum.open(tum_out, first_lane, pipeline.source->start_time_s(), why) != Status::ok) {
+    std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+    return exit_output;
+  }
+
+  Progress progress;
+  progress.enabled = force_progress || isatty(fileno(stderr)) != 0;
+  ReplayHooks hooks;
+  hooks.on_progress = [&](std::uint64_t n, double f) { progress.update(n, f); };
+  if (!csv_out.empty() || !tum_out.empty()) {
+    hooks.on_step = [&](const ReplayStep& step) {
+      csv.write(step);
+      tum.write(step);
+    };
+  }
+  ReplayReport report;
+  const Status st = run_replay(*pipeline.source, gyro, config, report, hooks);
+  progress.done();
+  if (st != Status::ok) {
+    TraceError e = report.error;
+    if (e.file.empty()) e.file = trace;
+    std::fprintf(stderr, "sora-sim: %s\n", e.to_string().c_str());
+    return exit_data;
+  }
+  if (csv.close(why) != Status::ok || tum.close(why) != Status::ok) {
+    std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+    return exit_output;
+  }
+  const TraceStats& stats = pipeline.reader.stats();
+  {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "  rows %" PRIu64 ": %" PRIu64 " duplicated rows dropped, %" PRIu64
+                  " samples repeat the previous rates, truth gaps %" PRIu64,
+                  stats.data_rows, stats.duplicate_rows, stats.repeated_rates, stats.truth_gaps);
+    notes.insert(notes.begin(), buf);
+  }
+  if (!svg_out.empty()) {
+    if (write_text_file(svg_out, render_svg(report, "sora-sim: " + trace), why) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+      return exit_output;
+    }
+  }
+  std::fputs(format_summary(report, notes).c_str(), stdout);
+  if (checks.max_error_deg >= 0.0 && report.exact_vs_truth.count() == 0) {
+    std::fprintf(stderr, "sora-sim: --max-error-deg: the trace has no truth to check against\n");
+    return exit_data;
+  }
+  return check_accuracy(report, checks);
+}
+
+// ---------------------------------------------------------------------------
+// sora-sim gen
+// ---------------------------------------------------------------------------
+
+int run_gen(Args a) {
+  std::string motion, out;
+  double duration_s = 60.0;
+  double rate_hz = 1000.0;
+  std::uint64_t seed = default_seed;
+  sora::Vec3<double> rate_dps{30.0, -20.0, 90.0};
+  double half_angle_deg = 5.0;
+  double coning_hz = 2.0;
+  double max_rate_dps = 500.0;
+  for (++a.i; a.i < a.argc; ++a.i) {
+    const std::string opt = a.argv[a.i];
+    const char* v = nullptr;
+    auto number = [&](double& x, const char* what) -> bool {
+      if (!a.value(v)) return usage_error(opt + " needs " + what) == exit_ok;
+      if (!parse_double(v, x)) return usage_error(opt + ": not a number: '" + v + "'") == exit_ok;
+      return true;
+    };
+    if (opt == "--help" || opt == "-h") {
+      std::fputs(gen_help, stdout);
+      return exit_ok;
+    } else if (opt == "--motion") {
+      if (!a.value(v)) return usage_error("--motion needs constant, coning, random or varied");
+      motion = v;
+    } else if (opt == "--out") {
+      if (!a.value(v)) return usage_error("--out needs a file");
+      out = v;
+    } else if (opt == "--duration") {
+      if (!number(duration_s, "seconds")) return exit_usage;
+      if (!(duration_s > 0.0)) return usage_error("--duration must be > 0");
+    } else if (opt == "--rate-hz") {
+      if (!number(rate_hz, "a rate in Hz")) return exit_usage;
+      if (!(rate_hz > 0.0)) return usage_error("--rate-hz must be > 0");
+    } else if (opt == "--seed") {
+      if (!a.value(v) || !parse_u64(v, seed)) return usage_error("--seed needs an unsigned integer");
+    } else if (opt == "--rate-dps") {
+      if (!a.value(v) || !parse_vec3(v, rate_dps)) return usage_error("--rate-dps needs X,Y,Z");
+    } else if (opt == "--half-angle-deg") {
+      if (!number(half_angle_deg, "degrees")) return exit_usage;
+    } else if (opt == "--coning-hz") {
+      if (!number(coning_hz, "a frequency")) return exit_usage;
+    } else if (opt == "--max-rate-dps") {
+      if (!number(max_rate_dps, "deg/s")) return exit_usage;
+      if (!(max_rate_dps > 0.0)) return usage_error("--max-rate-dps must be > 0");
+    } else {
+      return usage_error("unknown option '" + opt + "' for gen");
+    }
+  }
+  if (motion.empty()) return usage_error("gen needs --motion constant|coning|random|varied");
+  if (out.empty()) return usage_error("gen needs --out FILE");
+
+  sora::sim::Xoshiro256StarStar rng(seed);
+  sora::sim::Scenario scenario(sora::sim::random_attitude(rng));
+  Status st = Status::ok;
+  if (motion == "constant") {
+    st = scenario.add(sora::sim::Segment::spin(deg * rate_dps, duration_s));
+  } else if (motion == "coning") {
+    sora::sim::Coning c;
+    c.half_angle_rad = half_angle_deg * deg;
+    c.coning_rate_rad_s = 2.0 * pi * coning_hz;
+    st = scenario.add(sora::sim::Segment::cone(c, duration_s));
+  } else if (motion == "random") {
+    sora::sim::SmoothRandomLimits limits;
+    limits.max_axis_rate_rad_s = max_rate_dps * deg;
+    st = scenario.add(sora::sim::Segment::smooth(sora::sim::SmoothRandom::draw(rng, limits), duration_s));
+  } else if (motion == "varied") {
+    if (duration_s > sora::sim::varied_scenario_duration_s) {
+      return usage_error("--duration: the varied scenario is 1000 s long");
+    }
+    st = sora::sim::make_varied_scenario(seed, scenario);
+  } else {
+    return usage_error("unknown motion '" + motion + "' (constant, coning, random, varied)");
+  }
+  if (st != Status::ok) return usage_error(std::string("could not build the motion: ") + sora::to_string(st));
+
+  const auto samples = static_cast<std::uint64_t>(std::llround(duration_s * rate_hz)) + 1;
+  MotionSource source(scenario, 1.0 / rate_hz, samples, motion);
+  std::uint64_t rows = 0;
+  std::string why;
+  if (write_trace_csv(source, out, rows, why) != Status::ok) {
+    std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+    return exit_output;
+  }
+  std::printf("sora-sim: wrote %" PRIu64 " samples (%s, %.6g s at %.6g Hz, seed 0x%" PRIx64 ") to %s\n",
+              rows, motion.c_str(), duration_s, rate_hz, seed, out.c_str());
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return run_default();
+  const std::string command = argv[1];
+  Args a{argc, argv, 1};
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::fputs(main_help, stdout);
+    return exit_ok;
+  }
+  if (command == "run") return run_trace(a);
+  if (command == "gen") return run_gen(a);
+  return usage_error("unknown command '" + command + "' (run, gen, or none for the default scenario)");
+}
