@@ -13,5 +13,5 @@ target_include_directories(sora_sim_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(sora_sim_io PUBLIC cxx_std_17)
 target_link_libraries(sora_sim_io
-  PUBLIC sora::host_sim
+  PUBLIC sora_host_sim  # by name, so tests can swap in its sanitized twin
   PRIVATE $<BUILD_INTERFACE:sora_warnings>)

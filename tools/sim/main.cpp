@@ -136,22 +136,28 @@ struct Args {
   }
 };
 
-// The progress line: stderr only, only when it is a terminal or forced.
+// The progress line: stderr only, only when it is a terminal or forced. On a
+// terminal one line is rewritten in place; otherwise (--progress into a log)
+// each update is its own line.
 struct Progress {
   bool enabled = false;
+  bool terminal = false;
   bool shown = false;
   void update(std::uint64_t samples, double fraction) {
     if (!enabled) return;
+    const char* lead = terminal ? "\r" : "";
+    const char* tail = terminal ? "" : "\n";
     if (fraction >= 0.0) {
-      std::fprintf(stderr, "\rsora-sim: %5.1f%%  %" PRIu64 " samples", 100.0 * fraction, samples);
+      std::fprintf(stderr, "%ssora-sim: %5.1f%%  %" PRIu64 " samples%s", lead, 100.0 * fraction,
+                   samples, tail);
     } else {
-      std::fprintf(stderr, "\rsora-sim: %" PRIu64 " samples", samples);
+      std::fprintf(stderr, "%ssora-sim: %" PRIu64 " samples%s", lead, samples, tail);
     }
     std::fflush(stderr);
     shown = true;
   }
   void done() {
-    if (shown) std::fputs("\r\033[K", stderr);
+    if (shown && terminal) std::fputs("\r\033[K", stderr);  // clear the line
     shown = false;
   }
 };
@@ -216,7 +222,8 @@ int run_default() {
   config.every_s = 30.0;
   ReplayReport report;
   Progress progress;
-  progress.enabled = isatty(fileno(stderr)) != 0;
+  progress.terminal = isatty(fileno(stderr)) != 0;
+  progress.enabled = progress.terminal;
   ReplayHooks hooks;
   hooks.on_progress = [&](std::uint64_t n, double f) { progress.update(n, f); };
   const Status st = run_replay(source, gyro, config, report, hooks);
@@ -449,7 +456,8 @@ int run_trace(Args a) {
   }
 
   Progress progress;
-  progress.enabled = force_progress || isatty(fileno(stderr)) != 0;
+  progress.terminal = isatty(fileno(stderr)) != 0;
+  progress.enabled = force_progress || progress.terminal;
   ReplayHooks hooks;
   hooks.on_progress = [&](std::uint64_t n, double f) { progress.update(n, f); };
   if (!csv_out.empty() || !tum_out.empty()) {

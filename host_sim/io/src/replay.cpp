@@ -83,6 +83,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
       ended_ = true;
       return r;
     }
+    t0_ = a_.t_s;
     r = pull(b_);
     if (r == ReadResult::error) return r;
     if (r == ReadResult::end_of_trace) {
@@ -91,7 +92,8 @@ ReadResult ResampledSource::next(TraceSample& out) {
       return ReadResult::sample;
     }
   }
-  const double t = a_.t_s + static_cast<double>(n_) / odr_hz_;
+  // By index from the first sample's time, never accumulated.
+  const double t = t0_ + static_cast<double>(n_) / odr_hz_;
   while (t > b_.t_s) {
     a_ = b_;
     const ReadResult r = pull(b_);

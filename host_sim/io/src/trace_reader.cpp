@@ -225,6 +225,7 @@ Status TraceReader::open(const std::string& path, TraceFormat format, DuplicateP
 
   line_no_ = 1;
   if (!std::getline(in_, line_)) return fail_header(0, "empty file: no header line");
+  bytes_read_ = line_.size() + 1;
   if (!line_.empty() && line_.back() == '\r') line_.pop_back();
   if (line_.compare(0, 3, "\xEF\xBB\xBF") == 0) line_.erase(0, 3);  // UTF-8 byte order mark
   if (is_blank(line_)) return fail_header(0, "empty header line");
@@ -333,7 +334,7 @@ ReadResult TraceReader::next(TraceSample& out) {
   while (true) {
     if (!std::getline(in_, line_)) {
       if (stats_.samples == 0 && stats_.duplicate_rows == 0) {
-        line_no_ = line_no_ + 1;
+        line_no_ = 2;  // where the first row should have been
         return fail_row(0, "no data: the trace has a header and no rows");
       }
       return ReadResult::end_of_trace;
@@ -385,7 +386,7 @@ ReadResult TraceReader::parse_row(TraceSample& out) {
       first_ns_ = ns;
       start_time_s_ = static_cast<double>(ns) * 1e-9;
     }
-    t_s = static_cast<double>(ns - first_ns_) * 1e-9;
+    t_s = static_cast<double>(ns - first_ns_) / 1e9;  // one correctly rounded step
   } else {
     double v = 0.0;
     if (!parse_double(fields_[tc], v, why)) return fail_row(column_of(time_col_), why);

@@ -124,6 +124,7 @@ class ResampledSource final : public TraceSource {
   bool started_ = false;
   bool ended_ = false;
   std::uint64_t n_ = 0;
+  double t0_ = 0.0;
   TraceSample a_{};
   TraceSample b_{};
 };
