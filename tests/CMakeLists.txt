@@ -115,3 +115,22 @@ foreach(_t fixed_tests fixed_tests_sanitized)
     target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/tools/trig_error)
   endif()
 endforeach()
+
+# sora::sim_io: trace readers, replay, metrics and writers; the end-to-end
+# runs on the shared BROAD traces (skipped, saying so, when they are absent).
+sora_sanitized_twin(sora_sim_io _sim_io_sanitized_lib)
+sora_add_test(sim_io_tests
+  SOURCES
+    trace_reader_test.cpp
+    replay_test.cpp
+    broad_trace_test.cpp
+  LIBS sora::sim_io
+  SANITIZED_LIBS ${_sim_io_sanitized_lib}
+)
+
+if(TARGET sora_sim)
+  add_test(NAME sora_sim.cli_exit_codes
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:sora_sim>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sora_sim_cli
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/sora_sim_cli_test.cmake)
+endif()

@@ -1,0 +1,144 @@
+// End to end on the shared BROAD recordings (../shared/traces/broad, CC BY
+// 4.0, Laidig et al. 2021): reader -> 16-bit gyro model -> fixed, float and
+// double integrators, against the optical truth and an exact double
+// integration. Reference figures from the traces README (double precision,
+// exact per-sample rotation, from the first valid truth row, opening-rest
+// bias removed): final / max / RMS error vs truth
+//   05: 2.71 / 3.63 / 2.05 deg        10: 3.97 / 4.02 / 2.42 deg
+// Those errors are the sensor's; the integrators must reproduce them, and
+// their own numerical error (vs the exact lane) must stay far below.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim_io_test_util.hpp"
+#include "sora/sim/accuracy.hpp"
+#include "sora/sim_io/replay.hpp"
+#include "sora/sim_io/trace_reader.hpp"
+
+namespace {
+
+using sora::Status;
+using sora::sim_io::IntegratorKind;
+using sora::sim_io::QuantizerPath;
+using sora::sim_io::ReplayConfig;
+using sora::sim_io::ReplayReport;
+using sora::sim_io::TraceReader;
+using sora::sim_io::Vec3d;
+
+constexpr double kRadToDeg = 57.295779513082320876798;
+
+// Tolerance on the reference figures: the replay re-quantises the recorded
+// rates to a 16.4 LSB/(deg/s) gyro (the recording's own step is 1/16.39),
+// which moves the results by a few hundredths of a degree.
+constexpr double kReferenceTolDeg = 0.1;
+// Lanes vs the exact double lane on these traces, well inside the accuracy
+// claims (1e-5 rad fixed, 1e-4 rad float).
+constexpr double kLaneVsExactDeg = 0.001;
+
+struct BroadCase {
+  const char* file;
+  Vec3d readme_bias_rad_s;
+  double final_deg, max_deg, rms_deg;
+};
+
+const BroadCase k05{"05_undisturbed_slow_rotation_with_breaks_B.csv",
+                    {0.00338157, 0.00208505, -0.00400329}, 2.71, 3.63, 2.05};
+const BroadCase k10{"10_undisturbed_slow_translation_A.csv",
+                    {-0.00178581, -0.000314846, 0.00205227}, 3.97, 4.02, 2.42};
+
+std::string trace_path(const BroadCase& c) {
+  return sora::sim_io::test::shared_traces_dir() + "/broad/" + c.file;
+}
+
+#define SKIP_WITHOUT_TRACE(path)                                                         \
+  if (!sora::sim_io::test::file_exists(path)) {                                          \
+    GTEST_SKIP() << "shared trace not found: " << (path)                                 \
+                 << " (BROAD traces live in ../shared/traces beside the repository; "    \
+                    "CI always has them)";                                               \
+  }
+
+ReplayReport replay(const BroadCase& c, const Vec3d& bias) {
+  TraceReader reader;
+  ReplayReport r;
+  EXPECT_EQ(reader.open(trace_path(c)), Status::ok) << reader.error().to_string();
+  QuantizerPath gyro;
+  ReplayConfig config;
+  config.run = {{true, true, true}};
+  config.start_from_truth = true;
+  config.bias_rad_s = bias;
+  EXPECT_EQ(run_replay(reader, gyro, config, r), Status::ok) << r.error.to_string();
+  return r;
+}
+
+void expect_reference_level(const BroadCase& c, const ReplayReport& r) {
+  EXPECT_NEAR(r.exact_vs_truth.final_rad() * kRadToDeg, c.final_deg, kReferenceTolDeg);
+  EXPECT_NEAR(r.exact_vs_truth.max_rad() * kRadToDeg, c.max_deg, kReferenceTolDeg);
+  EXPECT_NEAR(r.exact_vs_truth.rms_rad() * kRadToDeg, c.rms_deg, kReferenceTolDeg);
+  for (const auto& lane : r.lanes) {
+    SCOPED_TRACE(to_string(lane.kind));
+    EXPECT_EQ(lane.failed_updates, 0u);
+    EXPECT_NEAR(lane.vs_truth.final_rad() * kRadToDeg, c.final_deg, kReferenceTolDeg);
+    EXPECT_NEAR(lane.vs_truth.max_rad() * kRadToDeg, c.max_deg, kReferenceTolDeg);
+    EXPECT_NEAR(lane.vs_truth.rms_rad() * kRadToDeg, c.rms_deg, kReferenceTolDeg);
+    EXPECT_LT(lane.vs_exact.max_rad() * kRadToDeg, kLaneVsExactDeg);
+  }
+  EXPECT_LT(r.lane(IntegratorKind::fixed).vs_exact.max_rad(), sora::sim::fixed_q30_target_rad);
+  EXPECT_LT(r.lane(IntegratorKind::float32).vs_exact.max_rad(), sora::sim::float32_target_rad);
+  EXPECT_EQ(r.clipped_samples, 0u);
+}
+
+TEST(BroadTrace, Trial05ReproducesTheReferenceError) {
+  SKIP_WITHOUT_TRACE(trace_path(k05));
+  const ReplayReport r = replay(k05, k05.readme_bias_rad_s);
+  EXPECT_EQ(r.skipped_before_start, 1159u) << "truth starts at row 1160 (t = 4.0565 s)";
+  expect_reference_level(k05, r);
+}
+
+TEST(BroadTrace, Trial10ReproducesTheReferenceError) {
+  SKIP_WITHOUT_TRACE(trace_path(k10));
+  const ReplayReport r = replay(k10, k10.readme_bias_rad_s);
+  EXPECT_EQ(r.skipped_before_start, 0u);
+  expect_reference_level(k10, r);
+}
+
+// The bias estimated by the simulator from the first 30 s (all at rest)
+// instead of the README's: close to it, and the error stays at the same
+// level (the README does not say which window it used).
+TEST(BroadTrace, RestBiasFromTheFirst30Seconds) {
+  for (const BroadCase* c : {&k05, &k10}) {
+    SCOPED_TRACE(c->file);
+    SKIP_WITHOUT_TRACE(trace_path(*c));
+    TraceReader reader;
+    ASSERT_EQ(reader.open(trace_path(*c)), Status::ok);
+    QuantizerPath gyro;
+    sora::sim_io::RestBiasEstimator bias(30.0);
+    sora::sim_io::TraceError error;
+    ASSERT_EQ(estimate_rest_bias(reader, gyro, 30.0, bias, error), Status::ok) << error.to_string();
+    EXPECT_EQ(bias.count(), 8572u) << "t_s = k * 0.0035 < 30";
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(bias.bias_rad_s()[a], c->readme_bias_rad_s[a], 1e-4) << "axis " << a;
+    }
+    const ReplayReport r = replay(*c, bias.bias_rad_s());
+    EXPECT_NEAR(r.exact_vs_truth.final_rad() * kRadToDeg, c->final_deg, 0.5);
+    for (const auto& lane : r.lanes) {
+      EXPECT_LT(lane.vs_exact.max_rad() * kRadToDeg, kLaneVsExactDeg) << to_string(lane.kind);
+    }
+  }
+}
+
+// Without bias removal the README gives 53 deg (05) and 34 deg (10).
+TEST(BroadTrace, WithoutBiasRemovalTheErrorIsLarge) {
+  for (const auto& [c, final_deg] : {std::pair{&k05, 53.0}, std::pair{&k10, 34.0}}) {
+    SCOPED_TRACE(c->file);
+    SKIP_WITHOUT_TRACE(trace_path(*c));
+    const ReplayReport r = replay(*c, {});
+    EXPECT_NEAR(r.exact_vs_truth.final_rad() * kRadToDeg, final_deg, 2.0);
+    for (const auto& lane : r.lanes) {
+      EXPECT_EQ(lane.rate_steps, 0u) << "no bias, constant dt: the raw-count path";
+    }
+  }
+}
+
+}  // namespace
