@@ -44,19 +44,25 @@ struct BroadCase {
 };
 
 const BroadCase k05{"05_undisturbed_slow_rotation_with_breaks_B.csv",
-                    {0.00338157, 0.00208505, -0.00400329}, 2.71, 3.63, 2.05};
+                    {0.00338157, 0.00208505, -0.00400329},
+                    2.71,
+                    3.63,
+                    2.05};
 const BroadCase k10{"10_undisturbed_slow_translation_A.csv",
-                    {-0.00178581, -0.000314846, 0.00205227}, 3.97, 4.02, 2.42};
+                    {-0.00178581, -0.000314846, 0.00205227},
+                    3.97,
+                    4.02,
+                    2.42};
 
 std::string trace_path(const BroadCase& c) {
   return sora::sim_io::test::shared_traces_dir() + "/broad/" + c.file;
 }
 
-#define SKIP_WITHOUT_TRACE(path)                                                         \
-  if (!sora::sim_io::test::file_exists(path)) {                                          \
-    GTEST_SKIP() << "shared trace not found: " << (path)                                 \
-                 << " (BROAD traces live in ../shared/traces beside the repository; "    \
-                    "CI always has them)";                                               \
+#define SKIP_WITHOUT_TRACE(path)                                                      \
+  if (!sora::sim_io::test::file_exists(path)) {                                       \
+    GTEST_SKIP() << "shared trace not found: " << (path)                              \
+                 << " (BROAD traces live in ../shared/traces beside the repository; " \
+                    "CI always has them)";                                            \
   }
 
 ReplayReport replay(const BroadCase& c, const Vec3d& bias) {

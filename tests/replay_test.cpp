@@ -50,7 +50,8 @@ Quatd axis_angle(const Vec3d& axis, double angle) {
 // A source over a fixed list of samples.
 class ListSource final : public sora::sim_io::TraceSource {
  public:
-  explicit ListSource(std::vector<TraceSample> s, bool truth = true) : s_(std::move(s)), truth_(truth) {}
+  explicit ListSource(std::vector<TraceSample> s, bool truth = true)
+      : s_(std::move(s)), truth_(truth) {}
   ReadResult next(TraceSample& out) override {
     if (i_ >= s_.size()) return ReadResult::end_of_trace;
     out = s_[i_++];
@@ -260,7 +261,8 @@ TEST(Replay, NothingToIntegrateIsAnError) {
 }
 
 TEST(Replay, ReaderErrorsStopTheReplayWithTheirLocation) {
-  const std::string path = write_fixture("bad.csv", "t_s,gx,gy,gz\n0,0,0,0\n0.1,0,0,0\n0.2,0,oops,0\n");
+  const std::string path =
+      write_fixture("bad.csv", "t_s,gx,gy,gz\n0,0,0,0\n0.1,0,0,0\n0.2,0,oops,0\n");
   TraceReader reader;
   ASSERT_EQ(reader.open(path), Status::ok);
   QuantizerPath gyro;
@@ -374,14 +376,15 @@ TEST(Outputs, TrajectoryCsvTumSvgAndSummary) {
 
   const auto csv_rows = read_rows(csv_path, ',');
   ASSERT_EQ(csv_rows.size(), 1u + 1001u) << "header, start, one row per step";
-  EXPECT_EQ(csv_rows[0], (std::vector<std::string>{"t_s", "fixed_qw", "fixed_qx", "fixed_qy",
-                                                   "fixed_qz", "float_qw", "float_qx", "float_qy",
-                                                   "float_qz"}));
+  EXPECT_EQ(csv_rows[0],
+            (std::vector<std::string>{"t_s", "fixed_qw", "fixed_qx", "fixed_qy", "fixed_qz",
+                                      "float_qw", "float_qx", "float_qy", "float_qz"}));
   const auto& last = csv_rows.back();
   ASSERT_EQ(last.size(), 9u);
   EXPECT_NEAR(std::stod(last[0]), 1.0, 1e-9);
   const Quatd fixed_final = r.lane(IntegratorKind::fixed).final_attitude;
-  const Quatd parsed{std::stod(last[1]), std::stod(last[2]), std::stod(last[3]), std::stod(last[4])};
+  const Quatd parsed{std::stod(last[1]), std::stod(last[2]), std::stod(last[3]),
+                     std::stod(last[4])};
   EXPECT_LT(sora::sim_io::error_angle_rad(parsed, fixed_final), 1e-9);
 
   const auto tum_rows = read_rows(tum_path, ' ');

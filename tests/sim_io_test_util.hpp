@@ -13,7 +13,8 @@ inline std::string temp_path(const std::string& name) {
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string base = ::testing::TempDir();
   if (!base.empty() && base.back() != '/') base += '/';
-  std::string test = info != nullptr ? std::string(info->test_suite_name()) + "_" + info->name() : "x";
+  std::string test =
+      info != nullptr ? std::string(info->test_suite_name()) + "_" + info->name() : "x";
   for (char& c : test) {
     if (c == '/') c = '_';
   }
@@ -29,8 +30,12 @@ inline std::string write_fixture(const std::string& name, const std::string& tex
 }
 
 /// The shared traces folder (tests/CMakeLists.txt defines it for every test).
-inline std::string shared_traces_dir() { return SORA_SHARED_TRACES_DIR; }
+inline std::string shared_traces_dir() {
+  return SORA_SHARED_TRACES_DIR;
+}
 
-inline bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+inline bool file_exists(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 }  // namespace sora::sim_io::test

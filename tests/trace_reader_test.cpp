@@ -96,13 +96,15 @@ TEST(TraceReaderCsv, TimeUnitsAndColumnOrder) {
     const char* name;
     const char* t1;
     double dt_s;
-  } cases[] = {{"t_ms", "2.5", 2.5e-3}, {"time_us", "2500", 2.5e-3},
-               {"timestamp_ns", "2500000", 2.5e-3}, {"time (ms)", "2.5", 2.5e-3},
-               {"t [s]", "0.0025", 2.5e-3}, {"t_\xC2\xB5s", "2500", 2.5e-3}};
+  } cases[] = {{"t_ms", "2.5", 2.5e-3},
+               {"time_us", "2500", 2.5e-3},
+               {"timestamp_ns", "2500000", 2.5e-3},
+               {"time (ms)", "2.5", 2.5e-3},
+               {"t [s]", "0.0025", 2.5e-3},
+               {"t_\xC2\xB5s", "2500", 2.5e-3}};
   for (const Case& c : cases) {
-    const std::string path =
-        write_fixture("t.csv", std::string("gz,gy,") + c.name + ",extra,gx\n1,2,0,x,3\n4,5," +
-                                   c.t1 + ",y,6\n");
+    const std::string path = write_fixture(
+        "t.csv", std::string("gz,gy,") + c.name + ",extra,gx\n1,2,0,x,3\n4,5," + c.t1 + ",y,6\n");
     TraceReader r;
     ASSERT_EQ(r.open(path), Status::ok) << c.name << ": " << r.error().to_string();
     std::vector<TraceSample> s;
@@ -284,14 +286,15 @@ TEST(TraceReaderDuplicates, IdenticalRowsAreDroppedAndCounted) {
   ASSERT_EQ(s.size(), 3u);
   EXPECT_EQ(r.stats().data_rows, 5u);
   EXPECT_EQ(r.stats().duplicate_rows, 2u);
-  EXPECT_EQ(r.stats().repeated_rates, 1u) << "0.01 repeats the rates of 0: a sample, not a duplicate";
+  EXPECT_EQ(r.stats().repeated_rates, 1u)
+      << "0.01 repeats the rates of 0: a sample, not a duplicate";
   EXPECT_EQ(s[2].t_s, 0.02);
   EXPECT_DOUBLE_EQ(r.stats().min_dt_s, 0.01);
 }
 
 TEST(TraceReaderDuplicates, StrictPolicyRejectsThem) {
-  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n0,1,2,3\n", 3, 0, "duplicated row", TraceFormat::auto_detect,
-                   DuplicatePolicy::error);
+  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n0,1,2,3\n", 3, 0, "duplicated row",
+                   TraceFormat::auto_detect, DuplicatePolicy::error);
 }
 
 TEST(TraceReader, CrlfByteOrderMarkAndTrailingBlankLines) {

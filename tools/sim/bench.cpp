@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   } else {
     path = "/tmp/sora_sim_bench_trace.csv";
     sora::sim::Scenario scenario;
-    if (scenario.add(sora::sim::Segment::spin({0.3, -0.2, 1.1}, 1000.0)) != sora::Status::ok) return 1;
+    if (scenario.add(sora::sim::Segment::spin({0.3, -0.2, 1.1}, 1000.0)) != sora::Status::ok)
+      return 1;
     MotionSource source(scenario, 1e-3, 1000000, "bench");
     std::uint64_t rows = 0;
     std::string why;

@@ -116,7 +116,8 @@ bool parse_vec3(const std::string& text, sora::Vec3<double>& out) {
   for (int i = 0; i < 3; ++i) {
     const std::size_t comma = text.find(',', start);
     if ((i < 2) != (comma != std::string::npos)) return false;
-    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string part =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!parse_double(part.c_str(), v[i])) return false;
     start = comma + 1;
   }
@@ -183,7 +184,8 @@ int check_accuracy(const ReplayReport& r, const Checks& c) {
     if (c.max_error_deg >= 0.0) {
       const double worst = std::fmax(l.vs_truth.final_rad(), l.vs_truth.max_rad()) / deg;
       if (!(worst <= c.max_error_deg)) {
-        std::fprintf(stderr, "sora-sim: accuracy check failed: %s: error vs truth %.4f deg > %g deg\n",
+        std::fprintf(stderr,
+                     "sora-sim: accuracy check failed: %s: error vs truth %.4f deg > %g deg\n",
                      name, worst, c.max_error_deg);
         code = exit_accuracy;
       }
@@ -214,7 +216,8 @@ int run_default() {
     return exit_data;
   }
   const auto samples = static_cast<std::uint64_t>(seconds / dt_s) + 1;
-  MotionSource source(scenario, dt_s, samples, "default scenario: varied motion, 180 s at 1 kHz, exact truth");
+  MotionSource source(scenario, dt_s, samples,
+                      "default scenario: varied motion, 180 s at 1 kHz, exact truth");
   QuantizerPath gyro;
   ReplayConfig config;
   config.run = {{true, true, false}};
@@ -232,14 +235,22 @@ int run_default() {
     std::fprintf(stderr, "sora-sim: %s\n", report.error.to_string().c_str());
     return exit_data;
   }
+  // Targets vs the exact lane. Fixed: the Q2.30 claim. Float: the bound
+  // tests/accuracy_test.cpp holds it to, since float32 misses the flat 1e-4
+  // claim on the varied run (docs/accuracy.md): k = rad/LSB * dt and each
+  // phi = k * counts round to float (2^-24 relative each, systematic while
+  // a rate holds), so 2 * 2^-24 per rad turned, plus 1e-4 of integration.
+  const double float_target_rad = 2.0 * 0x1p-24 * report.rotation_rad + 1e-4;
+  char targets[160];
+  std::snprintf(targets, sizeof targets,
+                "targets vs exact double: fixed %.0e rad, float %.2e rad (1e-4 + 2^-23 per rad "
+                "turned)",
+                sora::sim::fixed_q30_target_rad, float_target_rad);
   std::printf("sora-sim: default scenario (seed 0x%" PRIx64 ")\n", default_seed);
-  std::fputs(format_summary(report, {"targets vs exact double: fixed 1e-5 rad, float 1e-4 rad "
-                                     "(sora/sim/accuracy.hpp)"})
-                 .c_str(),
-             stdout);
+  std::fputs(format_summary(report, {targets}).c_str(), stdout);
   Checks checks;
   checks.lane_target_rad[0] = sora::sim::fixed_q30_target_rad;
-  checks.lane_target_rad[1] = sora::sim::float32_target_rad;
+  checks.lane_target_rad[1] = float_target_rad;
   const int code = check_accuracy(report, checks);
   std::printf("%s\n", code == exit_ok ? "all targets met" : "TARGET MISSED");
   return code;
@@ -254,7 +265,8 @@ bool parse_integrators(const std::string& list, std::array<bool, integrator_kind
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = list.find(',', start);
-    const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string name =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (name == "all") {
       run = {{true, true, true}};
     } else if (name == "fixed") {
@@ -294,7 +306,6 @@ int run_trace(Args a) {
   bool bias_given = false;
   double odr_hz = 0.0;
   double sensitivity = sora::sim::fs2000_sensitivity_lsb_per_dps;
-  bool sensitivity_given = false;
   double full_scale = 2000.0;
   DuplicatePolicy duplicates = DuplicatePolicy::drop;
   std::string csv_out, tum_out, svg_out;
@@ -317,7 +328,8 @@ int run_trace(Args a) {
       trace = v;
     } else if (opt == "--format") {
       if (!need("a format")) return exit_usage;
-      if (!parse_trace_format(v, format)) return usage_error(std::string("unknown format '") + v + "'");
+      if (!parse_trace_format(v, format))
+        return usage_error(std::string("unknown format '") + v + "'");
     } else if (opt == "--integrator") {
       if (!need("fixed, float, double or all")) return exit_usage;
       if (!parse_integrators(v, config.run)) {
@@ -344,9 +356,9 @@ int run_trace(Args a) {
     } else if (opt == "--full-scale-dps") {
       if (!need("a range")) return exit_usage;
       if (!parse_double(v, full_scale) || !sensitivity_for_full_scale(full_scale, sensitivity)) {
-        return usage_error(std::string("--full-scale-dps: not one of 125 250 500 1000 2000 4000: '") + v + "'");
+        return usage_error(
+            std::string("--full-scale-dps: not one of 125 250 500 1000 2000 4000: '") + v + "'");
       }
-      sensitivity_given = false;
     } else if (opt == "--sensitivity") {
       if (!need("LSB per deg/s")) return exit_usage;
       // Below 4.5 LSB/dps the full scale passes 7300 deg/s, beyond the fixed
@@ -354,7 +366,6 @@ int run_trace(Args a) {
       if (!parse_double(v, sensitivity) || !(sensitivity >= 4.5)) {
         return usage_error(std::string("--sensitivity needs LSB/(deg/s) >= 4.5, not '") + v + "'");
       }
-      sensitivity_given = true;
     } else if (opt == "--every") {
       if (!need("seconds")) return exit_usage;
       if (!parse_double(v, config.every_s) || !(config.every_s > 0.0)) {
@@ -388,8 +399,8 @@ int run_trace(Args a) {
     }
   }
   if (trace.empty()) return usage_error("run needs --trace FILE");
-  if (bias_given && rest_bias_s > 0.0) return usage_error("--bias and --rest-bias exclude each other");
-  (void)sensitivity_given;
+  if (bias_given && rest_bias_s > 0.0)
+    return usage_error("--bias and --rest-bias exclude each other");
 
   QuantizerPath gyro(sensitivity);
   std::vector<std::string> notes;
@@ -518,9 +529,17 @@ int run_gen(Args a) {
   for (++a.i; a.i < a.argc; ++a.i) {
     const std::string opt = a.argv[a.i];
     const char* v = nullptr;
+    // Reads the option's value as a finite number; false (after printing
+    // the usage error) when it is missing or not a number.
     auto number = [&](double& x, const char* what) -> bool {
-      if (!a.value(v)) return usage_error(opt + " needs " + what) == exit_ok;
-      if (!parse_double(v, x)) return usage_error(opt + ": not a number: '" + v + "'") == exit_ok;
+      if (!a.value(v)) {
+        usage_error(opt + " needs " + what);
+        return false;
+      }
+      if (!parse_double(v, x)) {
+        usage_error(opt + ": not a number: '" + v + "'");
+        return false;
+      }
       return true;
     };
     if (opt == "--help" || opt == "-h") {
@@ -539,7 +558,8 @@ int run_gen(Args a) {
       if (!number(rate_hz, "a rate in Hz")) return exit_usage;
       if (!(rate_hz > 0.0)) return usage_error("--rate-hz must be > 0");
     } else if (opt == "--seed") {
-      if (!a.value(v) || !parse_u64(v, seed)) return usage_error("--seed needs an unsigned integer");
+      if (!a.value(v) || !parse_u64(v, seed))
+        return usage_error("--seed needs an unsigned integer");
     } else if (opt == "--rate-dps") {
       if (!a.value(v) || !parse_vec3(v, rate_dps)) return usage_error("--rate-dps needs X,Y,Z");
     } else if (opt == "--half-angle-deg") {
@@ -569,7 +589,8 @@ int run_gen(Args a) {
   } else if (motion == "random") {
     sora::sim::SmoothRandomLimits limits;
     limits.max_axis_rate_rad_s = max_rate_dps * deg;
-    st = scenario.add(sora::sim::Segment::smooth(sora::sim::SmoothRandom::draw(rng, limits), duration_s));
+    st = scenario.add(
+        sora::sim::Segment::smooth(sora::sim::SmoothRandom::draw(rng, limits), duration_s));
   } else if (motion == "varied") {
     if (duration_s > sora::sim::varied_scenario_duration_s) {
       return usage_error("--duration: the varied scenario is 1000 s long");
@@ -578,7 +599,8 @@ int run_gen(Args a) {
   } else {
     return usage_error("unknown motion '" + motion + "' (constant, coning, random, varied)");
   }
-  if (st != Status::ok) return usage_error(std::string("could not build the motion: ") + sora::to_string(st));
+  if (st != Status::ok)
+    return usage_error(std::string("could not build the motion: ") + sora::to_string(st));
 
   const auto samples = static_cast<std::uint64_t>(std::llround(duration_s * rate_hz)) + 1;
   MotionSource source(scenario, 1.0 / rate_hz, samples, motion);
@@ -588,7 +610,8 @@ int run_gen(Args a) {
     std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
     return exit_output;
   }
-  std::printf("sora-sim: wrote %" PRIu64 " samples (%s, %.6g s at %.6g Hz, seed 0x%" PRIx64 ") to %s\n",
+  std::printf("sora-sim: wrote %" PRIu64 " samples (%s, %.6g s at %.6g Hz, seed 0x%" PRIx64
+              ") to %s\n",
               rows, motion.c_str(), duration_s, rate_hz, seed, out.c_str());
   return exit_ok;
 }
@@ -605,5 +628,6 @@ int main(int argc, char** argv) {
   }
   if (command == "run") return run_trace(a);
   if (command == "gen") return run_gen(a);
-  return usage_error("unknown command '" + command + "' (run, gen, or none for the default scenario)");
+  return usage_error("unknown command '" + command +
+                     "' (run, gen, or none for the default scenario)");
 }

@@ -39,11 +39,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -85,7 +94,9 @@ void TrajectoryCsvWriter::write(const ReplayStep& step) {
   std::fputc('\n', f_);
 }
 
-Status TrajectoryCsvWriter::close(std::string& why) { return finish(f_, path_, why); }
+Status TrajectoryCsvWriter::close(std::string& why) {
+  return finish(f_, path_, why);
+}
 
 TumWriter::~TumWriter() {
   if (f_ != nullptr) std::fclose(f_);
@@ -109,7 +120,9 @@ void TumWriter::write(const ReplayStep& step) {
                q.w);
 }
 
-Status TumWriter::close(std::string& why) { return finish(f_, path_, why); }
+Status TumWriter::close(std::string& why) {
+  return finish(f_, path_, why);
+}
 
 Status write_text_file(const std::string& path, const std::string& text, std::string& why) {
   std::FILE* f = open_for_write(path, why);
@@ -241,7 +254,8 @@ std::string render_svg(const ReplayReport& report, const std::string& title) {
     for (std::size_t i = 0; i <= integrator_kinds; ++i) {
       if (i < integrator_kinds && !report.lanes[i].active) continue;
       Series one{i < integrator_kinds ? to_string(static_cast<IntegratorKind>(i)) : "exact double",
-                 lane_colors[i], {}};
+                 lane_colors[i],
+                 {}};
       for (const PlotPoint& p : pts) one.y.push_back(p.truth_error_deg[i]);
       s.push_back(one);
     }
@@ -290,8 +304,9 @@ std::string render_svg(const ReplayReport& report, const std::string& title) {
     panel(svg, 60.0 + static_cast<double>(i) * (panel_h + gap), panel_h, titles[i], units[i], t,
           panels[i], zero[i]);
   }
-  svg += "<text x=\"500\" y=\"" + fmt("%.0f", height - 12.0) +
-         "\" font-size=\"12\" text-anchor=\"middle\">time since the trace's first sample [s]</text>\n";
+  svg +=
+      "<text x=\"500\" y=\"" + fmt("%.0f", height - 12.0) +
+      "\" font-size=\"12\" text-anchor=\"middle\">time since the trace's first sample [s]</text>\n";
   svg += "</svg>\n";
   return svg;
 }
@@ -321,17 +336,21 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
   } else {
     line("  started from the identity attitude");
   }
-  line("  dt %.6g ms (min %.6g, max %.6g ms); peak rate %.1f deg/s; rotated %.1f deg; clipped %" PRIu64,
-       r.nominal_dt_s * 1e3, r.min_dt_s * 1e3, r.max_dt_s * 1e3, r.peak_rate_rad_s * rad_to_deg,
-       r.rotation_rad * rad_to_deg, r.clipped_samples);
+  line(
+      "  dt %.6g ms (min %.6g, max %.6g ms); peak rate %.1f deg/s; rotated %.1f deg; clipped "
+      "%" PRIu64,
+      r.nominal_dt_s * 1e3, r.min_dt_s * 1e3, r.max_dt_s * 1e3, r.peak_rate_rad_s * rad_to_deg,
+      r.rotation_rad * rad_to_deg, r.clipped_samples);
   if (!(r.bias_rad_s == Vec3d{})) {
-    line("  bias removed: [%.6g, %.6g, %.6g] rad/s", r.bias_rad_s.x, r.bias_rad_s.y, r.bias_rad_s.z);
+    line("  bias removed: [%.6g, %.6g, %.6g] rad/s", r.bias_rad_s.x, r.bias_rad_s.y,
+         r.bias_rad_s.z);
   }
   s += "\n";
   const bool truth = r.has_truth && r.exact_vs_truth.count() != 0;
   line("%-8s %31s   %-33s %s", "", truth ? "vs truth [deg]" : "vs truth: none",
        "vs exact double, same samples [rad]", "path");
-  line("%-8s %10s %10s %10s   %10s %10s %10s", "lane", "final", "max", "rms", "final", "max", "rms");
+  line("%-8s %10s %10s %10s   %10s %10s %10s", "lane", "final", "max", "rms", "final", "max",
+       "rms");
   for (const LaneReport& l : r.lanes) {
     if (!l.active) continue;
     if (truth) {
@@ -357,8 +376,10 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
     line("%-8s %10.4f %10.4f %10.4f   %10s", "exact", r.exact_vs_truth.final_rad() * rad_to_deg,
          r.exact_vs_truth.max_rad() * rad_to_deg, r.exact_vs_truth.rms_rad() * rad_to_deg,
          "(reference)");
-    line("truth compared at %" PRIu64 " of %" PRIu64 " steps (final at t = %.4f s, max at t = %.4f s)",
-         r.exact_vs_truth.count(), r.steps, r.exact_vs_truth.final_t_s(), r.exact_vs_truth.max_t_s());
+    line("truth compared at %" PRIu64 " of %" PRIu64
+         " steps (final at t = %.4f s, max at t = %.4f s)",
+         r.exact_vs_truth.count(), r.steps, r.exact_vs_truth.final_t_s(),
+         r.exact_vs_truth.max_t_s());
   }
   // Error checkpoints of the exact lane vs truth, or of the first lane vs
   // exact, at most 10 per line.

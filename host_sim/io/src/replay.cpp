@@ -20,7 +20,9 @@ constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
 /// resolution 6e-8 rad/s, far below one count (~1e-3 rad/s at 2000 deg/s).
 using RateQ = Q<std::int32_t, 24>;
 
-Vec3<std::int16_t> raw_of(const sim::RawCounts& c) { return {c[0], c[1], c[2]}; }
+Vec3<std::int16_t> raw_of(const sim::RawCounts& c) {
+  return {c[0], c[1], c[2]};
+}
 
 Status feed(SoraIntegratorFixed& integ, const GyroReading& r, const Vec3d& rate, double dt,
             bool raw_path) {
@@ -49,16 +51,20 @@ Quatd nlerp(const Quatd& a, const Quatd& b, double f) {
 
 const char* to_string(IntegratorKind kind) {
   switch (kind) {
-    case IntegratorKind::fixed: return "fixed";
-    case IntegratorKind::float32: return "float";
-    case IntegratorKind::float64: return "double";
+    case IntegratorKind::fixed:
+      return "fixed";
+    case IntegratorKind::float32:
+      return "float";
+    case IntegratorKind::float64:
+      return "double";
   }
   return "unknown";
 }
 
 std::string QuantizerPath::description() const {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "16-bit gyro model, %.4g LSB/(deg/s) (+-%.0f deg/s), no chip model",
+  std::snprintf(buf, sizeof buf,
+                "16-bit gyro model, %.4g LSB/(deg/s) (+-%.0f deg/s), no chip model",
                 gyro_.sensitivity_lsb_per_dps(), 32768.0 / gyro_.sensitivity_lsb_per_dps());
   return buf;
 }
@@ -216,7 +222,8 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     }
     if (r == ReadResult::end_of_trace) break;
     ++report.samples;
-    if (hooks.on_progress && hooks.progress_every != 0 && report.samples % hooks.progress_every == 0) {
+    if (hooks.on_progress && hooks.progress_every != 0 &&
+        report.samples % hooks.progress_every == 0) {
       hooks.on_progress(report.samples, source.progress());
     }
 
@@ -252,9 +259,10 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
         report.min_dt_s = dt;
         const double k = lsb * dt;
         // k > 0 and finite for any valid path: these cannot fail then.
-        const bool scales_ok = fixed.set_raw_scale(SoraIntegratorFixed::make_raw_scale(k)) == Status::ok &&
-                               f32.set_raw_scale(SoraIntegrator<float>::make_raw_scale(k)) == Status::ok &&
-                               f64.set_raw_scale(SoraIntegrator<double>::make_raw_scale(k)) == Status::ok;
+        const bool scales_ok =
+            fixed.set_raw_scale(SoraIntegratorFixed::make_raw_scale(k)) == Status::ok &&
+            f32.set_raw_scale(SoraIntegrator<float>::make_raw_scale(k)) == Status::ok &&
+            f64.set_raw_scale(SoraIntegrator<double>::make_raw_scale(k)) == Status::ok;
         if (!scales_ok) {
           report.error = {"", 0, 0, "gyro scale * dt is not a valid raw scale"};
           return Status::failed_precondition;
@@ -262,8 +270,8 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
       }
       if (dt < report.min_dt_s) report.min_dt_s = dt;
       if (dt > report.max_dt_s) report.max_dt_s = dt;
-      const bool raw_path =
-          !has_bias && std::fabs(dt - report.nominal_dt_s) <= config.dt_tolerance * report.nominal_dt_s;
+      const bool raw_path = !has_bias && std::fabs(dt - report.nominal_dt_s) <=
+                                             config.dt_tolerance * report.nominal_dt_s;
 
       auto run_lane = [&](std::size_t i, auto& integ) {
         if (!active[i]) return;
@@ -331,9 +339,9 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
   for (std::size_t i = 0; i < integrator_kinds; ++i) report.lanes[i].final_attitude = attitudes[i];
   report.exact_final = exact.orientation();
   if (!started) {
-    report.error = {"", 0, 0,
-                    config.start_from_truth ? "no sample with truth: cannot start from truth"
-                                            : "no samples"};
+    report.error = {
+        "", 0, 0,
+        config.start_from_truth ? "no sample with truth: cannot start from truth" : "no samples"};
     return Status::failed_precondition;
   }
   if (report.steps == 0) {

@@ -19,7 +19,9 @@ std::string lower(const std::string& s) {
   return out;
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t';
+}
 
 std::string trim(const std::string& s) {
   std::size_t b = 0;
@@ -174,10 +176,14 @@ std::string TraceError::to_string() const {
 
 const char* to_string(TraceFormat format) {
   switch (format) {
-    case TraceFormat::auto_detect: return "auto";
-    case TraceFormat::csv: return "csv";
-    case TraceFormat::euroc: return "euroc";
-    case TraceFormat::xio: return "xio";
+    case TraceFormat::auto_detect:
+      return "auto";
+    case TraceFormat::csv:
+      return "csv";
+    case TraceFormat::euroc:
+      return "euroc";
+    case TraceFormat::xio:
+      return "xio";
   }
   return "unknown";
 }
@@ -299,7 +305,8 @@ Status TraceReader::parse_header(const std::string& line) {
     if (matched) continue;
     for (int j = 0; j < 4; ++j) {
       if (name != truth_names[j]) continue;
-      if (truth_col_[j] >= 0) return fail_header(column, "second truth column '" + fields_[i] + "'");
+      if (truth_col_[j] >= 0)
+        return fail_header(column, "second truth column '" + fields_[i] + "'");
       truth_col_[j] = col;
     }
   }
@@ -314,8 +321,8 @@ Status TraceReader::parse_header(const std::string& line) {
                                 fmt + " layout: " + layout.example + ")");
     }
   }
-  const int truth_present = (truth_col_[0] >= 0) + (truth_col_[1] >= 0) + (truth_col_[2] >= 0) +
-                            (truth_col_[3] >= 0);
+  const int truth_present =
+      (truth_col_[0] >= 0) + (truth_col_[1] >= 0) + (truth_col_[2] >= 0) + (truth_col_[3] >= 0);
   if (truth_present != 0 && truth_present != 4) {
     for (int j = 0; j < 4; ++j) {
       if (truth_col_[j] < 0) {

@@ -31,8 +31,7 @@ struct Checkpoint {
 class ErrorTrack {
  public:
   ErrorTrack() : ErrorTrack(0.0, 0.0) {}
-  ErrorTrack(double every_s, double start_s)
-      : every_s_(every_s), next_checkpoint_s_(start_s) {}
+  ErrorTrack(double every_s, double start_s) : every_s_(every_s), next_checkpoint_s_(start_s) {}
 
   void add(double t_s, double error_rad);
 

@@ -17,9 +17,10 @@ namespace sora::sim_io {
 /// the readers do.
 class MotionSource final : public TraceSource {
  public:
-  MotionSource(const sim::Scenario& scenario, double dt_s, std::uint64_t samples,
-               std::string label)
-      : stream_(scenario, dt_s), samples_(samples), truth_(stream_.initial_attitude()),
+  MotionSource(const sim::Scenario& scenario, double dt_s, std::uint64_t samples, std::string label)
+      : stream_(scenario, dt_s),
+        samples_(samples),
+        truth_(stream_.initial_attitude()),
         label_(std::move(label)) {}
 
   ReadResult next(TraceSample& out) override {

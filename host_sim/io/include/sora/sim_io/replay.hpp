@@ -136,7 +136,7 @@ class ResampledSource final : public TraceSource {
 /// One plotted instant. NaN marks "no value" (no truth there, lane not run).
 struct PlotPoint {
   double t_s = 0.0;
-  double rate_dps[3] = {};                      ///< rate'_k held over the step ending here
+  double rate_dps[3] = {};                            ///< rate'_k held over the step ending here
   double truth_error_deg[integrator_kinds + 1] = {};  ///< lanes, then exact, vs truth
   double exact_error_rad[integrator_kinds] = {};      ///< lanes vs the exact lane
 };
@@ -168,8 +168,8 @@ struct ReplayConfig {
   /// Lanes to run, indexed by IntegratorKind.
   std::array<bool, integrator_kinds> run{{true, true, false}};
   bool start_from_truth = false;
-  Vec3d bias_rad_s{};        ///< subtracted from every dequantised rate
-  double every_s = 0.0;      ///< error checkpoints every this many seconds (0: none)
+  Vec3d bias_rad_s{};    ///< subtracted from every dequantised rate
+  double every_s = 0.0;  ///< error checkpoints every this many seconds (0: none)
   std::size_t plot_points = 2048;
   double dt_tolerance = 1e-6;  ///< relative: |dt - nominal| within this takes the raw path
 };
@@ -179,26 +179,26 @@ struct LaneReport {
   bool active = false;
   ErrorTrack vs_truth;
   ErrorTrack vs_exact;
-  std::uint64_t raw_steps = 0;   ///< steps through update_raw
-  std::uint64_t rate_steps = 0;  ///< steps through update(rate, dt)
+  std::uint64_t raw_steps = 0;       ///< steps through update_raw
+  std::uint64_t rate_steps = 0;      ///< steps through update(rate, dt)
   std::uint64_t failed_updates = 0;  ///< updates that returned an error (not data_loss)
   Status first_failure = Status::ok;
   Quatd final_attitude{};
 };
 
 struct ReplayReport {
-  std::string source;            ///< source description
-  std::string gyro;              ///< gyro path description
-  bool has_truth = false;        ///< the source has truth columns
+  std::string source;      ///< source description
+  std::string gyro;        ///< gyro path description
+  bool has_truth = false;  ///< the source has truth columns
   bool started_from_truth = false;
-  std::uint64_t samples = 0;     ///< samples read from the source
+  std::uint64_t samples = 0;               ///< samples read from the source
   std::uint64_t skipped_before_start = 0;  ///< read before the first truth (start_from_truth)
-  std::uint64_t steps = 0;       ///< samples integrated
+  std::uint64_t steps = 0;                 ///< samples integrated
   std::uint64_t clipped_samples = 0;
-  double start_time_s = 0.0;     ///< absolute time of the source's first sample
-  double t_start_s = 0.0;        ///< integration start (since the first sample)
-  double t_end_s = 0.0;          ///< time of the last attitude
-  double nominal_dt_s = 0.0;     ///< the first step's dt
+  double start_time_s = 0.0;  ///< absolute time of the source's first sample
+  double t_start_s = 0.0;     ///< integration start (since the first sample)
+  double t_end_s = 0.0;       ///< time of the last attitude
+  double nominal_dt_s = 0.0;  ///< the first step's dt
   double min_dt_s = 0.0;
   double max_dt_s = 0.0;
   double peak_rate_rad_s = 0.0;  ///< largest |rate'| integrated
@@ -208,14 +208,14 @@ struct ReplayReport {
   ErrorTrack exact_vs_truth;
   Quatd exact_final{};
   PlotSeries plot;
-  TraceError error;              ///< why the replay stopped, when it did
+  TraceError error;  ///< why the replay stopped, when it did
 
   const LaneReport& lane(IntegratorKind k) const { return lanes[static_cast<std::size_t>(k)]; }
 };
 
 /// The attitudes after one step, for writers.
 struct ReplayStep {
-  double t_s = 0.0;  ///< since the first sample
+  double t_s = 0.0;                                                ///< since the first sample
   const std::array<Quatd, integrator_kinds>* attitudes = nullptr;  ///< by IntegratorKind
   const std::array<bool, integrator_kinds>* active = nullptr;
   Quatd exact{};
@@ -227,7 +227,7 @@ using StepObserver = std::function<void(const ReplayStep&)>;
 using ProgressObserver = std::function<void(std::uint64_t samples, double fraction)>;
 
 struct ReplayHooks {
-  StepObserver on_step;   ///< after the start (t_start) and after every step; may be empty
+  StepObserver on_step;  ///< after the start (t_start) and after every step; may be empty
   ProgressObserver on_progress;
   std::uint64_t progress_every = 1u << 16;
 };

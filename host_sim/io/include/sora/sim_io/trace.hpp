@@ -22,10 +22,10 @@ using Quatd = Quat<double>;
 
 /// One trace row.
 struct TraceSample {
-  double t_s = 0.0;      ///< time since the trace's first sample (s), increasing
-  Vec3d rate_rad_s{};    ///< body-frame angular rate (rad/s), finite
+  double t_s = 0.0;    ///< time since the trace's first sample (s), increasing
+  Vec3d rate_rad_s{};  ///< body-frame angular rate (rad/s), finite
   bool has_truth = false;
-  Quatd truth{};         ///< unit truth attitude at t_s; meaningful iff has_truth
+  Quatd truth{};  ///< unit truth attitude at t_s; meaningful iff has_truth
 };
 
 /// Where and why a trace could not be read. line and column are 1-based;
@@ -40,10 +40,10 @@ struct TraceError {
   std::string to_string() const;
 };
 
-enum class [[nodiscard]] ReadResult : std::uint8_t {
-  sample,        ///< the out-parameter holds the next sample
-  end_of_trace,  ///< no more samples (the out-parameter is unchanged)
-  error,         ///< malformed input: error() says where; the stream stops
+enum class [[nodiscard]] ReadResult : std::uint8_t{
+    sample,        ///< the out-parameter holds the next sample
+    end_of_trace,  ///< no more samples (the out-parameter is unchanged)
+    error,         ///< malformed input: error() says where; the stream stops
 };
 
 /// A stream of samples: a file reader, or a generator (sora-sim's default

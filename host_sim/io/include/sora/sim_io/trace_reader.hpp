@@ -61,14 +61,14 @@ enum class DuplicatePolicy : std::uint8_t {
 };
 
 struct TraceStats {
-  std::uint64_t data_rows = 0;        ///< rows read after the header
-  std::uint64_t samples = 0;          ///< samples returned
-  std::uint64_t duplicate_rows = 0;   ///< identical rows dropped (DuplicatePolicy::drop)
-  std::uint64_t repeated_rates = 0;   ///< samples whose rates equal the previous one's
-  std::uint64_t truth_samples = 0;    ///< samples with a valid truth quaternion
-  std::uint64_t truth_gaps = 0;       ///< samples whose truth is nan
-  double min_dt_s = 0.0;              ///< smallest / largest step between samples
-  double max_dt_s = 0.0;              ///< (0 before the second sample)
+  std::uint64_t data_rows = 0;       ///< rows read after the header
+  std::uint64_t samples = 0;         ///< samples returned
+  std::uint64_t duplicate_rows = 0;  ///< identical rows dropped (DuplicatePolicy::drop)
+  std::uint64_t repeated_rates = 0;  ///< samples whose rates equal the previous one's
+  std::uint64_t truth_samples = 0;   ///< samples with a valid truth quaternion
+  std::uint64_t truth_gaps = 0;      ///< samples whose truth is nan
+  double min_dt_s = 0.0;             ///< smallest / largest step between samples
+  double max_dt_s = 0.0;             ///< (0 before the second sample)
 };
 
 class TraceReader final : public TraceSource {
