@@ -6,6 +6,7 @@
 // temporary file first (not timed). A benchmark, not a test: run it alone.
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 #include "sora/sim/motion.hpp"
@@ -21,6 +22,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU time of this process: on a shared machine the wall clock also counts
+// other people's work; both are printed.
+double cpu_seconds_since(std::clock_t c0) {
+  return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+}
+
+void print_rate(const char* what, std::uint64_t n, double wall_s, double cpu_s) {
+  std::printf("%-34s %10.0f samples/s wall, %10.0f samples/s cpu (%llu samples)\n", what,
+              static_cast<double>(n) / wall_s, static_cast<double>(n) / cpu_s,
+              static_cast<unsigned long long>(n));
 }
 
 }  // namespace
@@ -55,12 +68,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     TraceSample s;
     std::uint64_t n = 0;
     while (reader.next(s) == ReadResult::sample) ++n;
-    const double t = seconds_since(t0);
-    std::printf("reader only:                     %9.0f samples/s (%llu samples, %.3f s)\n",
-                static_cast<double>(n) / t, static_cast<unsigned long long>(n), t);
+    print_rate("reader only", n, seconds_since(t0), cpu_seconds_since(c0));
   }
   const char* names[] = {"fixed", "float", "fixed + float + double"};
   const std::array<bool, integrator_kinds> runs[] = {
@@ -74,14 +86,32 @@ int main(int argc, char** argv) {
     config.start_from_truth = reader.has_truth_columns();
     ReplayReport report;
     const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     if (run_replay(reader, gyro, config, report) != sora::Status::ok) {
       std::fprintf(stderr, "sora-sim-bench: %s\n", report.error.to_string().c_str());
       return 1;
     }
-    const double t = seconds_since(t0);
-    std::printf("reader + %-22s  %9.0f samples/s (%llu samples, %.3f s)\n", names[i],
-                static_cast<double>(report.samples) / t,
-                static_cast<unsigned long long>(report.samples), t);
+    const std::string what = std::string("reader + ") + names[i] + " + metrics";
+    print_rate(what.c_str(), report.samples, seconds_since(t0), cpu_seconds_since(c0));
+  }
+  // Without the file: an in-memory constant-rate source (closed-form truth),
+  // so the figure is quantiser + integrator + metrics alone.
+  {
+    sora::sim::Scenario scenario;
+    if (scenario.add(sora::sim::Segment::spin({0.3, -0.2, 1.1}, 1000.0)) != sora::Status::ok) {
+      return 1;
+    }
+    MotionSource source(scenario, 1e-3, 1000000, "bench");
+    QuantizerPath gyro;
+    ReplayConfig config;
+    config.run = {{true, false, false}};
+    config.start_from_truth = true;
+    ReplayReport report;
+    const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
+    if (run_replay(source, gyro, config, report) != sora::Status::ok) return 1;
+    print_rate("generator + fixed + metrics", report.samples, seconds_since(t0),
+               cpu_seconds_since(c0));
   }
   return 0;
 }
