@@ -14,6 +14,8 @@ option(SORA_BUILD_TOOLS "Build the host tools (sora-verify, ...)" ${SORA_IS_HOST
 option(SORA_BUILD_SIM "Build sora::host_sim (motion generators, gyro model, accuracy harness)"
   ${SORA_IS_HOST_TOP_LEVEL})
 option(SORA_SANITIZER_TESTS "Also build every test under ASan+UBSan" ON)
+option(SORA_BUILD_TARGET_IMAGES
+  "Cross builds only: also build the QEMU test, link-check and benchmark images (target/)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +32,10 @@ target_compile_options(sora_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
 
 add_subdirectory(lib)
+
+if(CMAKE_CROSSCOMPILING AND SORA_BUILD_TARGET_IMAGES)
+  add_subdirectory(target)
+endif()
 
 # Tools and tests use the simulator, so they bring it in whatever the option.
 if(SORA_BUILD_SIM OR SORA_BUILD_TOOLS OR SORA_BUILD_TESTS)

@@ -114,3 +114,6 @@ foreach(_t fixed_tests fixed_tests_sanitized)
     target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/tools/trig_error)
   endif()
 endforeach()
+
+# Cross builds, QEMU target tests, link check and benchmark (tests/target).
+add_subdirectory(target)

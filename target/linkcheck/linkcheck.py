@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""sora freestanding link check (issue 6), for one cross build directory.
+
+  linkcheck.py --core cortex-m0 --build <cross build dir> [--prefix arm-none-eabi-]
+
+Checks the minimal images target/sora_linkcheck_{empty,fixed,full}_{O2,Os}.elf,
+linked with -nostdlib (libgcc only):
+  * no symbol of an allocator, operator new/delete, the C++ ABI runtime
+    (__cxa_*), exception unwinding, libm or stdio, and no unwind sections;
+  * no .data/.bss in the core (libsora_core.a, libsora_core_os.a, and no sora::
+    object in RAM in any image): state lives in the caller's objects;
+  * on Cortex-M0/M0+, the fixed-point path (lc_fixed) adds <= 4096 bytes of
+    flash to the empty image at -Os.
+Reports text/data/bss per image, the core's share (image minus lc_empty), and
+the worst-case stack of every lc_* entry point from GCC's -fcallgraph-info=su
+call graph (own frames along the deepest path; libgcc helpers are not in the
+graph and are listed as such). Writes the report to <build>/linkcheck_report.txt.
+Exit status 0 only when every check passed.
+"""
+import argparse
+import glob
+import os
+import re
+import subprocess
+import sys
+
+FORBIDDEN = re.compile(
+    r"^(malloc|calloc|realloc|free|_malloc_r|_free_r|sbrk|_sbrk|"
+    r"_Zn[wa]\w*|_Zd[la]\w*|__cxa_\w+|__gxx_personality\w*|_Unwind_\w+|__aeabi_unwind_cpp_\w+|"
+    r"__gnu_unwind\w*|abort|__errno|_impure_ptr|_reent\w*|"
+    r"(sin|cos|tan|sqrt|atan2?|asin|acos|exp|log|pow|floor|ceil|fmod|sincos)[fl]?|"
+    r"printf|sprintf|snprintf|vprintf|puts|putchar|fputs|fwrite|fprintf|_write|_write_r|__sprint_r)$")
+FORBIDDEN_SECTIONS = re.compile(r"^(\.ARM\.extab|\.eh_frame|\.gcc_except_table)")
+FIXED_BUDGET_BYTES = 4096
+IMAGES = ["empty", "fixed", "full"]
+OPTS = ["O2", "Os"]
+
+
+def run(*cmd):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+
+
+def symbols(prefix, elf):
+    """(name, type) of every symbol, undefined ones included (raw names)."""
+    out = []
+    for line in run(prefix + "nm", "-a", elf).splitlines():
+        parts = line.split()
+        if len(parts) >= 2:
+            out.append((parts[-1], parts[-2]))
+    return out
+
+
+def section_sizes(prefix, path):
+    """{member: {section: size}} from size -A (an archive lists every member)."""
+    result, member = {}, None
+    for line in run(prefix + "size", "-A", path).splitlines():
+        m = re.match(r"^(\S+)\s+\(ex\s+(\S+)\):$", line) or re.match(r"^(\S+)\s*:$", line)
+        if m:
+            member = m.group(1)
+            result[member] = {}
+            continue
+        parts = line.split()
+        if member and len(parts) >= 2 and parts[0].startswith(".") and parts[1].isdigit():
+            result[member][parts[0]] = int(parts[1])
+    return result
+
+
+def berkeley(prefix, elf):
+    line = run(prefix + "size", "-B", elf).splitlines()[1].split()
+    return int(line[0]), int(line[1]), int(line[2])
+
+
+def parse_ci(path):
+    """GCC -fcallgraph-info=su: {title: (label, stack or None)}, edges."""
+    nodes, edges = {}, {}
+    text = open(path).read()
+    for m in re.finditer(r'node: \{ title: "([^"]+)" label: "([^"]*)"', text):
+        st = re.search(r"\\n(\d+) bytes \((static|dynamic[^)]*)\)", m.group(2))
+        kind = st.group(2) if st else None
+        nodes[m.group(1)] = (m.group(2).split("\\n")[0], int(st.group(1)) if st else None, kind)
+    for m in re.finditer(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', text):
+        edges.setdefault(m.group(1), set()).add(m.group(2))
+    return nodes, edges
+
+
+def worst_stack(nodes, edges, root):
+    """(bytes along the deepest path, external callees reached, problems)."""
+    externals, problems, memo = set(), [], {}
+
+    def visit(n, path):
+        if n in path:
+            problems.append("recursion through " + nodes.get(n, (n,))[0])
+            return 0
+        if n in memo:
+            return memo[n]
+        label, own, kind = nodes.get(n, (n, None, None))
+        if own is None:
+            externals.add(label)
+            return 0
+        if kind != "static":
+            problems.append("dynamic stack in " + label)
+        best = max((visit(c, path | {n}) for c in edges.get(n, ())), default=0)
+        memo[n] = own + best
+        return memo[n]
+
+    return visit(root, frozenset()), sorted(externals), problems
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--core", required=True)
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--prefix", default="arm-none-eabi-")
+    a = ap.parse_args()
+    tdir = os.path.join(a.build, "target")
+    failures, report = [], []
+
+    def out(line=""):
+        report.append(line)
+        print(line)
+
+    # 1. Forbidden symbols and sections in every image.
+    sizes = {}
+    for img in IMAGES:
+        for opt in OPTS:
+            elf = os.path.join(tdir, f"sora_linkcheck_{img}_{opt}.elf")
+            if not os.path.exists(elf):
+                failures.append(f"missing image {elf}")
+                continue
+            for name, typ in symbols(a.prefix, elf):
+                if FORBIDDEN.match(name):
+                    failures.append(f"{os.path.basename(elf)}: forbidden symbol {name} ({typ})")
+            for sec in section_sizes(a.prefix, elf).get(elf, {}):
+                if FORBIDDEN_SECTIONS.match(sec):
+                    failures.append(f"{os.path.basename(elf)}: unwind/exception section {sec}")
+            for line in run(a.prefix + "objdump", "-t", "-C", elf).splitlines():
+                m = re.match(r"^[0-9a-f]{8}\s.{7}\s(\S+)\s+[0-9a-f]{8}\s+(.*)$", line)
+                if m and re.match(r"^\.(s?bss|data)", m.group(1)) and m.group(2).startswith("sora::"):
+                    failures.append(f"{os.path.basename(elf)}: core object in RAM: {m.group(2)}")
+            sizes[(img, opt)] = berkeley(a.prefix, elf)
+
+    # 2. No .data/.bss in the core libraries.
+    for lib in ("lib/libsora_core.a", "target/libsora_core_os.a"):
+        path = os.path.join(a.build, lib)
+        for member, secs in section_sizes(a.prefix, path).items():
+            for sec, n in secs.items():
+                if n and re.match(r"^\.(s?bss|data)", sec):
+                    failures.append(f"{lib}({member}): {sec} is {n} bytes (the core must not own RAM)")
+
+    # 3. Sizes and the flash budget.
+    out(f"## {a.core}: image sizes (bytes; core = image minus lc_empty at the same -O)")
+    out()
+    out("| image | opt | text | data | bss | core text |")
+    out("|---|---|---:|---:|---:|---:|")
+    for img in IMAGES:
+        for opt in OPTS:
+            if (img, opt) not in sizes:
+                continue
+            t, d, b = sizes[(img, opt)]
+            core_text = t - sizes[("empty", opt)][0] if ("empty", opt) in sizes else t
+            out(f"| lc_{img} | -{opt} | {t} | {d} | {b} | {core_text} |")
+            print(f"core={a.core} image=lc_{img} opt={opt} text={t} data={d} bss={b} core_text={core_text}")
+    if a.core in ("cortex-m0", "cortex-m0plus") and ("fixed", "Os") in sizes:
+        fixed = sizes[("fixed", "Os")][0] - sizes[("empty", "Os")][0]
+        ok = fixed <= FIXED_BUDGET_BYTES
+        out()
+        out(f"fixed-point path at -Os: {fixed} bytes of flash (budget {FIXED_BUDGET_BYTES}): "
+            f"{'ok' if ok else 'OVER BUDGET'}")
+        if not ok:
+            failures.append(f"fixed-point path is {fixed} bytes at -Os, budget {FIXED_BUDGET_BYTES}")
+
+    # 4. Worst-case stack of the entry points.
+    out()
+    out(f"## {a.core}: worst-case stack of the entry points (bytes, own frames on the deepest path)")
+    out()
+    out("| entry point | -O2 | -Os | libgcc helpers called (frames not included) |")
+    out("|---|---:|---:|---|")
+    stacks = {}
+    for img in ("fixed", "full"):
+        for opt in OPTS:
+            cis = glob.glob(os.path.join(tdir, "CMakeFiles", f"sora_linkcheck_{img}_{opt}.dir", "**", "*.ci"),
+                            recursive=True)
+            if not cis:
+                failures.append(f"no -fcallgraph-info output for lc_{img} -{opt}")
+                continue
+            nodes, edges = parse_ci(cis[0])
+            for title, (label, _, _) in nodes.items():
+                if re.match(r"^(.*:)?lc_\w+$", title):
+                    root = title.split(":")[-1]
+                    depth, ext, problems = worst_stack(nodes, edges, title)
+                    failures += [f"{root} -{opt}: {p}" for p in problems]
+                    stacks.setdefault(root, {})[opt] = (depth, ext)
+    for root in sorted(stacks):
+        o2 = stacks[root].get("O2", (None, []))
+        os_ = stacks[root].get("Os", (None, []))
+        ext = sorted(set(o2[1]) | set(os_[1]))
+        out(f"| {root} | {o2[0]} | {os_[0]} | {', '.join(ext) if ext else '-'} |")
+        print(f"core={a.core} root={root} stack_O2={o2[0]} stack_Os={os_[0]}")
+
+    out()
+    if failures:
+        out("FAIL:")
+        for f in failures:
+            out("  " + f)
+    else:
+        out("PASS: no allocator/exception/libm/stdio symbols, no core .data/.bss, within budget")
+    with open(os.path.join(a.build, "linkcheck_report.txt"), "w") as f:
+        f.write("\n".join(report) + "\n")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,31 @@
+# sora — on-target checks, registered from the host build.
+#
+# For each core a CTest fixture cross-builds target/ (toolchain/arm-none-eabi.cmake,
+# build dir <build>/target-<core>) at test time, then runs the target test
+# image in QEMU, the freestanding link check and the benchmark image. Without
+# the cross tools or QEMU every one of these tests reports SKIPPED (CTest
+# SKIP_RETURN_CODE 77) and says what to install; with CI=true it fails instead.
+
+# The committed reference values must be what the generator prints now.
+add_executable(sora_gen_target_reference ${PROJECT_SOURCE_DIR}/target/tests/gen_reference.cpp)
+target_include_directories(sora_gen_target_reference PRIVATE ${PROJECT_SOURCE_DIR}/target/tests)
+target_link_libraries(sora_gen_target_reference PRIVATE sora::core sora_warnings)
+add_test(NAME target.reference_data_up_to_date
+  COMMAND sora_gen_target_reference --check ${PROJECT_SOURCE_DIR}/target/tests/reference_data.hpp)
+
+set(SORA_TARGET_CORES cortex-m0 cortex-m3 cortex-m4f cortex-m7 CACHE STRING
+  "Cores whose target tests run in QEMU from CTest")
+set(_step ${CMAKE_CURRENT_SOURCE_DIR}/target_step.sh)
+foreach(core IN LISTS SORA_TARGET_CORES)
+  set(_bin ${CMAKE_BINARY_DIR}/target-${core})
+  add_test(NAME target.${core}.build
+    COMMAND bash ${_step} build ${core} ${PROJECT_SOURCE_DIR} ${_bin} ${CMAKE_GENERATOR})
+  set_tests_properties(target.${core}.build PROPERTIES
+    FIXTURES_SETUP target_${core} SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS target)
+  foreach(step IN ITEMS test linkcheck)
+    add_test(NAME target.${core}.${step}
+      COMMAND bash ${_step} ${step} ${core} ${PROJECT_SOURCE_DIR} ${_bin})
+    set_tests_properties(target.${core}.${step} PROPERTIES
+      FIXTURES_REQUIRED target_${core} SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS target)
+  endforeach()
+endforeach()
