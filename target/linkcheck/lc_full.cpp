@@ -1,10 +1,11 @@
-// sora link check — everything a firmware may call: float integrator (rates
-// and raw), table sin/cos, atan2, isqrt, conversions (exp/log map, matrix,
+// sora link check — everything a firmware may call: fixed and float
+// integrators (rates and raw), table sin/cos, atan2, isqrt, conversions (exp/log map, matrix,
 // Euler). The image must link with -nostdlib (libgcc only) and contain no
 // allocator, exception, libm or stdio symbol.
 #include "lc_common.hpp"
 #include "sora/euler.hpp"
 #include "sora/fixed/fixed_math.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/trig.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
@@ -22,6 +23,15 @@ SORA_LC_ROOT sora::Status lc_float_update(sora::SoraIntegrator<float>& s, const 
 SORA_LC_ROOT sora::Status lc_float_update_raw(sora::SoraIntegrator<float>& s,
                                               const sora::Vec3<std::int16_t>& raw) {
   return s.update_raw(raw);
+}
+SORA_LC_ROOT sora::Status lc_fixed_update_raw(sora::SoraIntegratorFixed& s,
+                                              const sora::Vec3<std::int16_t>& raw) {
+  return s.update_raw(raw);
+}
+SORA_LC_ROOT sora::Status lc_fixed_update(sora::SoraIntegratorFixed& s,
+                                          const sora::Vec3<sora::Q<std::int32_t, 24>>& rate,
+                                          sora::FixedScale dt) {
+  return s.update(rate, dt);
 }
 SORA_LC_ROOT void lc_sincos_bam32(std::uint32_t a) {
   const sora::SinCosQ31 sc = sora::sincos_bam32(a);
@@ -46,7 +56,15 @@ int main() {
   (void)lc_float_update(f, {in_f(0), in_f(1), in_f(2)}, 1e-3f);
   (void)lc_float_update_raw(f, {static_cast<std::int16_t>(g_in[3]), static_cast<std::int16_t>(g_in[4]),
                                 static_cast<std::int16_t>(g_in[5])});
-  lc_sincos_bam32(static_cast<std::uint32_t>(g_in[6]));
+  sora::SoraIntegratorFixed x;
+  constexpr sora::FixedScale k = sora::FixedScale::from_double(1.0653e-6);
+  constexpr sora::FixedScale dt = sora::FixedScale::from_double(1e-3);
+  using Rate = sora::Q<std::int32_t, 24>;
+  (void)x.set_raw_scale(k);
+  (void)lc_fixed_update_raw(x, {static_cast<std::int16_t>(g_in[3]), static_cast<std::int16_t>(g_in[4]),
+                                static_cast<std::int16_t>(g_in[5])});
+  (void)lc_fixed_update(x, {Rate::from_raw(g_in[0]), Rate::from_raw(g_in[1]), Rate::from_raw(g_in[2])}, dt);
+  lc_sincos_bam32(static_cast<std::uint32_t>(g_in[6] ^ x.orientation().x.raw()));
   lc_atan2_isqrt(g_in[6], g_in[7]);
   lc_conversions({in_f(0), in_f(1), in_f(2)});
   g_out = static_cast<std::int32_t>(f.orientation().w * 1e6f);

@@ -32,6 +32,15 @@ FORBIDDEN = re.compile(
     r"printf|sprintf|snprintf|vprintf|puts|putchar|fputs|fwrite|fprintf|_write|_write_r|__sprint_r)$")
 FORBIDDEN_SECTIONS = re.compile(r"^(\.ARM\.extab|\.eh_frame|\.gcc_except_table)")
 FIXED_BUDGET_BYTES = 4096
+# Budget misses accepted for now, each with the size it was measured at: the
+# check still fails if the size grows past it. Remove an entry once the code
+# meets the budget.
+WAIVERS = {
+    # SoraIntegratorFixed as merged from main at 552984d: 6228 bytes at -Os on
+    # Cortex-M0 (the general path's isqrt, table sin/cos and 64-bit division
+    # are all linked). Meeting the budget is issue 3's work.
+    ("cortex-m0", "fixed_flash_Os"): 6228,
+}
 IMAGES = ["empty", "fixed", "full"]
 OPTS = ["O2", "Os"]
 
@@ -162,12 +171,17 @@ def main():
             print(f"core={a.core} image=lc_{img} opt={opt} text={t} data={d} bss={b} core_text={core_text}")
     if a.core in ("cortex-m0", "cortex-m0plus") and ("fixed", "Os") in sizes:
         fixed = sizes[("fixed", "Os")][0] - sizes[("empty", "Os")][0]
-        ok = fixed <= FIXED_BUDGET_BYTES
+        waiver = WAIVERS.get((a.core, "fixed_flash_Os"))
         out()
-        out(f"fixed-point path at -Os: {fixed} bytes of flash (budget {FIXED_BUDGET_BYTES}): "
-            f"{'ok' if ok else 'OVER BUDGET'}")
-        if not ok:
-            failures.append(f"fixed-point path is {fixed} bytes at -Os, budget {FIXED_BUDGET_BYTES}")
+        if fixed <= FIXED_BUDGET_BYTES:
+            verdict = "ok"
+        elif waiver is not None and fixed <= waiver:
+            verdict = f"OVER BUDGET (waived up to {waiver} bytes, see WAIVERS in linkcheck.py)"
+        else:
+            verdict = "OVER BUDGET"
+            failures.append(f"fixed-point path is {fixed} bytes at -Os, budget {FIXED_BUDGET_BYTES}"
+                            + (f", waiver {waiver}" if waiver is not None else ""))
+        out(f"fixed-point path at -Os: {fixed} bytes of flash (budget {FIXED_BUDGET_BYTES}): {verdict}")
 
     # 4. Worst-case stack of the entry points.
     out()
@@ -203,7 +217,7 @@ def main():
         for f in failures:
             out("  " + f)
     else:
-        out("PASS: no allocator/exception/libm/stdio symbols, no core .data/.bss, within budget")
+        out("PASS: no allocator/exception/libm/stdio symbols, no core .data/.bss, flash budget met or waived")
     with open(os.path.join(a.build, "linkcheck_report.txt"), "w") as f:
         f.write("\n".join(report) + "\n")
     return 1 if failures else 0

@@ -18,6 +18,7 @@
 
 #include "scenario.hpp"
 #include "sora/fixed/fixed_math.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/trig.hpp"
 
 namespace {
@@ -133,7 +134,72 @@ std::string generate() {
       row(o, v, 4);
     }
   }
-  o << "};\n\n}  // namespace sora_target::ref\n";
+  o << "};\n\n";
+
+  o << "// The same for the rate path's input: phi = (raw * kRateQ24PerLsb * 2^-24 rad/s) * kDtS.\n"
+       "inline constexpr double integrator_rate_quat[kCheckpoints][4] = {\n";
+  const double rate_per_lsb = static_cast<double>(kRateQ24PerLsb) / 16777216.0;
+  q = {1, 0, 0, 0};
+  for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
+    const RawGyro r = scenario_raw(i);
+    const double c = rate_per_lsb * kDtS;
+    q = mul(q, exp_map(c * r.x, c * r.y, c * r.z));
+    const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    q = {q.w / n, q.x / n, q.y / n, q.z / n};
+    if ((i + 1) % kCheckpointEvery == 0) {
+      const double v[4] = {q.w, q.x, q.y, q.z};
+      row(o, v, 4);
+    }
+  }
+  o << "};\n\n";
+
+  // The host core's fixed integrator on the same stream: raw path and rate
+  // path, FNV-1a of the Q2.30 words (w, x, y, z) at every checkpoint, and the
+  // final words; then the long norm-drift run.
+  sora::SoraIntegratorFixed fr, fq;
+  (void)fr.set_raw_scale(sora::FixedScale::from_double(kRawScaleRadPerLsb));
+  const sora::FixedScale dt = sora::FixedScale::from_double(kDtS);
+  Fnv1a hr, hq;
+  auto add = [](Fnv1a& h, const sora::Quat<sora::Q2_30>& quat) {
+    h.add(static_cast<std::uint32_t>(quat.w.raw()));
+    h.add(static_cast<std::uint32_t>(quat.x.raw()));
+    h.add(static_cast<std::uint32_t>(quat.y.raw()));
+    h.add(static_cast<std::uint32_t>(quat.z.raw()));
+  };
+  using Rate = sora::Q<std::int32_t, 24>;
+  for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
+    const RawGyro r = scenario_raw(i);
+    (void)fr.update_raw({r.x, r.y, r.z});
+    (void)fq.update(sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb), Rate::from_raw(r.y * kRateQ24PerLsb),
+                                     Rate::from_raw(r.z * kRateQ24PerLsb)},
+                    dt);
+    if ((i + 1) % kCheckpointEvery == 0) {
+      add(hr, fr.orientation());
+      add(hq, fq.orientation());
+    }
+  }
+  auto words = [&](const sora::Quat<sora::Q2_30>& quat) {
+    std::snprintf(buf, sizeof buf, "{%d, %d, %d, %d}", static_cast<int>(quat.w.raw()), static_cast<int>(quat.x.raw()),
+                  static_cast<int>(quat.y.raw()), static_cast<int>(quat.z.raw()));
+    return std::string(buf);
+  };
+  std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(hr.h));
+  o << "// SoraIntegratorFixed on the host: raw path (update_raw, k = kRawScaleRadPerLsb) and\n"
+       "// rate path (update, Q8.24 rate = raw * kRateQ24PerLsb, dt = kDtS).\n"
+       "inline constexpr std::uint32_t fixed_raw_hash = " << buf << ";\n";
+  o << "inline constexpr std::int32_t fixed_raw_final[4] = " << words(fr.orientation()) << ";\n";
+  std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(hq.h));
+  o << "inline constexpr std::uint32_t fixed_rate_hash = " << buf << ";\n";
+  o << "inline constexpr std::int32_t fixed_rate_final[4] = " << words(fq.orientation()) << ";\n";
+  sora::SoraIntegratorFixed fd;
+  (void)fd.set_raw_scale(sora::FixedScale::from_double(kRawScaleRadPerLsb * kDriftScaleFactor));
+  for (std::uint32_t i = 0; i < kFixedDriftSamples; ++i) {
+    const RawGyro r = scenario_raw(i * 7u);
+    (void)fd.update_raw({r.x, r.y, r.z});
+  }
+  o << "// ... and after kFixedDriftSamples of scenario_raw(7 i) at kDriftScaleFactor times the scale.\n"
+       "inline constexpr std::int32_t fixed_drift_final[4] = " << words(fd.orientation()) << ";\n";
+  o << "\n}  // namespace sora_target::ref\n";
   return o.str();
 }
 

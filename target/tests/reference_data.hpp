@@ -1151,4 +1151,22 @@ inline constexpr double integrator_quat[kCheckpoints][4] = {
     {-0x1.9f23d76915862p-2, 0x1.ba718a80d2a26p-1, -0x1.2b2b2cab62cefp-2, 0x1.e72296570eacp-5},
 };
 
+// The same for the rate path's input: phi = (raw * kRateQ24PerLsb * 2^-24 rad/s) * kDtS.
+inline constexpr double integrator_rate_quat[kCheckpoints][4] = {
+    {-0x1.0092f3a10dc9dp-2, 0x1.e46a7c2f3db23p-1, -0x1.915f8e9692eadp-3, 0x1.ef71437f885dep-5},
+    {-0x1.4f8dbe0522809p-1, 0x1.d2dafedbd8c2ep-4, 0x1.63f053be909b6p-1, -0x1.16ecc9b6a508ap-2},
+    {-0x1.ea0f2f2c889a7p-2, 0x1.a23269c50b6fcp-1, 0x1.5f3a36994fd8cp-4, -0x1.3e0bbb74c9858p-2},
+    {-0x1.f7029ba826a5ep-1, 0x1.623de01987bdcp-4, -0x1.a8baa0a3ba1bep-5, 0x1.417af1b5c6002p-3},
+    {-0x1.9f3d5d7c4d22ap-2, 0x1.ba68e35e3c32ap-1, -0x1.2b337d8d1166ep-2, 0x1.e846f088fa3bp-5},
+};
+
+// SoraIntegratorFixed on the host: raw path (update_raw, k = kRawScaleRadPerLsb) and
+// rate path (update, Q8.24 rate = raw * kRateQ24PerLsb, dt = kDtS).
+inline constexpr std::uint32_t fixed_raw_hash = 0x39535e59u;
+inline constexpr std::int32_t fixed_raw_final[4] = {-435305849, 927871310, -313701067, 63849776};
+inline constexpr std::uint32_t fixed_rate_hash = 0x15d8440eu;
+inline constexpr std::int32_t fixed_rate_final[4] = {-435410390, 927800429, -313735128, 63999454};
+// ... and after kFixedDriftSamples of scenario_raw(7 i) at kDriftScaleFactor times the scale.
+inline constexpr std::int32_t fixed_drift_final[4] = {-671595438, -547204968, 378277, 634387620};
+
 }  // namespace sora_target::ref

@@ -45,6 +45,12 @@ constexpr RawGyro scenario_raw(std::uint32_t i) {
 /// k = (2000 * pi / 180 / 32768) rad/s per LSB * 1e-3 s.
 inline constexpr double kRawScaleRadPerLsb = 2000.0 * 3.14159265358979323846 / 180.0 / 32768.0 * 1e-3;
 
+/// The rate path's input: rate = raw * kRateQ24PerLsb in Q8.24 rad/s (an
+/// integer, so host and target agree), held for dt = 1 ms.
+inline constexpr std::int32_t kRateQ24PerLsb =
+    static_cast<std::int32_t>(kRawScaleRadPerLsb / 1e-3 * 16777216.0 + 0.5);
+inline constexpr double kDtS = 1e-3;
+
 /// Integrator run length and checkpoint spacing (samples).
 inline constexpr std::uint32_t kIntegratorSamples = 5000;
 inline constexpr std::uint32_t kCheckpointEvery = 1000;
@@ -73,6 +79,11 @@ constexpr std::uint32_t sincos_hash_angle(std::uint32_t j) { return j * 65537u +
 inline constexpr int kAtan2RefCount = 64;
 constexpr std::int32_t atan2_ref_y(std::uint32_t k) { return static_cast<std::int32_t>(mix32(2 * k + 11u)); }
 constexpr std::int32_t atan2_ref_x(std::uint32_t k) { return static_cast<std::int32_t>(mix32(2 * k + 12u)); }
+
+/// Norm-drift run of the fixed integrator: samples, and the raw-scale
+/// multiplier (8x: rates up to ~7000 deg/s).
+inline constexpr std::uint32_t kFixedDriftSamples = 100000;
+inline constexpr double kDriftScaleFactor = 8.0;
 
 /// FNV-1a over 32-bit words.
 struct Fnv1a {

@@ -1,7 +1,7 @@
 // sora target tests — the core's target-safe test subset (no GoogleTest, no
-// libc): conversions, the sin/cos error sweep, atan2 and isqrt, the float and
-// double integrators against an exact double-precision integration, and
-// norm drift over a long run. Results go out over semihosting; the exit
+// libc): conversions, the sin/cos error sweep, atan2 and isqrt, the fixed,
+// float and double integrators against an exact double-precision
+// integration, and norm drift over a long run. Results go out over semihosting; the exit
 // status (QEMU's) is 0 only when every check passed.
 //
 // The reference values (reference_data.hpp) come from gen_reference.cpp on
@@ -14,6 +14,7 @@
 #include "semihost.hpp"
 #include "sora/euler.hpp"
 #include "sora/fixed/fixed_math.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/trig.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
@@ -209,6 +210,82 @@ void test_norm_drift(std::uint32_t samples, double tol) {
   check_error("| |q|^2 - 1 | over the run", e, tol);
 }
 
+void add_quat(Fnv1a& h, const sora::Quat<sora::Q2_30>& q) {
+  h.add(static_cast<std::uint32_t>(q.w.raw()));
+  h.add(static_cast<std::uint32_t>(q.x.raw()));
+  h.add(static_cast<std::uint32_t>(q.y.raw()));
+  h.add(static_cast<std::uint32_t>(q.z.raw()));
+}
+
+std::uint32_t words_differ(const sora::Quat<sora::Q2_30>& q, const std::int32_t (&w)[4]) {
+  return (q.w.raw() != w[0]) + (q.x.raw() != w[1]) + (q.y.raw() != w[2]) + (q.z.raw() != w[3]);
+}
+
+std::int64_t norm_sq_error_lsb(const sora::Quat<sora::Q2_30>& q) {
+  // |q|^2 - 1 in LSB of Q2.30: sum of raw^2 (each < 2^62 / 4) is 2^60 at unit.
+  const std::int64_t c[4] = {q.w.raw(), q.x.raw(), q.y.raw(), q.z.raw()};
+  std::int64_t sum = 0;
+  for (std::int64_t v : c) sum += (v * v) >> 30;
+  return sum - (std::int64_t{1} << 30);
+}
+
+void test_fixed_integrator() {
+  write("SoraIntegratorFixed update_raw / update vs exact exp map and the host\n");
+  sora::SoraIntegratorFixed fr, fq;
+  constexpr sora::FixedScale k = sora::FixedScale::from_double(kRawScaleRadPerLsb);
+  constexpr sora::FixedScale dt = sora::FixedScale::from_double(kDtS);
+  (void)fr.set_raw_scale(k);
+  using Rate = sora::Q<std::int32_t, 24>;
+  Fnv1a hr, hq;
+  double er = 0, eq = 0;
+  std::uint32_t not_ok = 0;
+  for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
+    const RawGyro r = scenario_raw(i);
+    if (fr.update_raw({r.x, r.y, r.z}) != sora::Status::ok) ++not_ok;
+    if (fq.update(sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb), Rate::from_raw(r.y * kRateQ24PerLsb),
+                                   Rate::from_raw(r.z * kRateQ24PerLsb)},
+                  dt) != sora::Status::ok) {
+      ++not_ok;
+    }
+    if ((i + 1) % kCheckpointEvery == 0) {
+      add_quat(hr, fr.orientation());
+      add_quat(hq, fq.orientation());
+      const double* rq = ref::integrator_quat[(i + 1) / kCheckpointEvery - 1];
+      const sora::Quat<double> qr{rq[0], rq[1], rq[2], rq[3]};
+      const double ar = sora::angle_between(fr.orientation_as<double>(), qr);
+      const double* rr = ref::integrator_rate_quat[(i + 1) / kCheckpointEvery - 1];
+      const double aq = sora::angle_between(fq.orientation_as<double>(), {rr[0], rr[1], rr[2], rr[3]});
+      er = ar > er ? ar : er;
+      eq = aq > eq ? aq : eq;
+    }
+  }
+  check_equal_u32("update_raw/update statuses other than ok", not_ok, 0);
+  // Issue 3's claim is 1e-5 rad over 10^6 samples; these are 5000.
+  check_error("raw path: angle to exact at 5 checkpoints (rad)", er, 1e-6);
+  check_error("rate path: angle to exact at 5 checkpoints (rad)", eq, 1e-6);
+  check_equal_u32("raw path Q2.30 words bit-identical to host (FNV-1a)", hr.h, ref::fixed_raw_hash);
+  check_equal_u32("rate path Q2.30 words bit-identical to host (FNV-1a)", hq.h, ref::fixed_rate_hash);
+  check_equal_u32("raw path final words differing from host", words_differ(fr.orientation(), ref::fixed_raw_final), 0);
+  check_equal_u32("rate path final words differing from host", words_differ(fq.orientation(), ref::fixed_rate_final),
+                  0);
+
+  write("norm drift, fixed, 100000 samples\n");
+  sora::SoraIntegratorFixed fd;
+  (void)fd.set_raw_scale(sora::FixedScale::from_double(kRawScaleRadPerLsb * kDriftScaleFactor));
+  std::int64_t worst = 0;
+  for (std::uint32_t i = 0; i < kFixedDriftSamples; ++i) {
+    const RawGyro r = scenario_raw(i * 7u);
+    (void)fd.update_raw({r.x, r.y, r.z});
+    if (i % 256 == 255) {
+      const std::int64_t e = norm_sq_error_lsb(fd.orientation());
+      const std::int64_t a = e < 0 ? -e : e;
+      worst = a > worst ? a : worst;
+    }
+  }
+  check_error("| |q|^2 - 1 | over the run (LSB of Q2.30)", static_cast<double>(worst), 8.0);
+  check_equal_u32("final words differing from host", words_differ(fd.orientation(), ref::fixed_drift_final), 0);
+}
+
 }  // namespace
 
 int main() {
@@ -221,6 +298,7 @@ int main() {
   // rotation, plus ~sqrt(N) ulps of step rounding; double: ~1e-13 either way.
   test_integrator<float>("float", 2e-5);
   test_integrator<double>("double", 1e-11);
+  test_fixed_integrator();
   write("norm drift, float, 100000 samples\n");
   test_norm_drift<float>(100000, 8 * 1.1920929e-7);  // a few ulps of 1
   write("norm drift, double, 20000 samples\n");
