@@ -26,6 +26,7 @@
 
 #include "scenario.hpp"
 #include "semihost.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
 #include "sora/quat.hpp"
 #include "sora/vec3.hpp"
@@ -55,6 +56,9 @@ constexpr float kDt = 1e-3f;
 
 sora::Vec3<std::int16_t> g_raw[kRing];
 sora::Vec3<float> g_rate[kRing];
+using RateQ = sora::Q<std::int32_t, 24>;  // Q8.24 rad/s
+sora::Vec3<RateQ> g_rate_q[kRing];
+constexpr sora::FixedScale kDtFixed = sora::FixedScale::from_double(1e-3);
 
 struct QuatF {
   float w, x, y, z;
@@ -62,12 +66,21 @@ struct QuatF {
 
 struct State {
   sora::SoraIntegrator<float> f;
+  sora::SoraIntegratorFixed x;
   QuatF q{1, 0, 0, 0};
 };
 
 // ---- the measured wrappers -------------------------------------------------
 
 __attribute__((noinline)) void impl_empty(State&, std::uint32_t) { __asm__ volatile(""); }
+
+__attribute__((noinline)) void impl_fixed_update(State& s, std::uint32_t i) {
+  (void)s.x.update(g_rate_q[i], kDtFixed);
+}
+
+__attribute__((noinline)) void impl_fixed_update_raw(State& s, std::uint32_t i) {
+  (void)s.x.update_raw(g_raw[i]);
+}
 
 __attribute__((noinline)) void impl_float_update(State& s, std::uint32_t i) {
   (void)s.f.update(g_rate[i], kDt);
@@ -180,6 +193,8 @@ std::uint32_t tenths_per_update(std::uint32_t ticks) {
 void report(const char* name, Impl f) {
   State s;
   (void)s.f.set_raw_scale(static_cast<float>(kRawScaleRadPerLsb));
+  constexpr sora::FixedScale k = sora::FixedScale::from_double(kRawScaleRadPerLsb);
+  (void)s.x.set_raw_scale(k);
   (void)measure_ticks(f, s);  // warm-up (and state off the identity)
   const std::uint32_t ticks = measure_ticks(f, s);
   const std::uint32_t t = tenths_per_update(ticks);
@@ -203,6 +218,8 @@ int main() {
     g_raw[i] = {r.x, r.y, r.z};
     const float k = static_cast<float>(kRawScaleRadPerLsb) / kDt;  // rad/s per LSB
     g_rate[i] = {k * static_cast<float>(r.x), k * static_cast<float>(r.y), k * static_cast<float>(r.z)};
+    g_rate_q[i] = {RateQ::from_raw(r.x * kRateQ24PerLsb), RateQ::from_raw(r.y * kRateQ24PerLsb),
+                   RateQ::from_raw(r.z * kRateQ24PerLsb)};
   }
   systick_start();
   const std::uint32_t empty = empty_interval_ticks();
@@ -225,6 +242,8 @@ int main() {
   write(" ticks per ");
   write_u32(kUpdates);
   write(" calls\n");
+  report("fixed_update", impl_fixed_update);
+  report("fixed_update_raw", impl_fixed_update_raw);
   report("float_update", impl_float_update);
   report("float_update_raw", impl_float_update_raw);
   report("naive_libm", impl_naive_libm);

@@ -5,6 +5,7 @@
 # image in QEMU, the freestanding link check and the benchmark image. Without
 # the cross tools or QEMU every one of these tests reports SKIPPED (CTest
 # SKIP_RETURN_CODE 77) and says what to install; with CI=true it fails instead.
+# target.benchmark_budget compares the benchmark with docs/benchmark.md.
 
 # The committed reference values must be what the generator prints now.
 add_executable(sora_gen_target_reference ${PROJECT_SOURCE_DIR}/target/tests/gen_reference.cpp)
@@ -22,10 +23,18 @@ foreach(core IN LISTS SORA_TARGET_CORES)
     COMMAND bash ${_step} build ${core} ${PROJECT_SOURCE_DIR} ${_bin} ${CMAKE_GENERATOR})
   set_tests_properties(target.${core}.build PROPERTIES
     FIXTURES_SETUP target_${core} SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS target)
-  foreach(step IN ITEMS test linkcheck)
+  foreach(step IN ITEMS test linkcheck bench)
     add_test(NAME target.${core}.${step}
       COMMAND bash ${_step} ${step} ${core} ${PROJECT_SOURCE_DIR} ${_bin})
     set_tests_properties(target.${core}.${step} PROPERTIES
       FIXTURES_REQUIRED target_${core} SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS target)
   endforeach()
+  set_tests_properties(target.${core}.bench PROPERTIES FIXTURES_SETUP target_bench)
 endforeach()
+
+# Fails when an update costs > 10% more instructions than docs/benchmark.md says.
+list(JOIN SORA_TARGET_CORES " " _cores)
+add_test(NAME target.benchmark_budget
+  COMMAND bash ${_step} budget "${_cores}" ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(target.benchmark_budget PROPERTIES
+  FIXTURES_REQUIRED target_bench SKIP_RETURN_CODE 77 TIMEOUT 60 LABELS target)

@@ -4,6 +4,7 @@
 #   target_step.sh test      <core> <source dir> <cross build dir>
 #   target_step.sh linkcheck <core> <source dir> <cross build dir>
 #   target_step.sh bench     <core> <source dir> <cross build dir>
+#   target_step.sh budget    "<cores>" <source dir> <host build dir>
 # Exits 77 (CTest SKIP_RETURN_CODE) when the cross tools or QEMU are missing,
 # saying which — except with CI=true, where a missing tool is a failure.
 set -euo pipefail
@@ -63,6 +64,12 @@ case $step in
     echo "$out"
     [[ $rc -eq 0 ]] || { echo "bench: QEMU exit status $rc" >&2; exit 1; }
     grep '^core=' <<<"$out" >"$bin/bench_results.txt"
+    ;;
+  budget)
+    need arm-none-eabi-g++ qemu-system-arm python3
+    # shellcheck disable=SC2086  # $core is the list of cores here
+    python3 "$src/tools/target_bench/sora_target_bench.py" check --build-root "$bin" \
+      --table "$src/docs/benchmark.md" --cores $core
     ;;
   *)
     echo "target_step.sh: unknown step '$step'" >&2
