@@ -32,6 +32,17 @@ foreach(core IN LISTS SORA_TARGET_CORES)
   set_tests_properties(target.${core}.bench PROPERTIES FIXTURES_SETUP target_bench)
 endforeach()
 
+# The remaining listed cores: the cross build alone (sora::core, and the
+# images where QEMU has a board for the core), to prove they compile.
+set(SORA_TARGET_BUILD_ONLY_CORES cortex-m0plus cortex-m33 CACHE STRING
+  "Cores that CTest only cross-builds")
+foreach(core IN LISTS SORA_TARGET_BUILD_ONLY_CORES)
+  add_test(NAME target.${core}.build
+    COMMAND bash ${_step} build ${core} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/target-${core}
+            ${CMAKE_GENERATOR})
+  set_tests_properties(target.${core}.build PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS target)
+endforeach()
+
 # Fails when an update costs > 10% more instructions than docs/benchmark.md says.
 list(JOIN SORA_TARGET_CORES " " _cores)
 add_test(NAME target.benchmark_budget
