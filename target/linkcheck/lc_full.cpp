@@ -1,11 +1,14 @@
 // sora link check — everything a firmware may call: fixed and float
-// integrators (rates and raw), table sin/cos, atan2, isqrt, conversions (exp/log map, matrix,
+// integrators (rates and raw), fixed-point conversions (log/exp map, matrix,
+// Euler), table sin/cos, atan2, isqrt, conversions (exp/log map, matrix,
 // Euler). The image must link with -nostdlib (libgcc only) and contain no
 // allocator, exception, libm or stdio symbol.
 #include "lc_common.hpp"
 #include "sora/euler.hpp"
+#include "sora/fixed/euler_fixed.hpp"
 #include "sora/fixed/fixed_math.hpp"
 #include "sora/fixed/integrator_fixed.hpp"
+#include "sora/fixed/rotation_fixed.hpp"
 #include "sora/fixed/trig.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
@@ -49,6 +52,14 @@ SORA_LC_ROOT void lc_conversions(const sora::Vec3<float>& phi) {
       sora::euler_from_quat(q, {sora::EulerAxes::zyx, sora::EulerFrame::body});
   g_out = static_cast<std::int32_t>(1e6f * (back.x + m.m[0][1] + e.a2));
 }
+SORA_LC_ROOT void lc_fixed_conversions(const sora::Quat<sora::Q2_30>& q) {
+  const sora::Vec3<sora::Q4_28> phi = sora::rotation_vector_from_quat(q);
+  const sora::Quat<sora::Q2_30> a = sora::quat_from_rotation_vector(phi);
+  const sora::Quat<sora::Q2_30> b = sora::quat_from_matrix(sora::matrix_from_quat(a));
+  const sora::EulerConvention conv{sora::EulerAxes::zyx, sora::EulerFrame::body};
+  const sora::Quat<sora::Q2_30> c = sora::quat_from_euler_bam(sora::euler_bam_from_quat(b, conv), conv);
+  g_out = c.w.raw() ^ c.x.raw();
+}
 
 int main() {
   sora::SoraIntegrator<float> f;  // state lives in the caller's objects
@@ -67,6 +78,7 @@ int main() {
   lc_sincos_bam32(static_cast<std::uint32_t>(g_in[6] ^ x.orientation().x.raw()));
   lc_atan2_isqrt(g_in[6], g_in[7]);
   lc_conversions({in_f(0), in_f(1), in_f(2)});
+  lc_fixed_conversions(x.orientation());
   g_out = static_cast<std::int32_t>(f.orientation().w * 1e6f);
   return 0;
 }
