@@ -138,8 +138,8 @@ def render(res, cores, linkcheck):
         o.append("## Freestanding link check: sizes and static stack\n")
         o.append("From `target/linkcheck/linkcheck.py` (CTest `target.<core>.linkcheck`): minimal `-nostdlib` "
                  "images (libgcc only). `lc_fixed` is SoraIntegratorFixed (raw and rate paths, with the sine "
-                 "table, isqrt and everything they call); `lc_full` adds the float integrator, atan2, isqrt and "
-                 "the conversions. The static stack is the deepest path of own frames in GCC's "
+                 "table, isqrt and everything they call); `lc_full` adds the float integrator, atan2, isqrt, the float and "
+                 "fixed-point conversions (log/exp map, matrix, Euler). The static stack is the deepest path of own frames in GCC's "
                  "`-fcallgraph-info=su` graph, libgcc helpers excluded.\n")
         for c in cores:
             if c in linkcheck:
