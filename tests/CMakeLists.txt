@@ -135,3 +135,6 @@ if(TARGET sora_sim)
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sora_sim_cli
             -P ${CMAKE_CURRENT_SOURCE_DIR}/sora_sim_cli_test.cmake)
 endif()
+
+# Cross builds, QEMU target tests, link check and benchmark (tests/target).
+add_subdirectory(target)
