@@ -30,6 +30,7 @@ target_compile_options(sora_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
 
 add_subdirectory(lib)
+add_subdirectory(port)
 
 # Tools and tests use the simulator, so they bring it in whatever the option.
 if(SORA_BUILD_SIM OR SORA_BUILD_TOOLS OR SORA_BUILD_TESTS)

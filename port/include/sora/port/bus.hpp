@@ -1,0 +1,236 @@
+// sora::port — the bus seam.
+//
+// Two layers, after Pigweed's pw_spi/pw_i2c and its register-device helper:
+//
+//  * Platform devices (SpiDevice, I2cDevice, Delay): what the firmware
+//    implements, one function each: a full-duplex SPI transfer with chip
+//    select, an I2C write-then-read, a delay. C firmware fills the structs in
+//    sora/port/sora_port.h instead (see c_platform.hpp).
+//  * RegisterBus: what drivers use, "read N bytes at register R" and "write N
+//    bytes at register R". SpiRegisterBus and I2cRegisterBus turn those into
+//    wire frames and own each chip family's conventions (SPI read bit, ST's
+//    multi-byte bit, I2C address and auto-increment bit); BankedRegisterBus
+//    adds register-bank selection on top.
+//
+// Public methods are non-virtual and check their arguments; the private
+// virtual hooks do the work. Every call returns a [[nodiscard]] Status:
+//   ok, invalid_argument (bad register/length/address, nothing sent),
+//   unavailable (bus error or NACK), deadline_exceeded (bus timeout),
+//   data_loss (the transfer was cut short).
+// On any non-ok status the contents of an output buffer are unspecified.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "sora/port/span.hpp"
+#include "sora/status.hpp"
+
+namespace sora::port {
+
+/// Platform: one SPI device (its chip select) on a bus.
+class SpiDevice {
+ public:
+  /// Asserts chip select, clocks tx out while clocking rx in (tx.size() ==
+  /// rx.size() >= 1, else invalid_argument without a transfer), releases
+  /// chip select. Returns the platform's status.
+  [[nodiscard]] Status transfer(ConstByteSpan tx, ByteSpan rx) {
+    if (tx.empty() || tx.size() != rx.size()) return Status::invalid_argument;
+    return do_transfer(tx, rx);
+  }
+
+ protected:
+  ~SpiDevice() = default;
+
+ private:
+  virtual Status do_transfer(ConstByteSpan tx, ByteSpan rx) = 0;
+};
+
+/// Platform: an I2C controller.
+class I2cDevice {
+ public:
+  /// START, address+W, tx, then if rx is not empty repeated START,
+  /// address+R, rx; STOP. tx must not be empty. A NACK is unavailable.
+  [[nodiscard]] Status write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) {
+    if (tx.empty() || address_7bit > 0x7F) return Status::invalid_argument;
+    return do_write_read(address_7bit, tx, rx);
+  }
+
+ protected:
+  ~I2cDevice() = default;
+
+ private:
+  virtual Status do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) = 0;
+};
+
+/// Platform: waits at least the given time. Only used by reset/configure.
+class Delay {
+ public:
+  void delay_us(std::uint32_t microseconds) { do_delay_us(microseconds); }
+
+ protected:
+  ~Delay() = default;
+
+ private:
+  virtual void do_delay_us(std::uint32_t microseconds) = 0;
+};
+
+/// What drivers talk to: byte-wide registers with an 8-bit address.
+class RegisterBus {
+ public:
+  /// Reads out.size() >= 1 consecutive registers starting at reg (or
+  /// out.size() bytes from one FIFO port register, which does not advance).
+  [[nodiscard]] Status read(std::uint8_t reg, ByteSpan out) {
+    if (out.empty()) return Status::invalid_argument;
+    return do_read(reg, out);
+  }
+  /// Writes data.size() >= 1 consecutive registers starting at reg.
+  [[nodiscard]] Status write(std::uint8_t reg, ConstByteSpan data) {
+    if (data.empty()) return Status::invalid_argument;
+    return do_write(reg, data);
+  }
+  [[nodiscard]] Status read_u8(std::uint8_t reg, std::uint8_t& value) {
+    std::uint8_t v[1] = {0};
+    const Status s = read(reg, v);
+    if (s == Status::ok) value = v[0];
+    return s;
+  }
+  [[nodiscard]] Status write_u8(std::uint8_t reg, std::uint8_t value) {
+    const std::uint8_t v[1] = {value};
+    return write(reg, ConstByteSpan(v));
+  }
+
+ protected:
+  ~RegisterBus() = default;
+
+ private:
+  virtual Status do_read(std::uint8_t reg, ByteSpan out) = 0;
+  virtual Status do_write(std::uint8_t reg, ConstByteSpan data) = 0;
+};
+
+/// How a chip frames its register address on SPI.
+struct SpiConventions {
+  /// Set in the address byte for a read, clear for a write (every supported
+  /// chip: bit 7).
+  std::uint8_t read_bit = 0x80;
+  /// Set in the address byte of a transfer longer than one byte, where the
+  /// chip needs it to auto-increment (ST L3GD20H / I3G4250D: the MS bit,
+  /// bit 6, DocID023469 §5.2). 0 when the chip auto-increments by itself
+  /// (InvenSense, Bosch) or by a register bit (LSM6DSO IF_INC).
+  std::uint8_t multi_byte_bit = 0x00;
+};
+
+/// Bit 7 = read, no multi-byte bit: ICM-42688-P, MPU-6500, BMI088 gyro, LSM6DSO.
+inline constexpr SpiConventions spi_read_bit7{0x80, 0x00};
+/// Bit 7 = read, bit 6 = auto-increment: L3GD20H, I3G4250D.
+inline constexpr SpiConventions spi_st_ms_bit6{0x80, 0x40};
+
+/// How a chip frames its register address on I2C.
+struct I2cConventions {
+  /// Or-ed into the sub-address of a multi-byte transfer to auto-increment
+  /// (L3GD20H / I3G4250D: MSb of SUB, DocID023469 §5.1.1). 0 otherwise.
+  std::uint8_t auto_increment_bit = 0x00;
+};
+inline constexpr I2cConventions i2c_plain{0x00};
+inline constexpr I2cConventions i2c_st_sub_msb{0x80};
+
+/// Register bus over one SPI device. A read is one full-duplex transfer of
+/// 1 + N bytes: [reg | read_bit (| multi_byte_bit)] then N dummy bytes, the
+/// data arriving in rx[1..N]; a write is [reg (| multi_byte_bit)] + data.
+/// Register addresses must leave the convention bits free (reg <= 0x7F, or
+/// <= 0x3F with a multi-byte bit), else invalid_argument.
+class SpiRegisterBus final : public RegisterBus {
+ public:
+  /// Largest burst (data bytes) one transaction carries; the frame lives on
+  /// the stack (2 * (1 + max_burst_bytes) bytes).
+  static constexpr std::size_t max_burst_bytes = 64;
+
+  explicit SpiRegisterBus(SpiDevice& device, SpiConventions conventions = spi_read_bit7)
+      : device_(device), conv_(conventions) {}
+
+ private:
+  Status do_read(std::uint8_t reg, ByteSpan out) override;
+  Status do_write(std::uint8_t reg, ConstByteSpan data) override;
+  bool address_ok(std::uint8_t reg) const {
+    return (reg & (conv_.read_bit | conv_.multi_byte_bit)) == 0;
+  }
+
+  SpiDevice& device_;
+  SpiConventions conv_;
+};
+
+/// Register bus over I2C at one 7-bit address. A read is write_read([reg],
+/// out); a write is one write of [reg, data...].
+class I2cRegisterBus final : public RegisterBus {
+ public:
+  /// Largest write burst (data bytes); reads are not limited.
+  static constexpr std::size_t max_write_bytes = 32;
+
+  /// address_7bit must be a general 7-bit address (0x08..0x77); others make
+  /// every transfer fail with invalid_argument.
+  I2cRegisterBus(I2cDevice& device, std::uint8_t address_7bit,
+                 I2cConventions conventions = i2c_plain)
+      : device_(device), address_(address_7bit), conv_(conventions) {}
+
+  static constexpr bool valid_address(std::uint8_t a) { return a >= 0x08 && a <= 0x77; }
+
+ private:
+  Status do_read(std::uint8_t reg, ByteSpan out) override;
+  Status do_write(std::uint8_t reg, ConstByteSpan data) override;
+  bool address_ok(std::uint8_t reg) const {
+    return valid_address(address_) && (reg & conv_.auto_increment_bit) == 0;
+  }
+
+  I2cDevice& device_;
+  std::uint8_t address_;
+  I2cConventions conv_;
+};
+
+/// A register address within a bank.
+struct BankedRegister {
+  std::uint8_t bank;
+  std::uint8_t address;
+};
+
+/// Register banks selected by writing a bank-select register that is visible
+/// in every bank (ICM-42688-P: REG_BANK_SEL 0x76, DS-000347 §14). Writes the
+/// select register only when the bank changes; the first access after
+/// construction or invalidate() always writes it, since the chip may have
+/// been left in another bank by earlier firmware.
+class BankedRegisterBus {
+ public:
+  BankedRegisterBus(RegisterBus& bus, std::uint8_t bank_select_register)
+      : bus_(bus), select_reg_(bank_select_register) {}
+
+  /// Makes `bank` the selected bank (no bus traffic when it already is).
+  /// On a failed write the cached bank is forgotten.
+  [[nodiscard]] Status select(std::uint8_t bank) {
+    if (bank == current_) return Status::ok;
+    const Status s = bus_.write_u8(select_reg_, bank);
+    current_ = s == Status::ok ? bank : unknown_bank;
+    return s;
+  }
+  [[nodiscard]] Status read(BankedRegister r, ByteSpan out) {
+    const Status s = select(r.bank);
+    return s == Status::ok ? bus_.read(r.address, out) : s;
+  }
+  [[nodiscard]] Status write(BankedRegister r, ConstByteSpan data) {
+    const Status s = select(r.bank);
+    return s == Status::ok ? bus_.write(r.address, data) : s;
+  }
+  /// The bus underneath, for access within the selected bank.
+  RegisterBus& bus() { return bus_; }
+  /// Forget the cached bank (the next access writes the select register).
+  void invalidate() { current_ = unknown_bank; }
+  /// The chip is known to be in `bank` (e.g. after its reset).
+  void assume_bank(std::uint8_t bank) { current_ = bank; }
+
+ private:
+  static constexpr std::uint8_t unknown_bank = 0xFF;
+
+  RegisterBus& bus_;
+  std::uint8_t select_reg_;
+  std::uint8_t current_ = unknown_bank;
+};
+
+}  // namespace sora::port

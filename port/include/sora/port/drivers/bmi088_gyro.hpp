@@ -1,0 +1,116 @@
+// sora::port — Bosch BMI088, gyroscope die (the accelerometer die is a
+// separate device with its own chip select / address). Facts from the data
+// sheet BST-BMI088-DS001 rev 1.3, cited by section.
+//
+// Bus: SPI with bit 7 = read and no dummy byte on the gyro die (§6.1,
+// spi_read_bit7), or I2C at 0x68 (SDO2 low) / 0x69 (high) (§6.2). Rate data
+// are little-endian; reading an LSB register locks its MSB (§5.5.2), so a
+// 6-byte burst is coherent.
+#pragma once
+
+#include <cstdint>
+
+#include "sora/port/bus.hpp"
+#include "sora/port/gyro.hpp"
+
+namespace sora::port {
+
+/// Gyroscope registers used (§5.5).
+enum class Bmi088GyroReg : std::uint8_t {
+  gyro_chip_id = 0x00,
+  rate_x_lsb = 0x02,        ///< RATE_X_LSB..RATE_Z_MSB, 0x02..0x07
+  gyro_int_stat_1 = 0x0A,   ///< bit 7 gyro_drdy
+  gyro_range = 0x0F,
+  gyro_bandwidth = 0x10,    ///< ODR and filter bandwidth in one code
+  gyro_lpm1 = 0x11,         ///< power mode
+  gyro_softreset = 0x14,
+  gyro_int_ctrl = 0x15,     ///< bit 7: new-data interrupt enable
+};
+
+namespace bmi088_gyro {
+inline constexpr std::uint8_t chip_id_value = 0x0F;  ///< §5.5.1
+inline constexpr std::uint8_t i2c_address_sdo2_low = 0x68;
+inline constexpr std::uint8_t i2c_address_sdo2_high = 0x69;
+inline constexpr std::uint8_t softreset_command = 0xB6;  ///< §5.5.7 GYRO_SOFTRESET
+inline constexpr std::uint8_t lpm1_normal = 0x00;        ///< §5.5.6 GYRO_LPM1
+inline constexpr std::uint8_t int_stat_drdy = bit(7);    ///< §5.5.3
+inline constexpr std::uint8_t int_ctrl_data_en = bit(7); ///< §5.5.8 GYRO_INT_CTRL
+/// GYRO_BANDWIDTH: the code lives in bits [3:0]; bit 7 reads back as 1
+/// whatever is written (§5.5.5), so the read-back compares [3:0] only.
+inline constexpr std::uint8_t bandwidth_readback_mask = 0x0F;
+/// Start-up after a soft reset or power-on (§3, Table "start-up time"): 30 ms.
+inline constexpr std::uint32_t reset_settle_us = 30000;
+}  // namespace bmi088_gyro
+
+/// GYRO_RANGE codes (§5.5.4).
+enum class Bmi088GyroRange : std::uint8_t {
+  dps2000 = 0x00, dps1000 = 0x01, dps500 = 0x02, dps250 = 0x03, dps125 = 0x04,
+};
+/// GYRO_BANDWIDTH codes: ODR / filter bandwidth (§5.5.5).
+enum class Bmi088GyroBandwidth : std::uint8_t {
+  odr2000_bw532 = 0x00, odr2000_bw230 = 0x01, odr1000_bw116 = 0x02, odr400_bw47 = 0x03,
+  odr200_bw23 = 0x04, odr100_bw12 = 0x05, odr200_bw64 = 0x06, odr100_bw32 = 0x07,
+};
+
+struct Bmi088GyroConfig {
+  Bmi088GyroRange range = Bmi088GyroRange::dps2000;
+  Bmi088GyroBandwidth bandwidth = Bmi088GyroBandwidth::odr1000_bw116;
+};
+
+/// Sensitivity, LSB/(deg/s) (§1 Table 1 / §5.5.4): 32768 / range.
+constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange range) {
+  switch (range) {
+    case Bmi088GyroRange::dps2000: return 16.384;
+    case Bmi088GyroRange::dps1000: return 32.768;
+    case Bmi088GyroRange::dps500: return 65.536;
+    case Bmi088GyroRange::dps250: return 131.072;
+    case Bmi088GyroRange::dps125: return 262.144;
+  }
+  return 0.0;
+}
+constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
+  switch (bw) {
+    case Bmi088GyroBandwidth::odr2000_bw532:
+    case Bmi088GyroBandwidth::odr2000_bw230: return period_ns_from_mhz(2000000);
+    case Bmi088GyroBandwidth::odr1000_bw116: return period_ns_from_mhz(1000000);
+    case Bmi088GyroBandwidth::odr400_bw47: return period_ns_from_mhz(400000);
+    case Bmi088GyroBandwidth::odr200_bw23:
+    case Bmi088GyroBandwidth::odr200_bw64: return period_ns_from_mhz(200000);
+    case Bmi088GyroBandwidth::odr100_bw12:
+    case Bmi088GyroBandwidth::odr100_bw32: return period_ns_from_mhz(100000);
+  }
+  return 0;
+}
+constexpr bool is_valid(const Bmi088GyroConfig& c) {
+  return sensitivity_lsb_per_dps(c.range) > 0.0 && odr_period_ns(c.bandwidth) > 0;
+}
+
+class Bmi088Gyro {
+ public:
+  Bmi088Gyro(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
+
+  /// Reads GYRO_CHIP_ID (0x00), expects 0x0F.
+  [[nodiscard]] ProbeResult probe();
+  /// Writes 0xB6 to GYRO_SOFTRESET. The chip has no reset-done flag: wait
+  /// the 30 ms start-up time, then poll GYRO_CHIP_ID until it reads 0x0F
+  /// (1 ms apart, at most 10 reads). Unconfigures the driver.
+  [[nodiscard]] Status reset();
+  /// GYRO_RANGE, GYRO_BANDWIDTH, GYRO_LPM1 normal, GYRO_INT_CTRL new-data
+  /// enable (so gyro_drdy is raised), each read back.
+  [[nodiscard]] Status configure(const Bmi088GyroConfig& config);
+  [[nodiscard]] Status data_ready(bool& ready);
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// data_ready() + read_sample(): 0 or 1 sample (the gyro FIFO is not used).
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
+  bool configured() const { return configured_; }
+  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
+
+ private:
+  RegisterBus& bus_;
+  Delay& delay_;
+  bool configured_ = false;
+  GyroScale scale_{};
+};
+
+}  // namespace sora::port

@@ -1,0 +1,170 @@
+// sora::port — TDK InvenSense ICM-42688-P gyroscope (the accelerometer is
+// left off). Facts from the datasheet DS-000347 rev 1.7, cited by section.
+//
+// Bus: SPI mode 0/3 with bit 7 = read (spi_read_bit7), or I2C at 0x68
+// (AP_AD0 low) / 0x69 (§9). Registers auto-increment; FIFO_DATA does not.
+// Gyro data and FIFO count are big-endian (INTF_CONFIG0 reset value, §14).
+#pragma once
+
+#include <cstdint>
+
+#include "sora/port/bus.hpp"
+#include "sora/port/gyro.hpp"
+
+namespace sora::port {
+
+/// User bank 0 registers used (§13 register map, §14 descriptions).
+enum class Icm42688Reg : std::uint8_t {
+  device_config = 0x11,      ///< bit 0 SOFT_RESET_CONFIG
+  fifo_config = 0x16,        ///< [7:6] FIFO_MODE
+  gyro_data_x1 = 0x25,       ///< GYRO_DATA_X1..Z0, 0x25..0x2A, big-endian
+  int_status = 0x2D,         ///< clear-on-read status flags
+  fifo_counth = 0x2E,        ///< FIFO_COUNTH, FIFO_COUNTL at 0x2F
+  fifo_data = 0x30,          ///< FIFO read port
+  signal_path_reset = 0x4B,  ///< bit 1 FIFO_FLUSH
+  intf_config0 = 0x4C,       ///< endianness and FIFO count unit
+  pwr_mgmt0 = 0x4E,          ///< [3:2] GYRO_MODE
+  gyro_config0 = 0x4F,       ///< [7:5] GYRO_FS_SEL, [3:0] GYRO_ODR
+  fifo_config1 = 0x5F,       ///< which sensors go to the FIFO
+  fifo_lost_pkt0 = 0x6C,     ///< packets lost, low byte (PKT1 0x6D high byte)
+  who_am_i = 0x75,
+  reg_bank_sel = 0x76,       ///< visible in every bank
+};
+
+namespace icm42688 {
+inline constexpr std::uint8_t who_am_i_value = 0x47;  ///< WHO_AM_I reset value (§14)
+inline constexpr std::uint8_t i2c_address_ad0_low = 0x68;
+inline constexpr std::uint8_t i2c_address_ad0_high = 0x69;
+
+inline constexpr std::uint8_t soft_reset_config = bit(0);   // DEVICE_CONFIG
+inline constexpr std::uint8_t int_status_reset_done = bit(4);
+inline constexpr std::uint8_t int_status_data_rdy = bit(3);
+inline constexpr std::uint8_t int_status_fifo_full = bit(1);
+inline constexpr std::uint8_t fifo_flush = bit(1);           // SIGNAL_PATH_RESET
+inline constexpr Field gyro_fs_sel{5, 3};                    // GYRO_CONFIG0
+inline constexpr Field gyro_odr{0, 4};
+inline constexpr Field gyro_mode{2, 2};                      // PWR_MGMT0
+inline constexpr std::uint8_t gyro_mode_low_noise = 3;
+inline constexpr Field fifo_mode{6, 2};                      // FIFO_CONFIG
+inline constexpr std::uint8_t fifo_mode_bypass = 0;
+inline constexpr std::uint8_t fifo_mode_stream = 1;
+/// INTF_CONFIG0: FIFO_COUNT_ENDIAN (bit 5) and SENSOR_DATA_ENDIAN (bit 4)
+/// big-endian, FIFO_COUNT_REC (bit 6) = 0 (count in bytes): the reset value.
+inline constexpr std::uint8_t intf_config0_big_endian_bytes = bit(5) | bit(4);
+/// FIFO_CONFIG1: FIFO_TEMP_EN (bit 2) | FIFO_GYRO_EN (bit 1) -> packet 2.
+inline constexpr std::uint8_t fifo_config1_gyro = bit(2) | bit(1);
+/// FIFO packet 2 (§6.1): header, gyro X/Y/Z big-endian, 1 temperature byte.
+inline constexpr std::size_t fifo_packet_bytes = 8;
+inline constexpr std::uint8_t header_msg = bit(7);    // FIFO empty
+inline constexpr std::uint8_t header_accel = bit(6);
+inline constexpr std::uint8_t header_gyro = bit(5);
+inline constexpr std::uint8_t header_20 = bit(4);
+/// FIFO value of a gyro axis with no valid sample (§6.2).
+inline constexpr std::int16_t fifo_invalid_sample = -32768;
+}  // namespace icm42688
+
+/// GYRO_FS_SEL codes (§14, GYRO_CONFIG0).
+enum class Icm42688FullScale : std::uint8_t {
+  dps2000 = 0, dps1000 = 1, dps500 = 2, dps250 = 3,
+  dps125 = 4, dps62_5 = 5, dps31_25 = 6, dps15_625 = 7,
+};
+/// GYRO_ODR codes (§14, GYRO_CONFIG0).
+enum class Icm42688Odr : std::uint8_t {
+  hz32000 = 1, hz16000 = 2, hz8000 = 3, hz4000 = 4, hz2000 = 5, hz1000 = 6,
+  hz200 = 7, hz100 = 8, hz50 = 9, hz25 = 10, hz12_5 = 11, hz500 = 15,
+};
+
+struct Icm42688Config {
+  Icm42688FullScale full_scale = Icm42688FullScale::dps2000;
+  Icm42688Odr odr = Icm42688Odr::hz1000;
+  bool use_fifo = true;  ///< stream-to-FIFO, gyro packets only
+};
+
+/// Sensitivity scale factor, LSB/(deg/s) (Table 1, gyroscope specifications).
+constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) {
+  switch (fs) {
+    case Icm42688FullScale::dps2000: return 16.4;
+    case Icm42688FullScale::dps1000: return 32.8;
+    case Icm42688FullScale::dps500: return 65.5;
+    case Icm42688FullScale::dps250: return 131.0;
+    case Icm42688FullScale::dps125: return 262.0;
+    case Icm42688FullScale::dps62_5: return 524.3;
+    case Icm42688FullScale::dps31_25: return 1048.6;
+    case Icm42688FullScale::dps15_625: return 2097.2;
+  }
+  return 0.0;
+}
+/// Output data period in ns, 0 for a code that is not an ODR.
+constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) {
+  switch (odr) {
+    case Icm42688Odr::hz32000: return period_ns_from_mhz(32000000);
+    case Icm42688Odr::hz16000: return period_ns_from_mhz(16000000);
+    case Icm42688Odr::hz8000: return period_ns_from_mhz(8000000);
+    case Icm42688Odr::hz4000: return period_ns_from_mhz(4000000);
+    case Icm42688Odr::hz2000: return period_ns_from_mhz(2000000);
+    case Icm42688Odr::hz1000: return period_ns_from_mhz(1000000);
+    case Icm42688Odr::hz200: return period_ns_from_mhz(200000);
+    case Icm42688Odr::hz100: return period_ns_from_mhz(100000);
+    case Icm42688Odr::hz50: return period_ns_from_mhz(50000);
+    case Icm42688Odr::hz25: return period_ns_from_mhz(25000);
+    case Icm42688Odr::hz12_5: return period_ns_from_mhz(12500);
+    case Icm42688Odr::hz500: return period_ns_from_mhz(500000);
+  }
+  return 0;
+}
+/// True for a config the chip accepts; usable in static_assert.
+constexpr bool is_valid(const Icm42688Config& c) {
+  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && odr_period_ns(c.odr) > 0;
+}
+
+class Icm42688 {
+ public:
+  /// Holds both by reference; they must outlive the driver. No bus traffic.
+  Icm42688(RegisterBus& bus, Delay& delay)
+      : banks_(bus, static_cast<std::uint8_t>(Icm42688Reg::reg_bank_sel)), delay_(delay) {}
+
+  /// Selects bank 0, reads WHO_AM_I, expects 0x47.
+  [[nodiscard]] ProbeResult probe();
+  /// Soft reset (DEVICE_CONFIG.SOFT_RESET_CONFIG), wait 1 ms (§14 DEVICE_CONFIG),
+  /// then poll INT_STATUS.RESET_DONE_INT, 1 ms apart, at most 10 times.
+  /// Returns ok, a bus status, or deadline_exceeded. Unconfigures the driver.
+  [[nodiscard]] Status reset();
+  /// Writes INTF_CONFIG0, GYRO_CONFIG0, FIFO_CONFIG1/FIFO_CONFIG (or FIFO
+  /// bypass), then PWR_MGMT0 gyro low-noise, waiting 200 us before any other
+  /// write (§14 PWR_MGMT0 note) and 30 ms for the gyro to start (Table 1
+  /// start-up time); reads each back and flushes the FIFO. Returns ok;
+  /// invalid_argument (config rejected, driver state unchanged); a bus
+  /// status, or unavailable when a read-back differs (driver unconfigured).
+  [[nodiscard]] Status configure(const Icm42688Config& config);
+
+  /// INT_STATUS.DATA_RDY_INT (clears on read). failed_precondition when not
+  /// configured.
+  [[nodiscard]] Status data_ready(bool& ready);
+  /// One burst of GYRO_DATA_X1..Z0. out is written only on ok.
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// Drains up to out.size() packets: one burst of INT_STATUS + FIFO_COUNT,
+  /// FIFO_LOST_PKT when INT_STATUS.FIFO_FULL_INT is set, then FIFO_DATA in
+  /// bursts of up to 8 packets. Returns ok; data_loss when packets were lost
+  /// (result.lost, result.overflow; the samples read are still valid);
+  /// failed_precondition (not configured or FIFO off); a bus status (the
+  /// samples before the failed burst are in out, the burst's packets are
+  /// counted in result.lost).
+  [[nodiscard]] Status read_fifo(Span<GyroSample> out, ReadResult& result);
+  /// read_fifo() when the FIFO is on, else data_ready() + read_sample().
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
+  bool configured() const { return configured_; }
+  /// Scale of the active configuration (zero when unconfigured).
+  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
+
+ private:
+  Status bank0() { return banks_.select(0); }
+
+  BankedRegisterBus banks_;
+  Delay& delay_;
+  bool configured_ = false;
+  bool fifo_ = false;
+  GyroScale scale_{};
+};
+
+}  // namespace sora::port

@@ -1,0 +1,148 @@
+// sora::port — ST LSM6DSO gyroscope (the accelerometer is left powered
+// down). Facts from the datasheet DS12140 rev 2, cited by section.
+//
+// Bus: SPI with bit 7 = read and no multi-byte bit (spi_read_bit7:
+// auto-increment comes from CTRL3_C.IF_INC, §5.2), or I2C at 0x6A (SDO/SA0
+// low) / 0x6B (high) (§5.1.1). Output data are little-endian.
+#pragma once
+
+#include <cstdint>
+
+#include "sora/port/bus.hpp"
+#include "sora/port/gyro.hpp"
+
+namespace sora::port {
+
+/// Registers used (§8 register mapping, §9 descriptions).
+enum class Lsm6dsoReg : std::uint8_t {
+  fifo_ctrl3 = 0x09,          ///< [7:4] BDR_GY, [3:0] BDR_XL
+  fifo_ctrl4 = 0x0A,          ///< [2:0] FIFO_MODE
+  who_am_i = 0x0F,
+  ctrl2_g = 0x11,             ///< [7:4] ODR_G, [3:2] FS_G, bit 1 FS_125
+  ctrl3_c = 0x12,             ///< BOOT, BDU, ..., IF_INC, SW_RESET
+  status_reg = 0x1E,          ///< bit 1 GDA
+  outx_l_g = 0x22,            ///< OUTX_L_G..OUTZ_H_G, 0x22..0x27
+  fifo_status1 = 0x3A,        ///< DIFF_FIFO[7:0]
+  fifo_status2 = 0x3B,        ///< flags, DIFF_FIFO[9:8]
+  fifo_data_out_tag = 0x78,   ///< tag, then 6 data bytes 0x79..0x7E
+};
+
+namespace lsm6dso {
+inline constexpr std::uint8_t who_am_i_value = 0x6C;  ///< §9.11
+inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
+inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
+inline constexpr std::uint8_t ctrl3_bdu = bit(6);      // §9.14 CTRL3_C (12h)
+inline constexpr std::uint8_t ctrl3_if_inc = bit(2);
+inline constexpr std::uint8_t ctrl3_sw_reset = bit(0); // self-clearing
+inline constexpr Field odr_g{4, 4};                    // §9.13 CTRL2_G (11h)
+inline constexpr Field fs_g{2, 2};
+inline constexpr std::uint8_t fs_125 = bit(1);
+inline constexpr std::uint8_t status_gda = bit(1);     // §9.26 STATUS_REG (1Eh)
+inline constexpr Field bdr_gy{4, 4};                   // §9.5 FIFO_CTRL3 (09h)
+inline constexpr Field fifo_mode{0, 3};                // §9.6 FIFO_CTRL4 (0Ah)
+inline constexpr std::uint8_t fifo_mode_bypass = 0;
+inline constexpr std::uint8_t fifo_mode_continuous = 6;
+inline constexpr std::uint8_t fifo_ovr_ia = bit(6);    // §9, FIFO_STATUS2 (3Bh)
+inline constexpr Field diff_fifo_high{0, 2};
+inline constexpr Field tag_sensor{3, 5};               // §9, FIFO_DATA_OUT_TAG (78h)
+inline constexpr std::uint8_t tag_gyroscope_nc = 0x01; // FIFO tag table, §9 (78h)
+inline constexpr std::size_t fifo_word_bytes = 7;      // §6.5.7: tag + 6 data
+}  // namespace lsm6dso
+
+/// FS_G / FS_125 choices (§9.13).
+enum class Lsm6dsoFullScale : std::uint8_t { dps125, dps250, dps500, dps1000, dps2000 };
+/// ODR_G codes in high-performance mode (§9.13 CTRL2_G); the same codes
+/// set the FIFO batch rate BDR_GY (§9.5).
+enum class Lsm6dsoOdr : std::uint8_t {
+  hz12_5 = 1, hz26 = 2, hz52 = 3, hz104 = 4, hz208 = 5, hz416 = 6,
+  hz833 = 7, hz1660 = 8, hz3330 = 9, hz6660 = 10,
+};
+
+struct Lsm6dsoConfig {
+  Lsm6dsoFullScale full_scale = Lsm6dsoFullScale::dps2000;
+  Lsm6dsoOdr odr = Lsm6dsoOdr::hz833;
+  bool use_fifo = true;  ///< continuous mode, gyro batched at the ODR
+};
+
+/// Angular rate sensitivity, mdps/LSB (§4.1, Table 2 G_So), as LSB/(deg/s).
+constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) {
+  switch (fs) {
+    case Lsm6dsoFullScale::dps125: return 1000.0 / 4.375;
+    case Lsm6dsoFullScale::dps250: return 1000.0 / 8.75;
+    case Lsm6dsoFullScale::dps500: return 1000.0 / 17.50;
+    case Lsm6dsoFullScale::dps1000: return 1000.0 / 35.0;
+    case Lsm6dsoFullScale::dps2000: return 1000.0 / 70.0;
+  }
+  return 0.0;
+}
+/// Nominal output data period, ns (§9.13 rates; the real ODR has a
+/// tolerance, so pass timestamps to the pipeline where they matter).
+constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) {
+  switch (odr) {
+    case Lsm6dsoOdr::hz12_5: return period_ns_from_mhz(12500);
+    case Lsm6dsoOdr::hz26: return period_ns_from_mhz(26000);
+    case Lsm6dsoOdr::hz52: return period_ns_from_mhz(52000);
+    case Lsm6dsoOdr::hz104: return period_ns_from_mhz(104000);
+    case Lsm6dsoOdr::hz208: return period_ns_from_mhz(208000);
+    case Lsm6dsoOdr::hz416: return period_ns_from_mhz(416000);
+    case Lsm6dsoOdr::hz833: return period_ns_from_mhz(833000);
+    case Lsm6dsoOdr::hz1660: return period_ns_from_mhz(1660000);
+    case Lsm6dsoOdr::hz3330: return period_ns_from_mhz(3330000);
+    case Lsm6dsoOdr::hz6660: return period_ns_from_mhz(6660000);
+  }
+  return 0;
+}
+constexpr bool is_valid(const Lsm6dsoConfig& c) {
+  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && odr_period_ns(c.odr) > 0;
+}
+/// CTRL2_G value of a config.
+constexpr std::uint8_t ctrl2_g_value(const Lsm6dsoConfig& c) {
+  const std::uint8_t odr = lsm6dso::odr_g.encode(static_cast<std::uint8_t>(c.odr));
+  switch (c.full_scale) {
+    case Lsm6dsoFullScale::dps125: return static_cast<std::uint8_t>(odr | lsm6dso::fs_125);
+    case Lsm6dsoFullScale::dps250: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(0));
+    case Lsm6dsoFullScale::dps500: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(1));
+    case Lsm6dsoFullScale::dps1000: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(2));
+    case Lsm6dsoFullScale::dps2000: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(3));
+  }
+  return odr;
+}
+
+class Lsm6dso {
+ public:
+  Lsm6dso(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
+
+  /// Reads WHO_AM_I (0x0F), expects 0x6C.
+  [[nodiscard]] ProbeResult probe();
+  /// CTRL3_C.SW_RESET, then polls until the bit self-clears: 100 us apart,
+  /// at most 100 times (the datasheet gives no figure; 10 ms is generous).
+  /// Unconfigures the driver. ok, a bus status or deadline_exceeded.
+  [[nodiscard]] Status reset();
+  /// CTRL3_C = BDU | IF_INC, FIFO off, CTRL2_G, then FIFO_CTRL3 (BDR_GY =
+  /// ODR) and FIFO_CTRL4 continuous when the FIFO is used, each read back.
+  /// Statuses as Icm42688::configure().
+  [[nodiscard]] Status configure(const Lsm6dsoConfig& config);
+  /// STATUS_REG.GDA.
+  [[nodiscard]] Status data_ready(bool& ready);
+  /// One burst of OUTX_L_G..OUTZ_H_G (BDU keeps the halves together).
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// Reads FIFO_STATUS1/2 in one burst, then min(DIFF_FIFO, out.size())
+  /// words of 7 bytes (one burst each). Non-gyro tags count as invalid.
+  /// FIFO_OVR_IA set -> result.overflow, result.lost >= 1 (the chip does not
+  /// count overwritten words, so 1 is the bound we know) and data_loss.
+  /// Other statuses as Icm42688::read_fifo().
+  [[nodiscard]] Status read_fifo(Span<GyroSample> out, ReadResult& result);
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
+  bool configured() const { return configured_; }
+  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
+
+ private:
+  RegisterBus& bus_;
+  Delay& delay_;
+  bool configured_ = false;
+  bool fifo_ = false;
+  GyroScale scale_{};
+};
+
+}  // namespace sora::port

@@ -1,0 +1,113 @@
+// sora::port — InvenSense MPU-6050 and MPU-6500 gyroscope. Facts from the
+// register maps RM-MPU-6000A-00 rev 4.2 and RM-MPU-6500A-00 rev 2.1 and the
+// product specifications PS-MPU-6000A-00 rev 3.4 / PS-MPU-6500A-01 rev 1.1.
+//
+// Bus: I2C at 0x68 (AD0 low) / 0x69 (high); the MPU-6500 also speaks SPI
+// with bit 7 = read (spi_read_bit7). Gyro data are big-endian, and a burst
+// of GYRO_XOUT_H..GYRO_ZOUT_L comes from one sample (RM §4.19/§4.23:
+// the sensor registers are double-buffered for a burst read).
+#pragma once
+
+#include <cstdint>
+
+#include "sora/port/bus.hpp"
+#include "sora/port/gyro.hpp"
+
+namespace sora::port {
+
+/// Registers used (RM-MPU-6000A §3 register map; same addresses on the 6500).
+enum class Mpu6xxxReg : std::uint8_t {
+  smplrt_div = 0x19,
+  config = 0x1A,           ///< [2:0] DLPF_CFG
+  gyro_config = 0x1B,      ///< [4:3] FS_SEL
+  int_enable = 0x38,       ///< bit 0 DATA_RDY_EN
+  int_status = 0x3A,       ///< bit 0 DATA_RDY_INT, clears on read
+  gyro_xout_h = 0x43,      ///< GYRO_XOUT_H..GYRO_ZOUT_L, 0x43..0x48
+  signal_path_reset = 0x68,
+  pwr_mgmt_1 = 0x6B,       ///< DEVICE_RESET, SLEEP, CLKSEL
+  who_am_i = 0x75,
+};
+
+enum class Mpu6xxxVariant : std::uint8_t { mpu6050, mpu6500 };
+
+namespace mpu6xxx {
+inline constexpr std::uint8_t i2c_address_ad0_low = 0x68;
+inline constexpr std::uint8_t i2c_address_ad0_high = 0x69;
+/// WHO_AM_I: 0x68 on the MPU-6050 (RM-MPU-6000A §4.32), 0x70 on the
+/// MPU-6500 (RM-MPU-6500A WHO_AM_I).
+constexpr std::uint8_t who_am_i_value(Mpu6xxxVariant v) {
+  return v == Mpu6xxxVariant::mpu6050 ? std::uint8_t{0x68} : std::uint8_t{0x70};
+}
+inline constexpr std::uint8_t device_reset = bit(7);  // PWR_MGMT_1, self-clearing (§4.28)
+inline constexpr std::uint8_t sleep = bit(6);
+inline constexpr std::uint8_t clksel_pll_x_gyro = 1;  // §4.28: recommended over the 8 MHz RC
+inline constexpr Field fs_sel{3, 2};                  // GYRO_CONFIG (§4.4)
+inline constexpr Field dlpf_cfg{0, 3};                // CONFIG (§4.3)
+inline constexpr std::uint8_t data_rdy = bit(0);      // INT_ENABLE / INT_STATUS
+/// SIGNAL_PATH_RESET GYRO_RST | ACCEL_RST | TEMP_RST: the MPU-6500 register
+/// map asks for it after DEVICE_RESET when the chip is on SPI.
+inline constexpr std::uint8_t signal_path_reset_all = 0x07;
+}  // namespace mpu6xxx
+
+/// FS_SEL codes (RM §4.4).
+enum class Mpu6xxxFullScale : std::uint8_t { dps250 = 0, dps500 = 1, dps1000 = 2, dps2000 = 3 };
+
+struct Mpu6xxxConfig {
+  Mpu6xxxFullScale full_scale = Mpu6xxxFullScale::dps2000;
+  /// DLPF_CFG 0..7 (RM §4.3). 0 and 7 run the gyro at 8 kHz, 1..6 at 1 kHz.
+  std::uint8_t dlpf_cfg = 1;
+  /// Sample rate = gyro output rate / (1 + SMPLRT_DIV) (RM §4.2).
+  std::uint8_t smplrt_div = 0;
+};
+
+/// Sensitivity scale factor, LSB/(deg/s) (PS-MPU-6000A §6.1; PS-MPU-6500A §3.1).
+constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) {
+  switch (fs) {
+    case Mpu6xxxFullScale::dps250: return 131.0;
+    case Mpu6xxxFullScale::dps500: return 65.5;
+    case Mpu6xxxFullScale::dps1000: return 32.8;
+    case Mpu6xxxFullScale::dps2000: return 16.4;
+  }
+  return 0.0;
+}
+/// Sample period in ns for a config (0 when invalid).
+constexpr std::uint32_t sample_period_ns(const Mpu6xxxConfig& c) {
+  if (c.dlpf_cfg > 7) return 0;
+  const std::uint32_t base_ns = (c.dlpf_cfg == 0 || c.dlpf_cfg == 7) ? 125000u : 1000000u;
+  return base_ns * (1u + c.smplrt_div);
+}
+constexpr bool is_valid(const Mpu6xxxConfig& c) {
+  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && sample_period_ns(c) > 0;
+}
+
+class Mpu6xxx {
+ public:
+  Mpu6xxx(RegisterBus& bus, Delay& delay, Mpu6xxxVariant variant)
+      : bus_(bus), delay_(delay), variant_(variant) {}
+
+  /// Reads WHO_AM_I (0x75), expects 0x68 (6050) or 0x70 (6500).
+  [[nodiscard]] ProbeResult probe();
+  /// PWR_MGMT_1.DEVICE_RESET, then polls until it self-clears, 10 ms apart,
+  /// at most 15 reads after a 10 ms settle (InvenSense asks for 100 ms).
+  /// MPU-6500: then SIGNAL_PATH_RESET = 0x07 and 1 ms. Unconfigures.
+  [[nodiscard]] Status reset();
+  /// PWR_MGMT_1 = CLKSEL PLL (wakes from the post-reset sleep), SMPLRT_DIV,
+  /// CONFIG, GYRO_CONFIG, INT_ENABLE.DATA_RDY_EN, each read back.
+  [[nodiscard]] Status configure(const Mpu6xxxConfig& config);
+  [[nodiscard]] Status data_ready(bool& ready);
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// data_ready() + read_sample(): 0 or 1 sample.
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
+  bool configured() const { return configured_; }
+  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
+
+ private:
+  RegisterBus& bus_;
+  Delay& delay_;
+  Mpu6xxxVariant variant_;
+  bool configured_ = false;
+  GyroScale scale_{};
+};
+
+}  // namespace sora::port

@@ -1,0 +1,57 @@
+/* sora::port — the platform seam for firmware written in C (C99 and C++).
+ *
+ * A sensor node's C code fills one of these structs with a function pointer
+ * and an opaque context (its HAL handle, chip-select pin, ...) and hands it
+ * to sora. C++ code wraps it with sora::port::CSpiDevice / CI2cDevice /
+ * CDelay (sora/port/c_platform.hpp), which turn it into the bus interfaces
+ * the drivers use. Nothing here allocates; sora never frees the context.
+ */
+#ifndef SORA_PORT_SORA_PORT_H_
+#define SORA_PORT_SORA_PORT_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Status codes a platform function returns. The values equal those of
+ * sora::Status (sora/status.hpp); c_platform.hpp checks that at compile time. */
+typedef enum sora_port_status {
+  SORA_PORT_OK = 0,
+  SORA_PORT_INVALID_ARGUMENT = 1,
+  SORA_PORT_UNAVAILABLE = 3,       /* bus error, NACK, peripheral busy */
+  SORA_PORT_DEADLINE_EXCEEDED = 4, /* the transfer timed out */
+  SORA_PORT_DATA_LOSS = 5          /* fewer bytes moved than asked (cut short) */
+} sora_port_status;
+
+/* Full-duplex SPI: assert this device's chip select, clock len bytes out of
+ * tx while clocking len bytes into rx, release chip select. tx and rx never
+ * overlap and are never NULL; len >= 1. */
+typedef struct sora_port_spi {
+  void* context;
+  sora_port_status (*transfer)(void* context, const uint8_t* tx, uint8_t* rx, size_t len);
+} sora_port_spi;
+
+/* I2C write-then-read to a 7-bit address: START, address+W, tx_len bytes,
+ * then (if rx_len > 0) repeated START, address+R, rx_len bytes, STOP.
+ * rx_len == 0 is a plain write. Return SORA_PORT_UNAVAILABLE on a NACK. */
+typedef struct sora_port_i2c {
+  void* context;
+  sora_port_status (*write_read)(void* context, uint8_t address_7bit, const uint8_t* tx,
+                                 size_t tx_len, uint8_t* rx, size_t rx_len);
+} sora_port_i2c;
+
+/* Busy-wait or sleep for at least the given number of microseconds. Used
+ * only while resetting and configuring a chip (bounded polling). */
+typedef struct sora_port_delay {
+  void* context;
+  void (*delay_us)(void* context, uint32_t microseconds);
+} sora_port_delay;
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* SORA_PORT_SORA_PORT_H_ */

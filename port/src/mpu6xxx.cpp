@@ -1,0 +1,73 @@
+// sora::port — MPU-6050 / MPU-6500 driver.
+#include "sora/port/drivers/mpu6xxx.hpp"
+
+namespace sora::port {
+namespace {
+constexpr std::uint8_t r(Mpu6xxxReg reg) { return static_cast<std::uint8_t>(reg); }
+}  // namespace
+
+ProbeResult Mpu6xxx::probe() {
+  return detail::probe(bus_, r(Mpu6xxxReg::who_am_i), mpu6xxx::who_am_i_value(variant_));
+}
+
+Status Mpu6xxx::reset() {
+  configured_ = false;
+  Status s = bus_.write_u8(r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::device_reset);
+  if (s != Status::ok) return s;
+  s = detail::poll_register(bus_, delay_, r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::device_reset, 0,
+                            PollPlan{10000, 10000, 15});
+  if (s != Status::ok || variant_ != Mpu6xxxVariant::mpu6500) return s;
+  s = bus_.write_u8(r(Mpu6xxxReg::signal_path_reset), mpu6xxx::signal_path_reset_all);
+  if (s != Status::ok) return s;
+  delay_.delay_us(1000);
+  return Status::ok;
+}
+
+Status Mpu6xxx::configure(const Mpu6xxxConfig& config) {
+  if (!is_valid(config)) return Status::invalid_argument;
+  configured_ = false;
+  Status s = detail::write_checked(bus_, r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::clksel_pll_x_gyro);
+  if (s != Status::ok) return s;
+  s = detail::write_checked(bus_, r(Mpu6xxxReg::smplrt_div), config.smplrt_div);
+  if (s != Status::ok) return s;
+  s = detail::write_checked(bus_, r(Mpu6xxxReg::config), mpu6xxx::dlpf_cfg.encode(config.dlpf_cfg),
+                            mpu6xxx::dlpf_cfg.mask());
+  if (s != Status::ok) return s;
+  // FCHOICE_B (MPU-6500, bits [1:0]) stays 00 so DLPF_CFG decides the rate.
+  s = detail::write_checked(bus_, r(Mpu6xxxReg::gyro_config),
+                            mpu6xxx::fs_sel.encode(static_cast<std::uint8_t>(config.full_scale)));
+  if (s != Status::ok) return s;
+  s = detail::write_checked(bus_, r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy);
+  if (s != Status::ok) return s;
+  scale_ = {sensitivity_lsb_per_dps(config.full_scale), sample_period_ns(config)};
+  configured_ = true;
+  return Status::ok;
+}
+
+Status Mpu6xxx::data_ready(bool& ready) {
+  if (!configured_) return Status::failed_precondition;
+  return detail::test_bits(bus_, r(Mpu6xxxReg::int_status), mpu6xxx::data_rdy, ready);
+}
+
+Status Mpu6xxx::read_sample(GyroSample& out) {
+  if (!configured_) return Status::failed_precondition;
+  std::uint8_t b[6] = {};
+  const Status s = bus_.read(r(Mpu6xxxReg::gyro_xout_h), b);
+  if (s != Status::ok) return s;
+  out = {{be16(b), be16(b + 2), be16(b + 4)}, scale_.odr_dt_ns};
+  return Status::ok;
+}
+
+Status Mpu6xxx::read_available(Span<GyroSample> out, ReadResult& result) {
+  result = {};
+  if (!configured_) return Status::failed_precondition;
+  if (out.empty()) return Status::ok;
+  bool ready = false;
+  Status s = data_ready(ready);
+  if (s != Status::ok || !ready) return s;
+  s = read_sample(out[0]);
+  if (s == Status::ok) result.samples = 1;
+  return s;
+}
+
+}  // namespace sora::port
