@@ -114,3 +114,30 @@ foreach(_t fixed_tests fixed_tests_sanitized)
     target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/tools/trig_error)
   endif()
 endforeach()
+
+# sora::port: bus seam, drivers and pipeline, against scripted mocks and
+# register-file fakes (no chip models from the simulator). One C99 file
+# proves sora_port.h is usable from C.
+enable_language(C)
+sora_sanitized_twin(sora_port _port_sanitized_lib)
+sora_add_test(port_tests
+  SOURCES
+    port_bus_test.cpp
+    port_driver_test.cpp
+    port_pipeline_test.cpp
+    port_c_platform.c
+  LIBS sora::port
+  SANITIZED_LIBS ${_port_sanitized_lib}
+)
+foreach(_t port_tests port_tests_sanitized)
+  if(TARGET ${_t})
+    set_source_files_properties(port_c_platform.c TARGET_DIRECTORY ${_t}
+      PROPERTIES COMPILE_OPTIONS "-std=c99")
+  endif()
+endforeach()
+# sora::port is built with -fno-rtti (firmware rules), so its polymorphic
+# classes have no typeinfo for UBSan's vptr check to compare against; every
+# other UBSan check stays on.
+if(TARGET port_tests_sanitized)
+  target_compile_options(port_tests_sanitized PRIVATE -fno-sanitize=vptr)
+endif()

@@ -135,6 +135,7 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
     }
   }
   result.samples = written;
+  result.more = packets > 0 && !empty;
   return result.overflow ? Status::data_loss : Status::ok;
 }
 

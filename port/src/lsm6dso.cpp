@@ -72,7 +72,8 @@ Status Lsm6dso::read_fifo(Span<GyroSample> out, ReadResult& result) {
   const std::size_t words =
       (static_cast<std::size_t>(lsm6dso::diff_fifo_high.decode(st[1])) << 8) | st[0];
   std::size_t written = 0;
-  for (std::size_t i = 0; i < words && written < out.size(); ++i) {
+  std::size_t i = 0;
+  for (; i < words && written < out.size(); ++i) {
     std::uint8_t w[lsm6dso::fifo_word_bytes] = {};
     s = bus_.read(r(Lsm6dsoReg::fifo_data_out_tag), w);
     if (s != Status::ok) {
@@ -87,6 +88,7 @@ Status Lsm6dso::read_fifo(Span<GyroSample> out, ReadResult& result) {
     out[written++] = {{le16(w + 1), le16(w + 3), le16(w + 5)}, scale_.odr_dt_ns};
   }
   result.samples = written;
+  result.more = i < words;
   return result.overflow ? Status::data_loss : Status::ok;
 }
 

@@ -36,6 +36,10 @@ struct ReadResult {
   std::uint32_t lost = 0;    ///< Samples the chip dropped (FIFO overflow); a lower bound.
   std::uint32_t invalid = 0; ///< Words read but not usable as gyro samples (skipped).
   bool overflow = false;     ///< The FIFO overflowed since the previous read.
+  /// More samples are waiting (the FIFO held more than the span took).
+  /// Never set by a register read: reading the output registers again
+  /// before the next data-ready would return the same sample twice.
+  bool more = false;
 };
 
 /// The scale of the active configuration.

@@ -1,0 +1,200 @@
+// sora::port — the gyro -> integrator glue a firmware main loop or interrupt
+// handler calls: reads what the driver has (register or FIFO), calibrates,
+// feeds every sample to the integrator exactly once with its real dt, and
+// counts samples integrated, skipped and lost.
+//
+// Works with any driver exposing read_available(Span<GyroSample>,
+// ReadResult&), scale() and configured() (all five in sora/port/drivers),
+// and any integrator exposing set_raw_scale(k) and update_raw(Vec3<int16_t>)
+// (sora::SoraIntegrator<float/double>, sora::SoraIntegratorFixed): the
+// per-sample path is the integrators' raw fast path, integer calibration,
+// no float conversion of counts in the pipeline.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "sora/port/calibration.hpp"
+#include "sora/port/gyro.hpp"
+#include "sora/port/span.hpp"
+#include "sora/status.hpp"
+#include "sora/vec3.hpp"
+
+namespace sora::port {
+namespace detail {
+
+template <typename C, typename A>
+A raw_scale_arg(Status (C::*)(A));
+template <typename C, typename A>
+A raw_scale_arg(Status (C::*)(A) const);
+
+/// The integrator's raw-scale type built from k in rad per LSB: a plain
+/// cast for a float integrator, Scale::from_double(k) otherwise (the fixed
+/// integrator's FixedScale).
+template <typename Integrator>
+constexpr auto make_raw_scale(double k) {
+  using Arg = std::decay_t<decltype(raw_scale_arg(&Integrator::set_raw_scale))>;
+  if constexpr (std::is_floating_point_v<Arg>) {
+    return static_cast<Arg>(k);
+  } else {
+    return Arg::from_double(k);
+  }
+}
+
+constexpr bool is_clipped(const Vec3<std::int16_t>& v) {
+  for (int i = 0; i < 3; ++i) {
+    if (v[i] == INT16_MAX || v[i] == INT16_MIN) return true;
+  }
+  return false;
+}
+
+}  // namespace detail
+
+/// Running totals (each wraps at 2^32).
+struct PipelineCounters {
+  std::uint32_t integrated = 0;  ///< samples applied to the integrator
+  std::uint32_t skipped = 0;     ///< read but not applied (invalid word, integrator refused)
+  std::uint32_t lost = 0;        ///< dropped by the chip (FIFO overflow, failed FIFO burst)
+  std::uint32_t clipped = 0;     ///< integrated, but an axis sat at a rail (saturated sensor)
+};
+
+template <typename Driver, typename Integrator, std::size_t BatchSize = 16>
+class GyroPipeline {
+  static_assert(BatchSize >= 1, "a batch holds at least one sample");
+
+ public:
+  /// Upper bound on driver reads per poll(), so one call has a bounded cost
+  /// even if the chip produces samples as fast as they are read. The
+  /// pipeline reads again only while the driver says more are waiting (a
+  /// FIFO), so a register sample is never read twice in one poll.
+  static constexpr int max_reads_per_poll = 8;
+
+  GyroPipeline(Driver& driver, Integrator& integrator) : driver_(driver), integrator_(integrator) {}
+
+  /// Takes the driver's active scale and the calibration. Returns ok;
+  /// failed_precondition (driver not configured); invalid_argument (mounting
+  /// not a signed permutation, bias NaN/Inf or beyond +-32768 LSB, or the
+  /// integrator refused the scale). Float/double arithmetic: start-up only.
+  [[nodiscard]] Status start(const GyroCalibration& calibration = {}) {
+    started_ = false;
+    if (!driver_.configured()) return Status::failed_precondition;
+    if (!is_valid(calibration.mounting)) return Status::invalid_argument;
+    scale_ = driver_.scale();
+    if (!(scale_.rad_s_per_lsb() > 0.0) || scale_.odr_dt_ns == 0) return Status::failed_precondition;
+    Status s = bias_.set_bias(calibration.bias_rad_s, scale_.rad_s_per_lsb());
+    if (s != Status::ok) return s;
+    mounting_ = calibration.mounting;
+    s = set_dt(scale_.odr_dt_ns);
+    if (s != Status::ok) return s;
+    have_timestamp_ = false;
+    started_ = true;
+    return Status::ok;
+  }
+
+  /// Reads and integrates what is available, each sample with the ODR-based
+  /// dt its driver tagged it with. Returns ok; data_loss when the chip lost
+  /// samples (counted; everything read is still integrated); failed_precondition
+  /// (not started); or the driver's bus status (samples read before the
+  /// failure are integrated).
+  [[nodiscard]] Status poll() { return run(false, 0); }
+
+  /// As poll(), with the caller's timestamp (ns, monotonic) of "now": the
+  /// samples read are spread evenly over the time since the previous call
+  /// that read samples, dt = (now - then) / n. The first call, and a call
+  /// whose timestamp does not advance, use the ODR dt; the latter also
+  /// returns invalid_argument (after integrating, so no sample is dropped).
+  [[nodiscard]] Status poll(std::uint64_t timestamp_ns) { return run(true, timestamp_ns); }
+
+  const PipelineCounters& counters() const { return counters_; }
+  bool started() const { return started_; }
+
+ private:
+  Status run(bool timed, std::uint64_t now_ns) {
+    if (!started_) return Status::failed_precondition;
+    GyroSample batch[BatchSize] = {};
+    Status result = Status::ok;
+    bool first_read = true;
+    for (int r = 0; r < max_reads_per_poll; ++r) {
+      ReadResult got{};
+      const Status s = driver_.read_available(Span<GyroSample>(batch), got);
+      counters_.lost += got.lost;
+      counters_.skipped += got.invalid;
+      if (s == Status::data_loss) {
+        result = Status::data_loss;
+      } else if (s != Status::ok) {
+        result = s;
+      }
+      if (timed && got.samples > 0) {
+        if (!retime(batch, got.samples, now_ns, first_read) && result == Status::ok) {
+          result = Status::invalid_argument;
+        }
+        first_read = false;
+      }
+      integrate(batch, got.samples);
+      if ((s != Status::ok && s != Status::data_loss) || !got.more) break;
+    }
+    return result;
+  }
+
+  // Rewrites the dt of n samples from the caller's clock. With several reads
+  // in one poll, only the first spans the interval; later ones (read at the
+  // same "now") keep their ODR dt. Returns false for a timestamp that did
+  // not advance.
+  bool retime(GyroSample* batch, std::size_t n, std::uint64_t now_ns, bool first_read) {
+    if (!first_read) return true;
+    bool ok = true;
+    if (have_timestamp_ && now_ns > last_timestamp_ns_) {
+      const std::uint64_t dt = (now_ns - last_timestamp_ns_) / n;
+      if (dt > 0 && dt <= UINT32_MAX) {
+        for (std::size_t i = 0; i < n; ++i) batch[i].dt_ns = static_cast<std::uint32_t>(dt);
+      }
+    } else if (have_timestamp_) {
+      ok = false;
+    }
+    if (!have_timestamp_ || now_ns > last_timestamp_ns_) last_timestamp_ns_ = now_ns;
+    have_timestamp_ = true;
+    return ok;
+  }
+
+  void integrate(const GyroSample* batch, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const GyroSample& g = batch[i];
+      if (g.dt_ns != dt_ns_ && set_dt(g.dt_ns) != Status::ok) {
+        ++counters_.skipped;
+        continue;
+      }
+      const bool clipped = detail::is_clipped(g.raw);
+      const Vec3<std::int16_t> body = apply_mounting(mounting_, bias_.apply(g.raw));
+      const Status s = integrator_.update_raw(body);
+      // data_loss from update_raw: a rail value, still integrated.
+      if (s == Status::ok || s == Status::data_loss) {
+        ++counters_.integrated;
+        if (clipped) ++counters_.clipped;
+      } else {
+        ++counters_.skipped;
+      }
+    }
+  }
+
+  Status set_dt(std::uint32_t dt_ns) {
+    if (dt_ns == 0) return Status::invalid_argument;
+    const double k = scale_.rad_s_per_lsb() * static_cast<double>(dt_ns) * 1e-9;
+    const Status s = integrator_.set_raw_scale(detail::make_raw_scale<Integrator>(k));
+    if (s == Status::ok) dt_ns_ = dt_ns;
+    return s;
+  }
+
+  Driver& driver_;
+  Integrator& integrator_;
+  GyroScale scale_{};
+  BiasRemover bias_{};
+  MountingMatrix mounting_{};
+  PipelineCounters counters_{};
+  std::uint32_t dt_ns_ = 0;
+  std::uint64_t last_timestamp_ns_ = 0;
+  bool have_timestamp_ = false;
+  bool started_ = false;
+};
+
+}  // namespace sora::port

@@ -1,0 +1,233 @@
+// The port seam: span, SPI/I2C framing per chip family, bank selection and
+// the C platform structs.
+#include <gtest/gtest.h>
+
+#include "port_c_platform.h"
+#include "port_mocks.hpp"
+#include "sora/port/bus.hpp"
+#include "sora/port/c_platform.hpp"
+#include "sora/port/gyro.hpp"
+#include "sora/port/span.hpp"
+
+namespace sora::port {
+namespace {
+
+using test::Bytes;
+using test::rd;
+using test::ScriptedWire;
+using test::wr;
+
+// Raw frame recorder: what the transports put on the wire.
+class RecordingSpi final : public SpiDevice {
+ public:
+  Bytes last_tx;
+  Bytes reply;  // clocked back, byte for byte
+  Status status = Status::ok;
+
+ private:
+  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
+    last_tx.assign(tx.begin(), tx.end());
+    for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = i < reply.size() ? reply[i] : 0xEE;
+    return status;
+  }
+};
+class RecordingI2c final : public I2cDevice {
+ public:
+  std::uint8_t last_address = 0;
+  Bytes last_tx;
+  std::size_t last_rx = 0;
+  Bytes reply;
+  Status status = Status::ok;
+
+ private:
+  Status do_write_read(std::uint8_t a, ConstByteSpan tx, ByteSpan rx) override {
+    last_address = a;
+    last_tx.assign(tx.begin(), tx.end());
+    last_rx = rx.size();
+    for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = i < reply.size() ? reply[i] : 0xEE;
+    return status;
+  }
+};
+
+TEST(PortSpan, ViewsClampsAndConverts) {
+  std::uint8_t a[5] = {1, 2, 3, 4, 5};
+  ByteSpan s(a);
+  EXPECT_EQ(s.size(), 5u);
+  EXPECT_EQ(s.subspan(1, 2).size(), 2u);
+  EXPECT_EQ(s.subspan(1, 2)[0], 2);
+  EXPECT_EQ(s.subspan(3).size(), 2u);
+  EXPECT_TRUE(s.subspan(5).empty());
+  EXPECT_TRUE(s.subspan(9, 1).empty());
+  EXPECT_EQ(s.first(99).size(), 5u);
+  ConstByteSpan c = s;
+  EXPECT_EQ(c.data(), a);
+  EXPECT_TRUE(ByteSpan(nullptr, 3).empty());
+}
+
+TEST(PortEndian, BigAndLittleEndianTwosComplement) {
+  const std::uint8_t b[2] = {0x80, 0x00};
+  EXPECT_EQ(be16(b), -32768);
+  EXPECT_EQ(le16(b), 128);
+  const std::uint8_t c[2] = {0xFF, 0x7F};
+  EXPECT_EQ(be16(c), -129);
+  EXPECT_EQ(le16(c), 32767);
+  static_assert(to_int16(0xFF, 0xFF) == -1);
+  static_assert(Field{5, 3}.mask() == 0xE0 && Field{5, 3}.encode(3) == 0x60);
+  static_assert(Field{5, 3}.decode(0x7F) == 3 && !Field{2, 2}.fits(4));
+  static_assert(period_ns_from_mhz(32000000) == 31250);
+  static_assert(period_ns_from_mhz(833000) == 1200480);  // 1 / 833 Hz, rounded
+}
+
+// SPI, InvenSense/Bosch convention: a read is [reg | 0x80, dummies...], data
+// in the bytes clocked back after the address (ICM-42688-P DS-000347 §9.3).
+TEST(PortSpiBus, ReadFrameHasReadBitAndDataAfterAddressByte) {
+  RecordingSpi spi;
+  spi.reply = {0x00, 0x11, 0x22, 0x33};
+  SpiRegisterBus bus(spi, spi_read_bit7);
+  std::uint8_t out[3] = {};
+  ASSERT_EQ(bus.read(0x25, out), Status::ok);
+  EXPECT_EQ(spi.last_tx, (Bytes{0xA5, 0x00, 0x00, 0x00}));
+  EXPECT_EQ(Bytes(out, out + 3), (Bytes{0x11, 0x22, 0x33}));
+}
+
+TEST(PortSpiBus, WriteFrameHasNoReadBit) {
+  RecordingSpi spi;
+  SpiRegisterBus bus(spi, spi_read_bit7);
+  ASSERT_EQ(bus.write_u8(0x4E, 0x0C), Status::ok);
+  EXPECT_EQ(spi.last_tx, (Bytes{0x4E, 0x0C}));
+}
+
+// ST L3GD20H: bit 7 read, bit 6 MS only on multi-byte transfers (§5.2).
+TEST(PortSpiBus, StMultiByteBitOnlyOnBursts) {
+  RecordingSpi spi;
+  SpiRegisterBus bus(spi, spi_st_ms_bit6);
+  std::uint8_t six[6] = {};
+  ASSERT_EQ(bus.read(0x28, six), Status::ok);
+  EXPECT_EQ(spi.last_tx[0], 0xE8);
+  std::uint8_t one = 0;
+  ASSERT_EQ(bus.read_u8(0x0F, one), Status::ok);
+  EXPECT_EQ(spi.last_tx, (Bytes{0x8F, 0x00}));
+  const std::uint8_t two[2] = {1, 2};
+  ASSERT_EQ(bus.write(0x20, ConstByteSpan(two)), Status::ok);
+  EXPECT_EQ(spi.last_tx, (Bytes{0x60, 1, 2}));
+}
+
+TEST(PortSpiBus, RejectsAddressesThatCollideWithConventionBitsAndOverlongBursts) {
+  RecordingSpi spi;
+  SpiRegisterBus bus(spi, spi_st_ms_bit6);
+  std::uint8_t v = 0;
+  EXPECT_EQ(bus.read_u8(0x40, v), Status::invalid_argument);
+  SpiRegisterBus plain(spi, spi_read_bit7);
+  EXPECT_EQ(plain.read_u8(0x80, v), Status::invalid_argument);
+  std::uint8_t big[SpiRegisterBus::max_burst_bytes + 1] = {};
+  EXPECT_EQ(plain.read(0x30, big), Status::invalid_argument);
+  EXPECT_EQ(plain.read(0x30, ByteSpan()), Status::invalid_argument);
+  EXPECT_TRUE(spi.last_tx.empty()) << "nothing may reach the wire";
+}
+
+TEST(PortSpiBus, PassesPlatformErrorsThrough) {
+  RecordingSpi spi;
+  SpiRegisterBus bus(spi);
+  std::uint8_t v = 0x5A;
+  for (Status s : {Status::unavailable, Status::deadline_exceeded, Status::data_loss}) {
+    spi.status = s;
+    EXPECT_EQ(bus.read_u8(0x75, v), s);
+    EXPECT_EQ(v, 0x5A) << "output untouched on error";
+  }
+}
+
+TEST(PortI2cBus, ReadIsWriteOfSubAddressThenRead) {
+  RecordingI2c i2c;
+  i2c.reply = {0x47};
+  I2cRegisterBus bus(i2c, 0x68);
+  std::uint8_t v = 0;
+  ASSERT_EQ(bus.read_u8(0x75, v), Status::ok);
+  EXPECT_EQ(v, 0x47);
+  EXPECT_EQ(i2c.last_address, 0x68);
+  EXPECT_EQ(i2c.last_tx, (Bytes{0x75}));
+  EXPECT_EQ(i2c.last_rx, 1u);
+  const std::uint8_t data[2] = {7, 8};
+  ASSERT_EQ(bus.write(0x19, ConstByteSpan(data)), Status::ok);
+  EXPECT_EQ(i2c.last_tx, (Bytes{0x19, 7, 8}));
+  EXPECT_EQ(i2c.last_rx, 0u);
+}
+
+// L3GD20H I2C: the SUB MSb asks for auto-increment (§5.1.1).
+TEST(PortI2cBus, StSubAddressMsbOnBursts) {
+  RecordingI2c i2c;
+  I2cRegisterBus bus(i2c, 0x6B, i2c_st_sub_msb);
+  std::uint8_t six[6] = {};
+  ASSERT_EQ(bus.read(0x28, six), Status::ok);
+  EXPECT_EQ(i2c.last_tx, (Bytes{0xA8}));
+  std::uint8_t one = 0;
+  ASSERT_EQ(bus.read_u8(0x27, one), Status::ok);
+  EXPECT_EQ(i2c.last_tx, (Bytes{0x27}));
+}
+
+TEST(PortI2cBus, RejectsReservedAddressesAndNacksPassThrough) {
+  RecordingI2c i2c;
+  std::uint8_t v = 0;
+  for (std::uint8_t a : {std::uint8_t{0x00}, std::uint8_t{0x07}, std::uint8_t{0x78}, std::uint8_t{0xD0}}) {
+    I2cRegisterBus bus(i2c, a);
+    EXPECT_EQ(bus.read_u8(0x75, v), Status::invalid_argument) << int(a);
+  }
+  EXPECT_TRUE(i2c.last_tx.empty());
+  I2cRegisterBus bus(i2c, 0x69);
+  i2c.status = Status::unavailable;
+  EXPECT_EQ(bus.write_u8(0x11, 1), Status::unavailable);
+}
+
+TEST(PortBankedBus, WritesBankSelectOnlyOnChangeAndAfterInvalidate) {
+  const test::WireRule rule{0x80, 0, 0x68, 0};
+  ScriptedWire wire(rule, {wr(0x76, {0x00}), rd(0x75, {0x47}), rd(0x75, {0x47}), wr(0x76, {0x01}),
+                           rd(0x7A, {0x00}), wr(0x76, {0x00}), rd(0x75, {0x47})});
+  SpiRegisterBus spi(wire);
+  BankedRegisterBus banks(spi, 0x76);
+  std::uint8_t v[1] = {};
+  ASSERT_EQ(banks.read({0, 0x75}, v), Status::ok);
+  ASSERT_EQ(banks.read({0, 0x75}, v), Status::ok);
+  ASSERT_EQ(banks.read({1, 0x7A}, v), Status::ok);
+  banks.invalidate();
+  ASSERT_EQ(banks.read({0, 0x75}, v), Status::ok);
+  EXPECT_TRUE(wire.all_consumed());
+}
+
+TEST(PortBankedBus, FailedSelectIsRetried) {
+  const test::WireRule rule{0x80, 0, 0x68, 0};
+  ScriptedWire wire(rule, {wr(0x76, {0x00}, Status::unavailable), wr(0x76, {0x00}), rd(0x75, {0x47})});
+  SpiRegisterBus spi(wire);
+  BankedRegisterBus banks(spi, 0x76);
+  std::uint8_t v[1] = {};
+  EXPECT_EQ(banks.read({0, 0x75}, v), Status::unavailable);
+  EXPECT_EQ(banks.read({0, 0x75}, v), Status::ok);
+  EXPECT_TRUE(wire.all_consumed());
+}
+
+TEST(PortCPlatform, CStructsDriveTheTransports) {
+  c_loopback lb{};
+  CSpiDevice spi(c_loopback_spi(&lb));
+  SpiRegisterBus sbus(spi);
+  std::uint8_t out[2] = {};
+  ASSERT_EQ(sbus.read(0x22, out), Status::ok);
+  EXPECT_EQ(lb.last_len, 3u);
+  EXPECT_EQ(out[0], 0xFF);  // the dummy 0x00 inverted by the C platform
+  CI2cDevice i2c(c_loopback_i2c(&lb));
+  I2cRegisterBus ibus(i2c, 0x6A);
+  ASSERT_EQ(ibus.read(0x22, out), Status::ok);
+  EXPECT_EQ(lb.last_address, 0x6A);
+  EXPECT_EQ(out[1], 0x23);
+  lb.fail = 1;
+  EXPECT_EQ(ibus.read(0x22, out), Status::unavailable);
+  EXPECT_EQ(sbus.read(0x22, out), Status::unavailable);
+  CDelay d(c_loopback_delay(&lb));
+  d.delay_us(250);
+  EXPECT_EQ(lb.delay_us_total, 250u);
+  EXPECT_EQ(from_c_status(static_cast<sora_port_status>(6)), Status::unavailable);
+  sora_port_spi none{nullptr, nullptr};
+  CSpiDevice missing(none);
+  SpiRegisterBus mbus(missing);
+  EXPECT_EQ(mbus.read(0x22, out), Status::unavailable);
+}
+
+}  // namespace
+}  // namespace sora::port

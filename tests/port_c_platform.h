@@ -1,0 +1,27 @@
+/* The C test platform (port_c_platform.c), callable from C and C++. */
+#ifndef SORA_TESTS_PORT_C_PLATFORM_H_
+#define SORA_TESTS_PORT_C_PLATFORM_H_
+
+#include "sora/port/sora_port.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+struct c_loopback {
+  int calls;
+  int fail;
+  uint8_t last_address;
+  size_t last_len;
+  uint32_t delay_us_total;
+};
+
+sora_port_spi c_loopback_spi(struct c_loopback* lb);
+sora_port_i2c c_loopback_i2c(struct c_loopback* lb);
+sora_port_delay c_loopback_delay(struct c_loopback* lb);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

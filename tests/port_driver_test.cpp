@@ -1,0 +1,591 @@
+// The five gyro drivers: exact register sequences against scripted bus
+// mocks over SPI and I2C, behaviour and every error path against register-
+// file fakes. Register values, identities and sensitivities in the
+// expectations are typed from the datasheets (cited in each driver header),
+// not taken from the drivers' constants.
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "port_mocks.hpp"
+#include "sora/port/drivers/bmi088_gyro.hpp"
+#include "sora/port/drivers/icm42688.hpp"
+#include "sora/port/drivers/l3gd20h.hpp"
+#include "sora/port/drivers/lsm6dso.hpp"
+#include "sora/port/drivers/mpu6xxx.hpp"
+
+namespace sora::port {
+namespace {
+
+using test::BusFor;
+using test::Bytes;
+using test::FakeChip;
+using test::rd;
+using test::RecordingDelay;
+using test::ScriptedWire;
+using test::Transport;
+using test::Txn;
+using test::WireRule;
+using test::wr;
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+// Wire rules per datasheet. I2C addresses: the pin-low address, except the
+// L3GD20H, tested at its pin-high address 0x6B.
+constexpr WireRule kIcmWire{0x80, 0x00, 0x68, 0x00};
+constexpr WireRule kLsmWire{0x80, 0x00, 0x6A, 0x00};
+constexpr WireRule kBmiWire{0x80, 0x00, 0x68, 0x00};
+constexpr WireRule kMpuWire{0x80, 0x00, 0x68, 0x00};
+constexpr WireRule kL3gWire{0x80, 0x40, 0x6B, 0x80};
+
+class Scripted : public ::testing::TestWithParam<Transport> {
+ protected:
+  // A driver run against `script`, over the parameter's transport.
+  struct Rig {
+    ScriptedWire wire;
+    BusFor bus;
+    RecordingDelay delay;
+    Rig(Transport t, WireRule rule, std::vector<Txn> script, SpiConventions spi, I2cConventions i2c)
+        : wire(rule, std::move(script)), bus(t, wire, spi, rule.i2c_address, i2c) {}
+  };
+  std::unique_ptr<Rig> rig(WireRule rule, std::vector<Txn> script, SpiConventions spi = spi_read_bit7,
+                           I2cConventions i2c = i2c_plain) {
+    return std::make_unique<Rig>(GetParam(), rule, std::move(script), spi, i2c);
+  }
+};
+
+// ---------------------------------------------------------------- ICM-42688-P
+
+TEST_P(Scripted, Icm42688ProbeResetConfigureSampleAndFifo) {
+  auto r = rig(kIcmWire, {
+      wr(0x76, {0x00}), rd(0x75, {0x47}),                    // bank 0, WHO_AM_I
+      wr(0x11, {0x01}), rd(0x2D, {0x00}), rd(0x2D, {0x10}),  // soft reset, RESET_DONE_INT
+      wr(0x4C, {0x30}), rd(0x4C, {0x30}),                    // big-endian, count in bytes
+      wr(0x4F, {0x25}), rd(0x4F, {0x25}),                    // FS 1000 dps (001), ODR 2 kHz (0101)
+      wr(0x5F, {0x06}), rd(0x5F, {0x06}),                    // FIFO gyro + temp: packet 2
+      wr(0x16, {0x40}), rd(0x16, {0x40}),                    // stream-to-FIFO
+      wr(0x4E, {0x0C}), rd(0x4E, {0x0C}),                    // gyro low-noise
+      wr(0x4B, {0x02}),                                      // FIFO flush
+      rd(0x2D, {0x08}),                                      // DATA_RDY_INT
+      rd(0x25, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),        // big-endian X, Y, Z
+      rd(0x2D, {0x00, 0x00, 0x10}),                          // INT_STATUS, FIFO_COUNT = 16 bytes
+      rd(0x30, {0x20, 0x00, 0x10, 0x00, 0x20, 0x00, 0x30, 0x19,  // header: HEADER_GYRO only
+                0x2C, 0xFF, 0xF0, 0x00, 0x00, 0x7F, 0xFF, 0x19}), // + timestamp bits
+  });
+  Icm42688 d(r->bus.bus(), r->delay);
+  const ProbeResult p = d.probe();
+  EXPECT_EQ(p.status, Status::ok);
+  EXPECT_EQ(p.found, 0x47);
+  ASSERT_EQ(d.reset(), Status::ok);
+  EXPECT_GE(r->delay.total_us, 1000u) << "1 ms before touching registers after a soft reset";
+  constexpr Icm42688Config cfg{Icm42688FullScale::dps1000, Icm42688Odr::hz2000, true};
+  static_assert(is_valid(cfg));
+  ASSERT_EQ(d.configure(cfg), Status::ok);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 32.8);
+  EXPECT_EQ(d.scale().odr_dt_ns, 500000u);
+  bool ready = false;
+  ASSERT_EQ(d.data_ready(ready), Status::ok);
+  EXPECT_TRUE(ready);
+  GyroSample s{};
+  ASSERT_EQ(d.read_sample(s), Status::ok);
+  EXPECT_EQ(s.raw, (Vec3<std::int16_t>{258, -2, -32768}));
+  EXPECT_EQ(s.dt_ns, 500000u);
+  GyroSample fifo[4] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(fifo), res), Status::ok);
+  ASSERT_EQ(res.samples, 2u);
+  EXPECT_EQ(fifo[0].raw, (Vec3<std::int16_t>{0x10, 0x20, 0x30}));
+  EXPECT_EQ(fifo[1].raw, (Vec3<std::int16_t>{-16, 0, 32767}));
+  EXPECT_EQ(res.lost, 0u);
+  EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+}
+
+// Fake ICM: identity, reset done after a soft reset, registers as written.
+void setup_icm(FakeChip& f) {
+  f.regs[0x75] = 0x47;
+  f.fifo_ports = {0x30};
+  f.on_write = [&f](std::uint8_t reg, std::uint8_t v) {
+    if (reg == 0x11 && (v & 1)) f.regs[0x2D] = 0x10;  // RESET_DONE_INT
+  };
+}
+
+class Faked : public ::testing::TestWithParam<Transport> {};
+
+TEST_P(Faked, Icm42688FifoOverflowCountsLostAndInvalidPackets) {
+  FakeChip f(kIcmWire);
+  setup_icm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Icm42688 d(b.bus(), delay);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  Bytes fifo = {0x20, 0, 1, 0, 2, 0, 3, 0x19,     // valid gyro packet
+                0x30, 0, 1, 0, 2, 0, 3, 0x19,     // HEADER_20: not our format
+                0x20, 0x80, 0, 0, 2, 0, 3, 0x19,  // X = -32768: invalid sample
+                0x60, 0, 1, 0, 2, 0, 3, 0x19,     // accel + gyro: not our format
+                0x20, 0, 4, 0, 5, 0, 6, 0x19};
+  std::size_t pos = 0;
+  f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
+    if (reg == 0x30) return pos < fifo.size() ? fifo[pos++] : 0x80;
+    return f.regs[reg];
+  };
+  f.regs[0x2D] = 0x02;  // FIFO_FULL_INT
+  f.regs[0x2E] = 0x00;
+  f.regs[0x2F] = 40;
+  f.regs[0x6C] = 7;
+  GyroSample out[8] = {};
+  ReadResult res{};
+  EXPECT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::data_loss);
+  EXPECT_TRUE(res.overflow);
+  EXPECT_EQ(res.lost, 7u);
+  EXPECT_EQ(res.invalid, 3u);
+  ASSERT_EQ(res.samples, 2u);
+  EXPECT_EQ(out[1].raw, (Vec3<std::int16_t>{4, 5, 6}));
+}
+
+TEST_P(Faked, Icm42688FifoDrainsAtMostTheSpanAndStopsAtEmptyHeader) {
+  FakeChip f(kIcmWire);
+  setup_icm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Icm42688 d(b.bus(), delay);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  int popped = 0;
+  f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
+    if (reg != 0x30) return f.regs[reg];
+    const int i = popped++;
+    return i % 8 == 0 ? std::uint8_t{0x20} : std::uint8_t{0x01};
+  };
+  f.regs[0x2E] = 0x00;
+  f.regs[0x2F] = 200;  // 25 packets
+  GyroSample out[12] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  EXPECT_EQ(res.samples, 12u);
+  EXPECT_EQ(popped, 12 * 8) << "no packet beyond the span is popped";
+  // A header with HEADER_MSG set means empty: the drain stops there.
+  popped = 0;
+  f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
+    if (reg != 0x30) return f.regs[reg];
+    const int i = popped++;
+    if (i == 8) return 0x80;
+    return i % 8 == 0 ? std::uint8_t{0x20} : std::uint8_t{0x01};
+  };
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  EXPECT_EQ(res.samples, 1u);
+}
+
+TEST_P(Faked, Icm42688FifoBurstCutShortCountsItsPacketsLost) {
+  FakeChip f(kIcmWire);
+  setup_icm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Icm42688 d(b.bus(), delay);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  f.regs[0x2F] = 16;
+  f.nack_at = f.transactions + 1;  // the FIFO_DATA burst, after the count
+  GyroSample out[4] = {};
+  ReadResult res{};
+  EXPECT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::unavailable);
+  EXPECT_EQ(res.samples, 0u);
+  EXPECT_EQ(res.lost, 2u);
+  EXPECT_TRUE(d.configured()) << "a read error does not unconfigure";
+}
+
+TEST_P(Faked, Icm42688WrongIdentityResetTimeoutAndReadbackMismatch) {
+  FakeChip f(kIcmWire);
+  f.regs[0x75] = 0x98;  // some other InvenSense part
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Icm42688 d(b.bus(), delay);
+  const ProbeResult p = d.probe();
+  EXPECT_EQ(p.status, Status::failed_precondition);
+  EXPECT_EQ(p.expected, 0x47);
+  EXPECT_EQ(p.found, 0x98);
+  // RESET_DONE_INT never rises: 10 polls, 1 ms apart, after 1 ms.
+  EXPECT_EQ(d.reset(), Status::deadline_exceeded);
+  EXPECT_EQ(delay.total_us, 10000u);
+  EXPECT_FALSE(d.configured());
+  // A register that does not keep its value.
+  f.on_write = [&f](std::uint8_t reg, std::uint8_t) {
+    if (reg == 0x4F) f.regs[0x4F] = 0x46;  // FS bits stuck
+  };
+  EXPECT_EQ(d.configure({}), Status::unavailable);
+  EXPECT_FALSE(d.configured());
+  GyroSample s{};
+  EXPECT_EQ(d.read_sample(s), Status::failed_precondition);
+  constexpr Icm42688Config bad{static_cast<Icm42688FullScale>(9), Icm42688Odr::hz1000, true};
+  static_assert(!is_valid(bad));
+  EXPECT_EQ(d.configure(bad), Status::invalid_argument);
+}
+
+// ---------------------------------------------------------------- LSM6DSO
+
+TEST_P(Scripted, Lsm6dsoProbeResetConfigureSampleAndFifo) {
+  auto r = rig(kLsmWire, {
+      rd(0x0F, {0x6C}),
+      wr(0x12, {0x01}), rd(0x12, {0x01}), rd(0x12, {0x04}),  // SW_RESET self-clears
+      wr(0x12, {0x44}), rd(0x12, {0x44}),                    // BDU | IF_INC
+      wr(0x0A, {0x00}), rd(0x0A, {0x00}),                    // FIFO bypass (empties it)
+      wr(0x11, {0x54}), rd(0x11, {0x54}),                    // ODR 208 Hz (0101), FS 500 (01)
+      wr(0x09, {0x50}), rd(0x09, {0x50}),                    // BDR_GY 208 Hz
+      wr(0x0A, {0x06}), rd(0x0A, {0x06}),                    // continuous mode
+      rd(0x1E, {0x02}),                                      // GDA
+      rd(0x22, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),        // little-endian
+      rd(0x3A, {0x03, 0x00}),                                // 3 words
+      rd(0x78, {0x08, 0x10, 0x00, 0x20, 0x00, 0x30, 0x00}),  // gyro NC tag 0x01
+      rd(0x78, {0x10, 0x01, 0x00, 0x01, 0x00, 0x01, 0x00}),  // accel tag 0x02: skipped
+      rd(0x78, {0x0E, 0xFF, 0xFF, 0x00, 0x00, 0x01, 0x00}),  // gyro, TAG_CNT/parity bits set
+  });
+  Lsm6dso d(r->bus.bus(), r->delay);
+  EXPECT_EQ(d.probe().status, Status::ok);
+  ASSERT_EQ(d.reset(), Status::ok);
+  constexpr Lsm6dsoConfig cfg{Lsm6dsoFullScale::dps500, Lsm6dsoOdr::hz208, true};
+  static_assert(is_valid(cfg));
+  ASSERT_EQ(d.configure(cfg), Status::ok);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 17.5);  // 17.50 mdps/LSB
+  bool ready = false;
+  ASSERT_EQ(d.data_ready(ready), Status::ok);
+  EXPECT_TRUE(ready);
+  GyroSample s{};
+  ASSERT_EQ(d.read_sample(s), Status::ok);
+  EXPECT_EQ(s.raw, (Vec3<std::int16_t>{258, -2, -32768}));
+  GyroSample out[4] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  ASSERT_EQ(res.samples, 2u);
+  EXPECT_EQ(res.invalid, 1u);
+  EXPECT_EQ(out[0].raw, (Vec3<std::int16_t>{0x10, 0x20, 0x30}));
+  EXPECT_EQ(out[1].raw, (Vec3<std::int16_t>{-1, 0, 1}));
+  EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+}
+
+void setup_lsm(FakeChip& f) {
+  f.regs[0x0F] = 0x6C;
+  f.on_write = [&f](std::uint8_t reg, std::uint8_t v) {
+    if (reg == 0x12 && (v & 1)) f.regs[0x12] = 0x04;  // reset done at once
+  };
+}
+
+TEST_P(Faked, Lsm6dsoOverflowResetTimeoutAnd125Dps) {
+  FakeChip f(kLsmWire);
+  setup_lsm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x6A, i2c_plain);
+  RecordingDelay delay;
+  Lsm6dso d(b.bus(), delay);
+  ASSERT_EQ(d.configure({Lsm6dsoFullScale::dps125, Lsm6dsoOdr::hz6660, true}), Status::ok);
+  EXPECT_EQ(f.regs[0x11], 0xA2) << "ODR 6.66 kHz (1010), FS_125";
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 4.375);
+  f.regs[0x3A] = 0x00;
+  f.regs[0x3B] = 0x40;  // FIFO_OVR_IA, no words
+  GyroSample out[2] = {};
+  ReadResult res{};
+  EXPECT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::data_loss);
+  EXPECT_TRUE(res.overflow);
+  EXPECT_GE(res.lost, 1u);
+  // SW_RESET that never clears: 100 polls 100 us apart after 100 us.
+  f.on_write = nullptr;
+  delay.total_us = 0;
+  EXPECT_EQ(d.reset(), Status::deadline_exceeded);
+  EXPECT_EQ(delay.total_us, 10000u);
+  EXPECT_FALSE(d.configured());
+}
+
+// ---------------------------------------------------------------- BMI088
+
+TEST_P(Scripted, Bmi088GyroProbeResetConfigureSample) {
+  auto r = rig(kBmiWire, {
+      rd(0x00, {0x0F}),
+      wr(0x14, {0xB6}), rd(0x00, {0x00}, Status::unavailable), rd(0x00, {0x0F}),
+      wr(0x0F, {0x02}), rd(0x0F, {0x02}),  // +-500 dps
+      wr(0x10, {0x03}), rd(0x10, {0x83}),  // ODR 400 Hz / 47 Hz; bit 7 reads 1
+      wr(0x11, {0x00}), rd(0x11, {0x00}),  // normal mode
+      wr(0x15, {0x80}), rd(0x15, {0x80}),  // data-ready interrupt enable
+      rd(0x0A, {0x80}),
+      rd(0x02, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),
+  });
+  Bmi088Gyro d(r->bus.bus(), r->delay);
+  EXPECT_EQ(d.probe().status, Status::ok);
+  ASSERT_EQ(d.reset(), Status::ok);
+  EXPECT_GE(r->delay.total_us, 30000u) << "30 ms start-up after soft reset";
+  ASSERT_EQ(d.configure({Bmi088GyroRange::dps500, Bmi088GyroBandwidth::odr400_bw47}), Status::ok);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 65.536);
+  EXPECT_EQ(d.scale().odr_dt_ns, 2500000u);
+  GyroSample out[1] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_available(Span<GyroSample>(out), res), Status::ok);
+  ASSERT_EQ(res.samples, 1u);
+  EXPECT_EQ(out[0].raw, (Vec3<std::int16_t>{258, -2, -32768}));
+  EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+}
+
+TEST_P(Faked, Bmi088ResetThatNeverAnswersIsUnavailable) {
+  FakeChip f(kBmiWire);
+  f.regs[0x00] = 0x0F;
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Bmi088Gyro d(b.bus(), delay);
+  f.nack_at = 1;
+  f.nack_forever = true;  // the chip never comes back after the reset write
+  EXPECT_EQ(d.reset(), Status::unavailable);
+  EXPECT_EQ(delay.total_us, 30000u + 9 * 1000u);
+  f.nack_at = -1;
+  f.regs[0x00] = 0x1E;  // answers, but not as a BMI088 gyro
+  EXPECT_EQ(d.reset(), Status::deadline_exceeded);
+}
+
+// ---------------------------------------------------------------- MPU-6xxx
+
+TEST_P(Scripted, Mpu6500ProbeResetConfigureSample) {
+  auto r = rig(kMpuWire, {
+      rd(0x75, {0x70}),
+      wr(0x6B, {0x80}), rd(0x6B, {0x80}), rd(0x6B, {0x40}),  // DEVICE_RESET clears, SLEEP set
+      wr(0x68, {0x07}),                                      // SIGNAL_PATH_RESET
+      wr(0x6B, {0x01}), rd(0x6B, {0x01}),                    // PLL clock, awake
+      wr(0x19, {0x04}), rd(0x19, {0x04}),                    // SMPLRT_DIV 4
+      wr(0x1A, {0x03}), rd(0x1A, {0x03}),                    // DLPF_CFG 3: 1 kHz internal
+      wr(0x1B, {0x00}), rd(0x1B, {0x00}),                    // +-250 dps
+      wr(0x38, {0x01}), rd(0x38, {0x01}),                    // DATA_RDY_EN
+      rd(0x3A, {0x01}),
+      rd(0x43, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),        // big-endian
+  });
+  Mpu6xxx d(r->bus.bus(), r->delay, Mpu6xxxVariant::mpu6500);
+  EXPECT_EQ(d.probe().status, Status::ok);
+  ASSERT_EQ(d.reset(), Status::ok);
+  constexpr Mpu6xxxConfig cfg{Mpu6xxxFullScale::dps250, 3, 4};
+  static_assert(is_valid(cfg) && sample_period_ns(cfg) == 5000000);  // 1 kHz / 5
+  ASSERT_EQ(d.configure(cfg), Status::ok);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 131.0);
+  GyroSample out[1] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_available(Span<GyroSample>(out), res), Status::ok);
+  ASSERT_EQ(res.samples, 1u);
+  EXPECT_EQ(out[0].raw, (Vec3<std::int16_t>{258, -2, -32768}));
+  EXPECT_EQ(out[0].dt_ns, 5000000u);
+  EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+}
+
+TEST_P(Scripted, Mpu6050ProbeNamesExpectedAndFound) {
+  auto r = rig(kMpuWire, {rd(0x75, {0x70}), rd(0x75, {0x68})});
+  Mpu6xxx d(r->bus.bus(), r->delay, Mpu6xxxVariant::mpu6050);
+  const ProbeResult wrong = d.probe();
+  EXPECT_EQ(wrong.status, Status::failed_precondition);
+  EXPECT_EQ(wrong.expected, 0x68);
+  EXPECT_EQ(wrong.found, 0x70);
+  EXPECT_EQ(d.probe().status, Status::ok);
+  EXPECT_TRUE(r->wire.all_consumed());
+  static_assert(sample_period_ns({Mpu6xxxFullScale::dps2000, 0, 7}) == 1000000);  // 8 kHz / 8
+  static_assert(!is_valid({Mpu6xxxFullScale::dps2000, 8, 0}));
+}
+
+// ---------------------------------------------------------------- L3GD20H
+
+TEST_P(Scripted, L3gd20hProbeResetConfigureSampleWithStAutoIncrement) {
+  auto r = rig(kL3gWire,
+               {
+                   rd(0x0F, {0xD7}),
+                   wr(0x39, {0x04}), rd(0x39, {0x04}), rd(0x39, {0x00}),  // SW_RES clears
+                   wr(0x23, {0x90}), rd(0x23, {0x90}),  // BDU, FS 500 dps (01)
+                   wr(0x39, {0x00}), rd(0x39, {0x00}),  // Low_ODR = 0
+                   wr(0x20, {0xAF}), rd(0x20, {0xAF}),  // DR 400 Hz (10), BW 10, PD, XYZ
+                   rd(0x27, {0x08}),                    // ZYXDA
+                   rd(0x28, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),
+               },
+               spi_st_ms_bit6, i2c_st_sub_msb);
+  L3gd20h d(r->bus.bus(), r->delay);
+  EXPECT_EQ(d.probe().status, Status::ok);
+  ASSERT_EQ(d.reset(), Status::ok);
+  ASSERT_EQ(d.configure({L3gd20hFullScale::dps500, L3gd20hOdr::hz400, 2}), Status::ok);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 17.5);
+  EXPECT_EQ(d.scale().odr_dt_ns, 2500000u);
+  GyroSample out[1] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_available(Span<GyroSample>(out), res), Status::ok);
+  ASSERT_EQ(res.samples, 1u);
+  EXPECT_EQ(out[0].raw, (Vec3<std::int16_t>{258, -2, -32768}));
+  EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+  static_assert(!is_valid(L3gd20hConfig{L3gd20hFullScale::dps245, L3gd20hOdr::hz100, 4}));
+}
+
+// ------------------------------------------------- every transaction NACKed
+
+// Runs probe, reset, configure and one sample; the NACK at transaction k
+// must surface as unavailable from the operation that made it, leave the
+// driver unconfigured if configuration had not finished, and leave the
+// output sample untouched. A NACK on a reset poll read is "not done yet".
+template <typename Driver, typename Config>
+void nack_every_transaction(Transport t, WireRule rule, SpiConventions spi, I2cConventions i2c,
+                            const std::function<void(FakeChip&)>& setup,
+                            const std::function<Driver(RegisterBus&, Delay&)>& make,
+                            const Config& cfg) {
+  int total = 0;
+  {
+    FakeChip f(rule);
+    setup(f);
+    BusFor b(t, f, spi, rule.i2c_address, i2c);
+    RecordingDelay delay;
+    Driver d = make(b.bus(), delay);
+    ASSERT_EQ(d.probe().status, Status::ok);
+    ASSERT_EQ(d.reset(), Status::ok);
+    ASSERT_EQ(d.configure(cfg), Status::ok);
+    GyroSample s{};
+    ASSERT_EQ(d.read_sample(s), Status::ok);
+    total = f.transactions;
+  }
+  ASSERT_GT(total, 5);
+  for (int k = 0; k < total; ++k) {
+    SCOPED_TRACE("NACK on transaction " + std::to_string(k));
+    FakeChip f(rule);
+    setup(f);
+    f.nack_at = k;
+    BusFor b(t, f, spi, rule.i2c_address, i2c);
+    RecordingDelay delay;
+    Driver d = make(b.bus(), delay);
+    const ProbeResult p = d.probe();
+    if (p.status != Status::ok) {
+      EXPECT_EQ(p.status, Status::unavailable);
+      EXPECT_EQ(p.found, 0);
+      continue;
+    }
+    const int before_reset = f.transactions;
+    const Status rs = d.reset();
+    if (rs != Status::ok) {
+      EXPECT_EQ(rs, Status::unavailable);
+      EXPECT_FALSE(d.configured());
+      continue;
+    }
+    if (k < f.transactions) {
+      // The NACK fell inside reset(), which still succeeded: only a poll
+      // read may absorb it ("not done yet"), never the reset write itself.
+      EXPECT_NE(k, before_reset) << "the reset write was NACKed but reset() said ok";
+      EXPECT_EQ(d.configure(cfg), Status::ok);
+      continue;
+    }
+    const Status cs = d.configure(cfg);
+    if (cs != Status::ok) {
+      EXPECT_EQ(cs, Status::unavailable);
+      EXPECT_FALSE(d.configured());
+      continue;
+    }
+    EXPECT_TRUE(d.configured());
+    ASSERT_GE(k, f.transactions) << "configure() said ok over a NACK";
+    GyroSample s{{7, 7, 7}, 1};
+    EXPECT_EQ(d.read_sample(s), Status::unavailable);
+    EXPECT_EQ(s.raw, (Vec3<std::int16_t>{7, 7, 7}));
+    EXPECT_TRUE(d.configured()) << "a read error does not unconfigure";
+  }
+}
+
+TEST_P(Faked, Icm42688NackOnAnyTransaction) {
+  nack_every_transaction<Icm42688>(GetParam(), kIcmWire, spi_read_bit7, i2c_plain, setup_icm,
+                                   [](RegisterBus& b, Delay& d) { return Icm42688(b, d); },
+                                   Icm42688Config{});
+}
+TEST_P(Faked, Lsm6dsoNackOnAnyTransaction) {
+  nack_every_transaction<Lsm6dso>(GetParam(), kLsmWire, spi_read_bit7, i2c_plain, setup_lsm,
+                                  [](RegisterBus& b, Delay& d) { return Lsm6dso(b, d); },
+                                  Lsm6dsoConfig{});
+}
+TEST_P(Faked, Bmi088GyroNackOnAnyTransaction) {
+  nack_every_transaction<Bmi088Gyro>(
+      GetParam(), kBmiWire, spi_read_bit7, i2c_plain,
+      [](FakeChip& f) {
+        f.regs[0x00] = 0x0F;
+        f.on_write = [&f](std::uint8_t reg, std::uint8_t v) {
+          if (reg == 0x10) f.regs[0x10] = static_cast<std::uint8_t>(v | 0x80);
+        };
+      },
+      [](RegisterBus& b, Delay& d) { return Bmi088Gyro(b, d); }, Bmi088GyroConfig{});
+}
+TEST_P(Faked, Mpu6050NackOnAnyTransaction) {
+  nack_every_transaction<Mpu6xxx>(
+      GetParam(), kMpuWire, spi_read_bit7, i2c_plain,
+      [](FakeChip& f) {
+        f.regs[0x75] = 0x68;
+        f.on_write = [&f](std::uint8_t reg, std::uint8_t v) {
+          if (reg == 0x6B && (v & 0x80)) f.regs[0x6B] = 0x40;
+        };
+      },
+      [](RegisterBus& b, Delay& d) { return Mpu6xxx(b, d, Mpu6xxxVariant::mpu6050); },
+      Mpu6xxxConfig{});
+}
+TEST_P(Faked, L3gd20hNackOnAnyTransaction) {
+  nack_every_transaction<L3gd20h>(
+      GetParam(), kL3gWire, spi_st_ms_bit6, i2c_st_sub_msb,
+      [](FakeChip& f) {
+        f.regs[0x0F] = 0xD7;
+        f.on_write = [&f](std::uint8_t reg, std::uint8_t v) {
+          if (reg == 0x39 && (v & 0x04)) f.regs[0x39] = 0x00;
+        };
+      },
+      [](RegisterBus& b, Delay& d) { return L3gd20h(b, d); }, L3gd20hConfig{});
+}
+
+// A burst cut short (the platform reports data_loss): status passed on,
+// sample untouched, driver still configured.
+TEST_P(Faked, BurstCutShortLeavesSampleUntouched) {
+  FakeChip f(kMpuWire);
+  f.regs[0x75] = 0x68;
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Mpu6xxx d(b.bus(), delay, Mpu6xxxVariant::mpu6050);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  class CutShort final : public RegisterBus {
+   public:
+    explicit CutShort(RegisterBus& inner) : inner_(inner) {}
+   private:
+    Status do_read(std::uint8_t reg, ByteSpan out) override {
+      if (out.size() > 1) {
+        out[0] = 0x55;
+        return Status::data_loss;
+      }
+      return inner_.read(reg, out);
+    }
+    Status do_write(std::uint8_t reg, ConstByteSpan data) override { return inner_.write(reg, data); }
+    RegisterBus& inner_;
+  } cut(b.bus());
+  Mpu6xxx d2(cut, delay, Mpu6xxxVariant::mpu6050);
+  ASSERT_EQ(d2.configure({}), Status::ok);
+  GyroSample s{{1, 2, 3}, 9};
+  EXPECT_EQ(d2.read_sample(s), Status::data_loss);
+  EXPECT_EQ(s.raw, (Vec3<std::int16_t>{1, 2, 3}));
+  EXPECT_TRUE(d2.configured());
+}
+
+// ------------------------------------------------------------ conversions
+
+// Full-scale counts must reach the nominal range within the datasheets'
+// rounding of the sensitivity (ICM 16.4 LSB/dps at 2000 dps -> 1998 dps).
+TEST(PortScale, SensitivitiesSpanTheirFullScaleAndConvertToRadPerSecond) {
+  struct Case { double lsb_per_dps; double full_scale_dps; };
+  const Case cases[] = {
+      {sensitivity_lsb_per_dps(Icm42688FullScale::dps2000), 2000},
+      {sensitivity_lsb_per_dps(Icm42688FullScale::dps15_625), 15.625},
+      {sensitivity_lsb_per_dps(Lsm6dsoFullScale::dps2000), 2000},
+      {sensitivity_lsb_per_dps(Lsm6dsoFullScale::dps125), 125},
+      {sensitivity_lsb_per_dps(Bmi088GyroRange::dps2000), 2000},
+      {sensitivity_lsb_per_dps(Bmi088GyroRange::dps125), 125},
+      {sensitivity_lsb_per_dps(Mpu6xxxFullScale::dps250), 250},
+      {sensitivity_lsb_per_dps(Mpu6xxxFullScale::dps2000), 2000},
+      {sensitivity_lsb_per_dps(L3gd20hFullScale::dps245), 245},
+  };
+  for (const Case& c : cases) {
+    const double reach_dps = 32768.0 / c.lsb_per_dps;
+    // ST specifies sensitivity with headroom (70 mdps/LSB at 2000 dps reaches 2294 dps,
+    // 8.75 mdps/LSB at 245 dps reaches 287 dps).
+    EXPECT_GE(reach_dps, c.full_scale_dps * 0.998) << c.lsb_per_dps;
+    EXPECT_LE(reach_dps, c.full_scale_dps * 1.2) << c.lsb_per_dps;
+  }
+  const GyroScale s{16.4, 1000000};
+  EXPECT_NEAR(s.rad_s_per_lsb(), kDegToRad / 16.4, 1e-18);
+  EXPECT_NEAR(s.rad_per_lsb_per_sample(), kDegToRad / 16.4 * 1e-3, 1e-21);
+  EXPECT_EQ(GyroScale{}.rad_s_per_lsb(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Port, Scripted, ::testing::Values(Transport::spi, Transport::i2c),
+                         test::transport_name);
+INSTANTIATE_TEST_SUITE_P(Port, Faked, ::testing::Values(Transport::spi, Transport::i2c),
+                         test::transport_name);
+
+}  // namespace
+}  // namespace sora::port

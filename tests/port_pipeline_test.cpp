@@ -1,0 +1,259 @@
+// gyro -> integrator: every sample once, calibrated, with its real dt, and
+// the counts of integrated / skipped / lost samples. Expected attitudes come
+// from the physics (rate * time about a fixed axis) and the datasheet
+// sensitivity, not from the pipeline's own arithmetic.
+#include <cmath>
+#include <deque>
+
+#include <gtest/gtest.h>
+
+#include "port_mocks.hpp"
+#include "sora/integrator.hpp"
+#include "sora/port/calibration.hpp"
+#include "sora/port/drivers/bmi088_gyro.hpp"
+#include "sora/port/drivers/icm42688.hpp"
+#include "sora/port/pipeline.hpp"
+
+namespace sora::port {
+namespace {
+
+using test::FakeChip;
+using test::RecordingDelay;
+using test::WireRule;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr WireRule kIcmWire{0x80, 0x00, 0x68, 0x00};
+
+// An ICM-42688-P on SPI whose FIFO holds the packets pushed into it.
+struct IcmFifoRig {
+  FakeChip chip{kIcmWire};
+  SpiRegisterBus bus{chip};
+  RecordingDelay delay;
+  Icm42688 driver{bus, delay};
+  std::deque<std::uint8_t> fifo;
+
+  IcmFifoRig() {
+    chip.regs[0x75] = 0x47;
+    chip.fifo_ports = {0x30};
+    chip.on_read = [this](std::uint8_t reg) -> std::uint8_t {
+      if (reg == 0x2E) return static_cast<std::uint8_t>(fifo.size() >> 8);
+      if (reg == 0x2F) return static_cast<std::uint8_t>(fifo.size() & 0xFF);
+      if (reg != 0x30) return chip.regs[reg];
+      if (fifo.empty()) return 0x80;
+      const std::uint8_t b = fifo.front();
+      fifo.pop_front();
+      return b;
+    };
+  }
+  void push(Vec3<std::int16_t> raw, std::uint8_t header = 0x20) {
+    const std::uint8_t p[8] = {header,
+                               static_cast<std::uint8_t>(static_cast<std::uint16_t>(raw.x) >> 8),
+                               static_cast<std::uint8_t>(raw.x & 0xFF),
+                               static_cast<std::uint8_t>(static_cast<std::uint16_t>(raw.y) >> 8),
+                               static_cast<std::uint8_t>(raw.y & 0xFF),
+                               static_cast<std::uint8_t>(static_cast<std::uint16_t>(raw.z) >> 8),
+                               static_cast<std::uint8_t>(raw.z & 0xFF),
+                               0x19};
+    fifo.insert(fifo.end(), p, p + 8);
+  }
+};
+
+// Rotation angle of a unit quaternion about the given unit axis.
+template <typename T>
+double angle_about(const Quat<T>& q, int axis) {
+  const double v[3] = {static_cast<double>(q.x), static_cast<double>(q.y), static_cast<double>(q.z)};
+  return 2.0 * std::atan2(v[axis], static_cast<double>(q.w));
+}
+
+template <typename T>
+class PipelineTest : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(PipelineTest, Scalars);
+
+// Tolerance: float integrator over 300 steps, a few ulps each (see
+// integrator_test.cpp's per-step bound); double far below.
+template <typename T>
+constexpr double angle_tol() {
+  return std::is_same_v<T, float> ? 2e-5 : 1e-11;
+}
+
+TYPED_TEST(PipelineTest, ConstantRateFromTheFifoGivesRateTimesTime) {
+  using T = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  SoraIntegrator<T> att;
+  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  // 164 LSB at 16.4 LSB/(deg/s) = 10 deg/s about z; 300 samples at 1 kHz = 3 deg.
+  for (int i = 0; i < 300; ++i) rig.push({0, 0, 164});
+  ASSERT_EQ(pipe.poll(), Status::ok);  // 300 > 8 reads x 16: needs more than one poll
+  EXPECT_EQ(pipe.counters().integrated, 128u);
+  while (!rig.fifo.empty()) ASSERT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 300u);
+  EXPECT_EQ(pipe.counters().skipped, 0u);
+  EXPECT_EQ(pipe.counters().lost, 0u);
+  EXPECT_NEAR(angle_about(att.orientation(), 2), 3.0 * kPi / 180.0, angle_tol<T>());
+}
+
+TYPED_TEST(PipelineTest, BiasIsRemovedExactlyOnAverageAndMountingRemapsAxes) {
+  using T = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  SoraIntegrator<T> att;
+  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  // Sensor x is body -y, sensor y is body x (a board rotated by 90 deg).
+  GyroCalibration cal;
+  cal.mounting.m[0][0] = 0; cal.mounting.m[0][1] = 1;
+  cal.mounting.m[1][0] = -1; cal.mounting.m[1][1] = 0;
+  // Bias of 0.25 LSB on sensor x: the sensor reads 164.25 LSB on average
+  // for 10 deg/s; modelled as raw 164 and a bias of -0.25 LSB.
+  const double lsb = (kPi / 180.0) / 16.4;
+  cal.bias_rad_s = {static_cast<float>(-0.25 * lsb), 0.0f, 0.0f};
+  ASSERT_EQ(pipe.start(cal), Status::ok);
+  for (int i = 0; i < 400; ++i) rig.push({164, 0, 0});
+  while (!rig.fifo.empty()) ASSERT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 400u);
+  // Rotation about body -y by 164.25 LSB * 400 samples * 1 ms. The float
+  // bias (24 bits) is exact to ~1e-7 LSB; error feedback leaves < 1 LSB.
+  const double expected = -164.25 * lsb * 0.4;
+  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, lsb * 1e-3 + angle_tol<T>());
+  EXPECT_NEAR(static_cast<double>(att.orientation().x), 0.0, 1e-6);
+}
+
+TYPED_TEST(PipelineTest, CallerTimestampsSetDt) {
+  using T = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  SoraIntegrator<T> att;
+  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  const double lsb = (kPi / 180.0) / 16.4;
+  for (int i = 0; i < 4; ++i) rig.push({0, 164, 0});
+  ASSERT_EQ(pipe.poll(std::uint64_t{1000000000}), Status::ok);  // first call: ODR dt, 4 ms
+  EXPECT_EQ(pipe.poll(std::uint64_t{1000000000} + 5000000), Status::ok);  // nothing read
+  for (int i = 0; i < 4; ++i) rig.push({0, 164, 0});
+  // 4 samples over the 10 ms since the last read: 2.5 ms each (the chip's
+  // clock runs slow by 2.5x here).
+  ASSERT_EQ(pipe.poll(std::uint64_t{1000000000} + 10000000), Status::ok);
+  const double expected = 164 * lsb * (4 * 1e-3 + 4 * 2.5e-3);
+  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, angle_tol<T>());
+  // A timestamp that does not advance: integrated at ODR dt, reported.
+  rig.push({0, 164, 0});
+  EXPECT_EQ(pipe.poll(std::uint64_t{1000000000}), Status::invalid_argument);
+  EXPECT_EQ(pipe.counters().integrated, 9u);
+}
+
+TEST(Pipeline, OverflowInvalidPacketsAndClippingAreCounted) {
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({}), Status::ok);
+  SoraIntegrator<double> att;
+  GyroPipeline<Icm42688, SoraIntegrator<double>> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  rig.push({1, 2, 3});
+  rig.push({1, 2, 3}, 0x60);      // accel + gyro packet: skipped
+  rig.push({-32768, 2, 3});       // FIFO invalid marker: skipped
+  rig.push({32767, 0, 0});        // clipped: still integrated
+  rig.chip.regs[0x2D] = 0x02;     // FIFO_FULL_INT
+  rig.chip.regs[0x6C] = 12;       // 12 packets lost
+  EXPECT_EQ(pipe.poll(), Status::data_loss);
+  EXPECT_EQ(pipe.counters().integrated, 2u);
+  EXPECT_EQ(pipe.counters().skipped, 2u);
+  EXPECT_EQ(pipe.counters().lost, 12u);
+  EXPECT_EQ(pipe.counters().clipped, 1u);
+}
+
+TEST(Pipeline, BusErrorIsReportedAndNothingIsCountedTwice) {
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({}), Status::ok);
+  SoraIntegrator<float> att;
+  GyroPipeline<Icm42688, SoraIntegrator<float>> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  rig.push({5, 5, 5});
+  rig.chip.nack_at = rig.chip.transactions;  // the FIFO count read
+  EXPECT_EQ(pipe.poll(), Status::unavailable);
+  EXPECT_EQ(pipe.counters().integrated, 0u);
+  EXPECT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 1u);
+  EXPECT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 1u);
+}
+
+TEST(Pipeline, StartChecksDriverAndCalibration) {
+  IcmFifoRig rig;
+  SoraIntegrator<float> att;
+  GyroPipeline<Icm42688, SoraIntegrator<float>> pipe(rig.driver, att);
+  EXPECT_EQ(pipe.poll(), Status::failed_precondition);
+  EXPECT_EQ(pipe.start(), Status::failed_precondition) << "driver not configured";
+  ASSERT_EQ(rig.driver.configure({}), Status::ok);
+  GyroCalibration cal;
+  cal.mounting.m[0][1] = 1;  // two entries in row 0
+  EXPECT_EQ(pipe.start(cal), Status::invalid_argument);
+  cal = {};
+  cal.bias_rad_s.x = std::nanf("");
+  EXPECT_EQ(pipe.start(cal), Status::invalid_argument);
+  cal.bias_rad_s.x = 100.0f;  // 94,000 LSB: beyond the sensor
+  EXPECT_EQ(pipe.start(cal), Status::invalid_argument);
+  EXPECT_FALSE(pipe.started());
+  EXPECT_EQ(pipe.start(), Status::ok);
+}
+
+// Register path (no FIFO): one sample per data-ready.
+TEST(Pipeline, RegisterPathReadsOnlyWhenDataReady) {
+  const WireRule rule{0x80, 0x00, 0x68, 0x00};
+  FakeChip chip(rule);
+  chip.regs[0x00] = 0x0F;
+  I2cRegisterBus bus(chip, 0x68);
+  RecordingDelay delay;
+  Bmi088Gyro gyro(bus, delay);
+  ASSERT_EQ(gyro.configure({Bmi088GyroRange::dps125, Bmi088GyroBandwidth::odr100_bw32}), Status::ok);
+  SoraIntegrator<double> att;
+  GyroPipeline<Bmi088Gyro, SoraIntegrator<double>, 1> pipe(gyro, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  chip.regs[0x06] = 0x06;  // RATE_Z = 0x0106 = 262 LSB little-endian = ~1 deg/s at 262.144
+  chip.regs[0x07] = 0x01;
+  chip.regs[0x0A] = 0x00;
+  ASSERT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 0u);
+  chip.regs[0x0A] = 0x80;
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(pipe.poll(), Status::ok);
+  EXPECT_EQ(pipe.counters().integrated, 50u);
+  const double expected = 262.0 / 262.144 * (kPi / 180.0) * 50 * 0.01;
+  EXPECT_NEAR(angle_about(att.orientation(), 2), expected, 1e-12);
+}
+
+TEST(Calibration, MountingMatrixValidityAndSaturation) {
+  static_assert(is_valid(MountingMatrix{}));
+  constexpr MountingMatrix swap{{{0, 1, 0}, {-1, 0, 0}, {0, 0, -1}}};
+  static_assert(is_valid(swap));
+  static_assert(!is_valid(MountingMatrix{{{0, 1, 0}, {0, 1, 0}, {0, 0, 1}}}));
+  static_assert(!is_valid(MountingMatrix{{{2, 0, 0}, {0, 1, 0}, {0, 0, 1}}}));
+  constexpr Vec3<std::int16_t> v = apply_mounting(swap, {-32768, 5, -32768});
+  static_assert(v.x == 5 && v.y == 32767 && v.z == 32767);
+}
+
+TEST(Calibration, BiasRemoverMeanIsExactToTheQuantum) {
+  BiasRemover b;
+  const double k = 1e-3;  // rad/s per LSB
+  ASSERT_EQ(b.set_bias({static_cast<float>(0.3 * k), static_cast<float>(-2.7 * k), 0.0f}, k),
+            Status::ok);
+  long sum_x = 0, sum_y = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const Vec3<std::int16_t> out = b.apply({100, -100, 7});
+    sum_x += out.x;
+    sum_y += out.y;
+    EXPECT_EQ(out.z, 7);
+  }
+  // Bias held as round(0.3 * 256) / 256 = 77/256 LSB; the sum is within 1 LSB of n times that.
+  EXPECT_NEAR(static_cast<double>(sum_x), n * (100 - 77.0 / 256), 1.0);
+  EXPECT_NEAR(static_cast<double>(sum_y), n * (-100 + 691.0 / 256), 1.0);
+  EXPECT_EQ(b.set_bias({1.0f, 0.0f, 0.0f}, 0.0), Status::invalid_argument);
+  // Saturation at the rails, no residual wind-up.
+  BiasRemover s;
+  ASSERT_EQ(s.set_bias({static_cast<float>(-10.0 * k), 0.0f, 0.0f}, k), Status::ok);
+  EXPECT_EQ(s.apply({32767, 0, 0}).x, 32767);
+  EXPECT_EQ(s.apply({0, 0, 0}).x, 10);
+}
+
+}  // namespace
+}  // namespace sora::port
