@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "port_mocks.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
 #include "sora/port/calibration.hpp"
 #include "sora/port/drivers/bmi088_gyro.hpp"
@@ -65,24 +66,27 @@ double angle_about(const Quat<T>& q, int axis) {
   return 2.0 * std::atan2(v[axis], static_cast<double>(q.w));
 }
 
-template <typename T>
+template <typename I>
 class PipelineTest : public ::testing::Test {};
-using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(PipelineTest, Scalars);
+using Integrators = ::testing::Types<SoraIntegrator<float>, SoraIntegrator<double>, SoraIntegratorFixed>;
+TYPED_TEST_SUITE(PipelineTest, Integrators);
 
-// Tolerance: float integrator over 300 steps, a few ulps each (see
-// integrator_test.cpp's per-step bound); double far below.
-template <typename T>
+// Tolerance over a few hundred steps: float, a few ulps (6e-8) per step (see
+// integrator_test.cpp's per-step bound); Q2.30, a few LSB (1e-9) per step
+// plus the scale's 2^-31 relative error; double far below both.
+template <typename I>
 constexpr double angle_tol() {
-  return std::is_same_v<T, float> ? 2e-5 : 1e-11;
+  if (std::is_same_v<I, SoraIntegrator<float>>) return 2e-5;
+  if (std::is_same_v<I, SoraIntegratorFixed>) return 2e-6;
+  return 1e-11;
 }
 
 TYPED_TEST(PipelineTest, ConstantRateFromTheFifoGivesRateTimesTime) {
-  using T = TypeParam;
+  using I = TypeParam;
   IcmFifoRig rig;
   ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
-  SoraIntegrator<T> att;
-  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
   // 164 LSB at 16.4 LSB/(deg/s) = 10 deg/s about z; 300 samples at 1 kHz = 3 deg.
   for (int i = 0; i < 300; ++i) rig.push({0, 0, 164});
@@ -92,15 +96,15 @@ TYPED_TEST(PipelineTest, ConstantRateFromTheFifoGivesRateTimesTime) {
   EXPECT_EQ(pipe.counters().integrated, 300u);
   EXPECT_EQ(pipe.counters().skipped, 0u);
   EXPECT_EQ(pipe.counters().lost, 0u);
-  EXPECT_NEAR(angle_about(att.orientation(), 2), 3.0 * kPi / 180.0, angle_tol<T>());
+  EXPECT_NEAR(angle_about(att.orientation(), 2), 3.0 * kPi / 180.0, angle_tol<I>());
 }
 
 TYPED_TEST(PipelineTest, BiasIsRemovedExactlyOnAverageAndMountingRemapsAxes) {
-  using T = TypeParam;
+  using I = TypeParam;
   IcmFifoRig rig;
   ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
-  SoraIntegrator<T> att;
-  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   // Sensor x is body -y, sensor y is body x (a board rotated by 90 deg).
   GyroCalibration cal;
   cal.mounting.m[0][0] = 0; cal.mounting.m[0][1] = 1;
@@ -116,16 +120,16 @@ TYPED_TEST(PipelineTest, BiasIsRemovedExactlyOnAverageAndMountingRemapsAxes) {
   // Rotation about body -y by 164.25 LSB * 400 samples * 1 ms. The float
   // bias (24 bits) is exact to ~1e-7 LSB; error feedback leaves < 1 LSB.
   const double expected = -164.25 * lsb * 0.4;
-  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, lsb * 1e-3 + angle_tol<T>());
+  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, lsb * 1e-3 + angle_tol<I>());
   EXPECT_NEAR(static_cast<double>(att.orientation().x), 0.0, 1e-6);
 }
 
 TYPED_TEST(PipelineTest, CallerTimestampsSetDt) {
-  using T = TypeParam;
+  using I = TypeParam;
   IcmFifoRig rig;
   ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
-  SoraIntegrator<T> att;
-  GyroPipeline<Icm42688, SoraIntegrator<T>, 16> pipe(rig.driver, att);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
   const double lsb = (kPi / 180.0) / 16.4;
   for (int i = 0; i < 4; ++i) rig.push({0, 164, 0});
@@ -136,11 +140,29 @@ TYPED_TEST(PipelineTest, CallerTimestampsSetDt) {
   // clock runs slow by 2.5x here).
   ASSERT_EQ(pipe.poll(std::uint64_t{1000000000} + 10000000), Status::ok);
   const double expected = 164 * lsb * (4 * 1e-3 + 4 * 2.5e-3);
-  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, angle_tol<T>());
+  EXPECT_NEAR(angle_about(att.orientation(), 1), expected, angle_tol<I>());
   // A timestamp that does not advance: integrated at ODR dt, reported.
   rig.push({0, 164, 0});
   EXPECT_EQ(pipe.poll(std::uint64_t{1000000000}), Status::invalid_argument);
   EXPECT_EQ(pipe.counters().integrated, 9u);
+}
+
+// A poll that drains the FIFO in several reads spreads the interval over
+// everything the FIFO held, not over the first read alone.
+TYPED_TEST(PipelineTest, CallerTimestampsOverAMultiReadDrain) {
+  using I = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  const double lsb = (kPi / 180.0) / 16.4;
+  rig.push({164, 0, 0});
+  ASSERT_EQ(pipe.poll(std::uint64_t{5000000}), Status::ok);  // 1 sample at the ODR, 1 ms
+  for (int i = 0; i < 40; ++i) rig.push({164, 0, 0});
+  ASSERT_EQ(pipe.poll(std::uint64_t{5000000} + 80000000), Status::ok);  // 40 over 80 ms
+  EXPECT_EQ(pipe.counters().integrated, 41u);
+  EXPECT_NEAR(angle_about(att.orientation(), 0), 164 * lsb * (1e-3 + 40 * 2e-3), angle_tol<I>());
 }
 
 TEST(Pipeline, OverflowInvalidPacketsAndClippingAreCounted) {

@@ -103,6 +103,7 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   }
   const std::size_t count_bytes = (static_cast<std::size_t>(head[1]) << 8) | head[2];
   std::size_t packets = count_bytes / icm42688::fifo_packet_bytes;
+  result.available = packets;
   constexpr std::size_t chunk_packets = SpiRegisterBus::max_burst_bytes / icm42688::fifo_packet_bytes;
   std::size_t written = 0;
   bool empty = false;
@@ -148,7 +149,7 @@ Status Icm42688::read_available(Span<GyroSample> out, ReadResult& result) {
   Status s = data_ready(ready);
   if (s != Status::ok || !ready) return s;
   s = read_sample(out[0]);
-  if (s == Status::ok) result.samples = 1;
+  if (s == Status::ok) result.samples = result.available = 1;
   return s;
 }
 

@@ -71,6 +71,7 @@ Status Lsm6dso::read_fifo(Span<GyroSample> out, ReadResult& result) {
   }
   const std::size_t words =
       (static_cast<std::size_t>(lsm6dso::diff_fifo_high.decode(st[1])) << 8) | st[0];
+  result.available = words;
   std::size_t written = 0;
   std::size_t i = 0;
   for (; i < words && written < out.size(); ++i) {
@@ -101,7 +102,7 @@ Status Lsm6dso::read_available(Span<GyroSample> out, ReadResult& result) {
   Status s = data_ready(ready);
   if (s != Status::ok || !ready) return s;
   s = read_sample(out[0]);
-  if (s == Status::ok) result.samples = 1;
+  if (s == Status::ok) result.samples = result.available = 1;
   return s;
 }
 

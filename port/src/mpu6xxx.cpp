@@ -66,7 +66,7 @@ Status Mpu6xxx::read_available(Span<GyroSample> out, ReadResult& result) {
   Status s = data_ready(ready);
   if (s != Status::ok || !ready) return s;
   s = read_sample(out[0]);
-  if (s == Status::ok) result.samples = 1;
+  if (s == Status::ok) result.samples = result.available = 1;
   return s;
 }
 

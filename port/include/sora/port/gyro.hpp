@@ -40,6 +40,10 @@ struct ReadResult {
   /// Never set by a register read: reading the output registers again
   /// before the next data-ready would return the same sample twice.
   bool more = false;
+  /// Samples the chip held when the read began (>= samples; FIFO count, or
+  /// 1 for a register sample): the pipeline spreads a caller's time
+  /// interval over this many.
+  std::size_t available = 0;
 };
 
 /// The scale of the active configuration.

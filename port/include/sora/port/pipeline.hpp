@@ -100,8 +100,9 @@ class GyroPipeline {
   [[nodiscard]] Status poll() { return run(false, 0); }
 
   /// As poll(), with the caller's timestamp (ns, monotonic) of "now": the
-  /// samples read are spread evenly over the time since the previous call
-  /// that read samples, dt = (now - then) / n. The first call, and a call
+  /// time since the previous call that read samples is spread evenly over
+  /// the samples the chip held, dt = (now - then) / n (n: FIFO count when
+  /// the drain began, 1 for a register sample). The first call, and a call
   /// whose timestamp does not advance, use the ODR dt; the latter also
   /// returns invalid_argument (after integrating, so no sample is dropped).
   [[nodiscard]] Status poll(std::uint64_t timestamp_ns) { return run(true, timestamp_ns); }
@@ -114,22 +115,26 @@ class GyroPipeline {
     if (!started_) return Status::failed_precondition;
     GyroSample batch[BatchSize] = {};
     Status result = Status::ok;
+    std::uint32_t poll_dt_ns = 0;  // caller-clock dt for this poll, 0: keep the ODR dt
     bool first_read = true;
     for (int r = 0; r < max_reads_per_poll; ++r) {
       ReadResult got{};
       const Status s = driver_.read_available(Span<GyroSample>(batch), got);
       counters_.lost += got.lost;
       counters_.skipped += got.invalid;
-      if (s == Status::data_loss) {
-        result = Status::data_loss;
-      } else if (s != Status::ok) {
-        result = s;
-      }
+      if (s != Status::ok) result = s;
       if (timed && got.samples > 0) {
-        if (!retime(batch, got.samples, now_ns, first_read) && result == Status::ok) {
-          result = Status::invalid_argument;
+        if (first_read) {
+          first_read = false;
+          if (!caller_dt(now_ns, got.available > got.samples ? got.available : got.samples,
+                         poll_dt_ns) &&
+              result == Status::ok) {
+            result = Status::invalid_argument;
+          }
         }
-        first_read = false;
+        if (poll_dt_ns > 0) {
+          for (std::size_t i = 0; i < got.samples; ++i) batch[i].dt_ns = poll_dt_ns;
+        }
       }
       integrate(batch, got.samples);
       if ((s != Status::ok && s != Status::data_loss) || !got.more) break;
@@ -137,24 +142,21 @@ class GyroPipeline {
     return result;
   }
 
-  // Rewrites the dt of n samples from the caller's clock. With several reads
-  // in one poll, only the first spans the interval; later ones (read at the
-  // same "now") keep their ODR dt. Returns false for a timestamp that did
+  // The caller-clock dt for a poll whose first read found n samples waiting:
+  // the time since the previous poll that read samples, over n. dt_ns = 0
+  // (use the ODR) on the first such poll; false for a timestamp that did
   // not advance.
-  bool retime(GyroSample* batch, std::size_t n, std::uint64_t now_ns, bool first_read) {
-    if (!first_read) return true;
-    bool ok = true;
-    if (have_timestamp_ && now_ns > last_timestamp_ns_) {
-      const std::uint64_t dt = (now_ns - last_timestamp_ns_) / n;
-      if (dt > 0 && dt <= UINT32_MAX) {
-        for (std::size_t i = 0; i < n; ++i) batch[i].dt_ns = static_cast<std::uint32_t>(dt);
-      }
-    } else if (have_timestamp_) {
-      ok = false;
-    }
-    if (!have_timestamp_ || now_ns > last_timestamp_ns_) last_timestamp_ns_ = now_ns;
+  bool caller_dt(std::uint64_t now_ns, std::size_t n, std::uint32_t& dt_ns) {
+    dt_ns = 0;
+    const bool had = have_timestamp_;
+    const std::uint64_t then = last_timestamp_ns_;
+    if (!had || now_ns > then) last_timestamp_ns_ = now_ns;
     have_timestamp_ = true;
-    return ok;
+    if (!had) return true;
+    if (now_ns <= then) return false;
+    const std::uint64_t dt = (now_ns - then) / n;
+    if (dt > 0 && dt <= UINT32_MAX) dt_ns = static_cast<std::uint32_t>(dt);
+    return true;
   }
 
   void integrate(const GyroSample* batch, std::size_t n) {
