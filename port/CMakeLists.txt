@@ -18,3 +18,14 @@ target_compile_options(sora_port PRIVATE -fno-exceptions -fno-rtti)
 target_link_libraries(sora_port
   PUBLIC sora::core
   PRIVATE $<BUILD_INTERFACE:sora_warnings>)
+
+# Example platform adapters (host builds only): Linux spidev/i2c-dev and the
+# STM32-HAL sketch. Not part of sora::port.
+option(SORA_BUILD_PORT_EXAMPLES "Build the port layer's example platform adapters"
+  ${SORA_IS_HOST_TOP_LEVEL})
+if(SORA_BUILD_PORT_EXAMPLES)
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    add_subdirectory(linux)
+  endif()
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,97 @@
+// sora::port Linux adapters: spidev (SPI_IOC_MESSAGE) and i2c-dev (I2C_RDWR).
+#include "linux_bus.hpp"
+
+#include <cerrno>
+#include <ctime>
+
+#include <fcntl.h>
+#include <linux/i2c-dev.h>
+#include <linux/i2c.h>
+#include <linux/spi/spidev.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+namespace sora::port::linux_host {
+namespace {
+
+// errno of a failed transfer as a sora status: no answer (NACK: ENXIO or
+// EREMOTEIO from most I2C controllers), timeout, or another bus error.
+Status from_errno(int e) {
+  if (e == ETIMEDOUT) return Status::deadline_exceeded;
+  if (e == EINVAL) return Status::invalid_argument;
+  return Status::unavailable;
+}
+
+}  // namespace
+
+Spidev::~Spidev() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status Spidev::open(const char* path, std::uint8_t mode, std::uint32_t speed_hz) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(path, O_RDWR | O_CLOEXEC);
+  if (fd_ < 0) return Status::unavailable;
+  std::uint8_t bits = 8;
+  std::uint8_t m = mode;
+  if (::ioctl(fd_, SPI_IOC_WR_MODE, &m) < 0 || ::ioctl(fd_, SPI_IOC_WR_BITS_PER_WORD, &bits) < 0 ||
+      ::ioctl(fd_, SPI_IOC_WR_MAX_SPEED_HZ, &speed_hz) < 0) {
+    ::close(fd_);
+    fd_ = -1;
+    return Status::unavailable;
+  }
+  speed_hz_ = speed_hz;
+  return Status::ok;
+}
+
+Status Spidev::do_transfer(ConstByteSpan tx, ByteSpan rx) {
+  if (fd_ < 0) return Status::unavailable;
+  spi_ioc_transfer t{};
+  t.tx_buf = reinterpret_cast<std::uintptr_t>(tx.data());
+  t.rx_buf = reinterpret_cast<std::uintptr_t>(rx.data());
+  t.len = static_cast<std::uint32_t>(tx.size());
+  t.speed_hz = speed_hz_;
+  t.bits_per_word = 8;
+  const int n = ::ioctl(fd_, SPI_IOC_MESSAGE(1), &t);
+  if (n < 0) return from_errno(errno);
+  return static_cast<std::size_t>(n) == tx.size() ? Status::ok : Status::data_loss;
+}
+
+I2cDev::~I2cDev() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status I2cDev::open(const char* path) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(path, O_RDWR | O_CLOEXEC);
+  return fd_ < 0 ? Status::unavailable : Status::ok;
+}
+
+Status I2cDev::do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) {
+  if (fd_ < 0) return Status::unavailable;
+  i2c_msg msgs[2] = {};
+  msgs[0].addr = address_7bit;
+  msgs[0].flags = 0;
+  msgs[0].len = static_cast<std::uint16_t>(tx.size());
+  msgs[0].buf = const_cast<std::uint8_t*>(tx.data());  // the kernel only reads a write buffer
+  msgs[1].addr = address_7bit;
+  msgs[1].flags = I2C_M_RD;
+  msgs[1].len = static_cast<std::uint16_t>(rx.size());
+  msgs[1].buf = rx.data();
+  i2c_rdwr_ioctl_data xfer{};
+  xfer.msgs = msgs;
+  xfer.nmsgs = rx.empty() ? 1u : 2u;
+  const int n = ::ioctl(fd_, I2C_RDWR, &xfer);
+  if (n < 0) return from_errno(errno);
+  return static_cast<unsigned>(n) == xfer.nmsgs ? Status::ok : Status::data_loss;
+}
+
+void SleepDelay::do_delay_us(std::uint32_t microseconds) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(microseconds / 1000000u);
+  ts.tv_nsec = static_cast<long>((microseconds % 1000000u) * 1000u);
+  while (::nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+  }
+}
+
+}  // namespace sora::port::linux_host

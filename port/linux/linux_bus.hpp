@@ -1,0 +1,51 @@
+// sora::port Linux adapters (host only, not part of sora::port): a gyro on a
+// Raspberry Pi-class board from user space, through spidev and i2c-dev.
+#pragma once
+
+#include <cstdint>
+
+#include "sora/port/bus.hpp"
+
+namespace sora::port::linux_host {
+
+/// /dev/spidevB.C: one SPI device (the kernel drives its chip select).
+class Spidev final : public SpiDevice {
+ public:
+  Spidev() = default;
+  ~Spidev();
+  Spidev(const Spidev&) = delete;
+  Spidev& operator=(const Spidev&) = delete;
+
+  /// Opens the device and sets mode (0..3), 8 bits per word and the clock.
+  /// Returns ok, or unavailable (cannot open or configure; see errno).
+  [[nodiscard]] Status open(const char* path, std::uint8_t mode, std::uint32_t speed_hz);
+
+ private:
+  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override;
+  int fd_ = -1;
+  std::uint32_t speed_hz_ = 0;
+};
+
+/// /dev/i2c-N: an I2C controller; each transfer is one I2C_RDWR with a
+/// repeated start between the write and the read.
+class I2cDev final : public I2cDevice {
+ public:
+  I2cDev() = default;
+  ~I2cDev();
+  I2cDev(const I2cDev&) = delete;
+  I2cDev& operator=(const I2cDev&) = delete;
+
+  [[nodiscard]] Status open(const char* path);
+
+ private:
+  Status do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) override;
+  int fd_ = -1;
+};
+
+/// nanosleep-based delay.
+class SleepDelay final : public Delay {
+ private:
+  void do_delay_us(std::uint32_t microseconds) override;
+};
+
+}  // namespace sora::port::linux_host
