@@ -24,21 +24,27 @@
 namespace sora::port {
 namespace detail {
 
-template <typename C, typename A>
-A raw_scale_arg(Status (C::*)(A));
-template <typename C, typename A>
-A raw_scale_arg(Status (C::*)(A) const);
+template <typename I, typename = void>
+struct has_make_raw_scale : std::false_type {};
+template <typename I>
+struct has_make_raw_scale<I, std::void_t<decltype(I::make_raw_scale(0.0))>> : std::true_type {};
+template <typename I, typename = void>
+struct has_raw_scale_type : std::false_type {};
+template <typename I>
+struct has_raw_scale_type<I, std::void_t<typename I::RawScale>> : std::true_type {};
 
-/// The integrator's raw-scale type built from k in rad per LSB: a plain
-/// cast for a float integrator, Scale::from_double(k) otherwise (the fixed
-/// integrator's FixedScale).
+/// The integrator's raw-scale argument for k in rad per LSB, in order of
+/// preference: Integrator::make_raw_scale(k) when it has one (the most
+/// precise form it accepts); Integrator::RawScale::from_double(k) (the
+/// fixed integrator's FixedScale); else a cast to Integrator::Scalar.
 template <typename Integrator>
 constexpr auto make_raw_scale(double k) {
-  using Arg = std::decay_t<decltype(raw_scale_arg(&Integrator::set_raw_scale))>;
-  if constexpr (std::is_floating_point_v<Arg>) {
-    return static_cast<Arg>(k);
+  if constexpr (has_make_raw_scale<Integrator>::value) {
+    return Integrator::make_raw_scale(k);
+  } else if constexpr (has_raw_scale_type<Integrator>::value) {
+    return Integrator::RawScale::from_double(k);
   } else {
-    return Arg::from_double(k);
+    return static_cast<typename Integrator::Scalar>(k);
   }
 }
 
