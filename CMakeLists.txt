@@ -32,6 +32,7 @@ target_compile_options(sora_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
 
 add_subdirectory(lib)
+add_subdirectory(port)
 
 if(CMAKE_CROSSCOMPILING AND SORA_BUILD_TARGET_IMAGES)
   add_subdirectory(target)
