@@ -224,6 +224,22 @@ class SoraIntegratorFixed {
     return apply(p, F, frame);
   }
 
+  /// One rotation vector given exactly as phi_i = p_i * 2^-p_shift (rad),
+  /// the form every step above reduces to (for callers that build phi in
+  /// exact integers, e.g. the higher-order step, sora/fixed/
+  /// coning_integrator_fixed.hpp). Returns ok; invalid_argument for some
+  /// |p_i| >= 2^62 or p_shift outside [-64, 256]; out_of_range past
+  /// max_step_angle_rad. State unchanged on any error.
+  [[nodiscard]] constexpr Status apply_scaled_rotation_vector(const std::int64_t (&p)[3],
+                                                              int p_shift, Frame frame) {
+    constexpr std::int64_t limit = std::int64_t{1} << 62;
+    for (const std::int64_t v : p) {
+      if (v >= limit || v <= -limit) return Status::invalid_argument;
+    }
+    if (p_shift < -64 || p_shift > 256) return Status::invalid_argument;
+    return apply(p, p_shift, frame);
+  }
+
   /// Raw samples that were clipped at a rail (see update_raw). Wraps at 2^32.
   constexpr std::uint32_t clipped_samples() const { return clipped_samples_; }
 
