@@ -108,6 +108,14 @@ sora_add_test(sim_tests
   SANITIZED_LIBS ${_sim_sanitized_lib}
 )
 
+# The higher-order SORA step (sora/coning_*.hpp); the drift measurement is
+# host_sim's sora/sim/coning_drift.hpp.
+sora_add_test(coning_tests
+  SOURCES coning_test.cpp coning_traces_test.cpp
+  LIBS sora::host_sim
+  SANITIZED_LIBS ${_sim_sanitized_lib}
+)
+
 # fixed_trig_test.cpp runs the same header-only error sweep as the
 # sora-trig-error tool, so the figures quoted in trig.hpp are the tested ones.
 foreach(_t fixed_tests fixed_tests_sanitized)

@@ -1,0 +1,129 @@
+// sora::sim — coning drift of an integrator: classical coning (sora/sim/
+// motion.hpp's Coning), ideal point samples, error angle after a given time.
+//
+// Every integrator here integrates the interval between its two newest
+// samples (ConingIntegrator's timing), so after the samples at t_0 .. t_N its
+// attitude is compared with the truth at t_N = N h. Header-only, no I/O.
+#pragma once
+
+#include <cstdint>
+
+#include "sora/coning_integrator.hpp"
+#include "sora/integrator.hpp"
+#include "sora/rotation.hpp"
+#include "sora/sim/motion.hpp"
+
+namespace sora::sim {
+
+/// The strapdown baseline for rate samples: trapezoid increments
+/// dtheta_k = h (w_{k-1} + w_k)/2 and the classic two-increment coning
+/// correction phi = dtheta_k + (1/12) dtheta_{k-1} x dtheta_k (Miller 1983;
+/// Savage 1998, sec. 7.1.1), applied with SORA's exact exp map.
+template <typename T>
+class TrapezoidConingBaseline {
+ public:
+  using Scalar = T;
+  template <typename U>
+  void reset_to(const Quat<U>& q0) {
+    base_.reset_to(q0);
+    have_sample_ = have_increment_ = false;
+  }
+  /// Replaces the attitude, keeping the previous sample and increment.
+  void set_orientation(const Quat<T>& q) { base_.reset(q); }
+  [[nodiscard]] Status update(const Vec3<T>& rate_rad_s, T dt_s) {
+    if (have_sample_) {
+      const Vec3<T> dtheta = (T(0.5) * dt_s) * (previous_ + rate_rad_s);
+      Vec3<T> phi = dtheta;
+      if (have_increment_) phi = phi + (T(1) / T(12)) * cross(previous_increment_, dtheta);
+      const Status s = base_.apply_rotation_vector(phi, Frame::body);
+      if (s != Status::ok) return s;
+      previous_increment_ = dtheta;
+      have_increment_ = true;
+    }
+    previous_ = rate_rad_s;
+    have_sample_ = true;
+    return Status::ok;
+  }
+  template <typename U>
+  Quat<U> orientation_as() const {
+    return base_.template orientation_as<U>();
+  }
+
+ private:
+  SoraIntegrator<T> base_{};
+  Vec3<T> previous_{};
+  Vec3<T> previous_increment_{};
+  bool have_sample_ = false;
+  bool have_increment_ = false;
+};
+
+/// Classical coning of half-angle alpha at f Hz, sampled at `rate_hz`.
+struct ConingCase {
+  double half_angle_rad = 1.0 * deg_to_rad;
+  double coning_hz = 10.0;
+  double sample_rate_hz = 1000.0;
+  double duration_s = 1.0;
+};
+
+/// Error angle (rad) of `integrator` (update(rate, dt), set_orientation, orientation_as)
+/// against the closed-form truth after duration_s, divided by duration_s:
+/// the drift rate in rad/s. Samples and dt are formed in double and cast to
+/// the integrator's scalar, as a gyro driver would hand them over.
+template <typename Integrator, typename T = typename Integrator::Scalar>
+double coning_drift_rad_s(Integrator& integrator, const ConingCase& c) {
+  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
+                    Quat<double>::identity()};
+  const double h = 1.0 / c.sample_rate_hz;
+  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
+  integrator.reset_to(Quat<double>::identity());
+  // Prime the history with the samples at -3h .. 0, then start the attitude
+  // at t = 0 (identity, the truth there): the table measures the drift of
+  // the steady state, not the one-off error of the start-up rules (which is
+  // O(h^3) for the first, 2-point interval; tests/coning_test.cpp checks it).
+  for (int k = -3; k <= static_cast<int>(n); ++k) {
+    const Vec3<double> w = cone.rate_at(static_cast<double>(k) * h);
+    const Status s = integrator.update(vec3_cast<T>(w), static_cast<T>(h));
+    if (s != Status::ok) return -1.0;
+    if (k == 0) integrator.set_orientation(Quat<T>::identity());
+  }
+  const double t_end = static_cast<double>(n) * h;
+  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
+         t_end;
+}
+
+/// Raw counts of a rate: round(rate / lsb) per axis, clamped to int16.
+inline Vec3<std::int16_t> counts_of(const Vec3<double>& rate_rad_s, double lsb_rad_s) {
+  auto c = [&](double v) {
+    const double x = v / lsb_rad_s;
+    const double r = x >= 0.0 ? x + 0.5 : x - 0.5;
+    if (r >= 32767.0) return std::int16_t{32767};
+    if (r <= -32768.0) return std::int16_t{-32768};
+    return static_cast<std::int16_t>(r);
+  };
+  return {c(rate_rad_s.x), c(rate_rad_s.y), c(rate_rad_s.z)};
+}
+
+/// As coning_drift_rad_s, through the raw path: the rates quantised to
+/// counts of lsb_rad_s, the scale k = lsb * h (make_raw_scale), primed the
+/// same way. The drift includes the quantisation, identical for every
+/// integrator fed the same case, so two integrators' figures differ only by
+/// their arithmetic.
+template <typename Integrator>
+double coning_drift_raw_rad_s(Integrator& integrator, const ConingCase& c, double lsb_rad_s) {
+  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
+                    Quat<double>::identity()};
+  const double h = 1.0 / c.sample_rate_hz;
+  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
+  integrator.reset_to(Quat<double>::identity());
+  if (integrator.set_raw_scale(Integrator::make_raw_scale(lsb_rad_s * h)) != Status::ok) return -1.0;
+  for (int k = -3; k <= static_cast<int>(n); ++k) {
+    const Status s = integrator.update_raw(counts_of(cone.rate_at(static_cast<double>(k) * h), lsb_rad_s));
+    if (s != Status::ok) return -1.0;
+    if (k == 0) integrator.set_orientation_to(Quat<double>::identity());
+  }
+  const double t_end = static_cast<double>(n) * h;
+  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
+         t_end;
+}
+
+}  // namespace sora::sim

@@ -1,0 +1,214 @@
+// sora — the higher-order SORA step from rate samples (floating point).
+//
+// ConingIntegrator<T, Order> keeps the Order newest gyro samples and, per
+// sample, integrates the interval between the two newest: the rotation
+// vector phi of a polynomial through all Order samples plus the second-order
+// commutation (Bortz) term, from sora/coning_rule.hpp, then SORA's exact
+// exp-map step, SoraIntegrator<T>::apply_rotation_vector (the same code, not
+// a copy). Derivation, coefficients and drift tables: docs/coning.md.
+//
+//   Order 1  SORA itself: the older sample held over the interval.
+//   Order 2  linear: trapezoid + (h^2/12) w_0 x w_1.
+//   Order 3  quadratic through the 3 newest samples.
+//   Order 4  cubic through the 4 newest: coning drift ~ (Omega h)^4 instead
+//            of ~ (Omega h)^2 (100x less at 10 Hz coning and 1 kHz).
+//
+// Timing: after the sample taken at t_k, orientation() is the attitude at
+// t_k. (SoraIntegrator<T> holds a sample forward, so after the sample at
+// t_k it reports t_k + dt; the two differ by one sample of latency.) The
+// first sample after construction, reset() or mark_gap() only starts the
+// history: nothing is integrated.
+//
+// Fewer samples than the order needs: the rule uses the samples it has, so
+// the order ramps 2, 3, .. up to Order after a start. A changed spacing
+// (update() with a dt_s different from the previous one, bit for bit) keeps
+// only the previous sample, so the interval is integrated with the 2-point
+// rule at its true length, and the order ramps up again: no weight ever
+// assumes a spacing the samples did not have. A gap of unknown length:
+// call mark_gap(); the next sample restarts the history, and the gap is not
+// integrated (the attitude is held; nothing pretends to know the motion).
+// A dropped sample of known length: update() with the actual spacing (2 dt).
+//
+// Cost per update (Order 4, on top of the single-sample step): 9 vector
+// subtractions and 33 multiplies (3 cross products among them); state:
+// Order samples, the scale and a count.
+#pragma once
+
+#include <cstdint>
+
+#include "sora/coning_rule.hpp"
+#include "sora/integrator.hpp"
+#include "sora/quat.hpp"
+#include "sora/status.hpp"
+#include "sora/vec3.hpp"
+
+namespace sora {
+
+template <typename T, int Order>
+class ConingIntegrator {
+  static_assert(Order >= 1 && Order <= 4, "ConingIntegrator: Order is 1, 2, 3 or 4");
+
+ public:
+  using Scalar = T;
+  static constexpr int order = Order;
+  using RawScale = typename SoraIntegrator<T>::RawScale;
+
+  /// Starts at the identity attitude with an empty history.
+  constexpr ConingIntegrator() = default;
+  explicit constexpr ConingIntegrator(const Quat<T>& q0) : base_(q0) {}
+
+  /// Sets the attitude (as SoraIntegrator::reset) and empties the history.
+  constexpr void reset(const Quat<T>& q0 = Quat<T>::identity()) {
+    base_.reset(q0);
+    mark_gap();
+  }
+  template <typename U>
+  constexpr void reset_to(const Quat<U>& q0) {
+    reset(quat_cast<T>(q0));
+  }
+
+  /// Replaces the attitude (normalised) at the newest sample's time and
+  /// keeps the history: the samples are still valid, so the next interval
+  /// keeps the full order (for a filter that corrects the attitude, or to
+  /// start from a known attitude with the history already primed).
+  constexpr void set_orientation(const Quat<T>& q) { base_.reset(q); }
+  template <typename U>
+  constexpr void set_orientation_to(const Quat<U>& q) {
+    base_.reset(quat_cast<T>(q));
+  }
+
+  /// Attitude at the newest sample's time, body -> reference.
+  constexpr const Quat<T>& orientation() const { return base_.orientation(); }
+  template <typename U>
+  constexpr Quat<U> orientation_as() const {
+    return base_.template orientation_as<U>();
+  }
+
+  /// Samples in the history (0 .. Order); the next interval uses
+  /// min(history_size() + 1, Order) points.
+  constexpr int history_size() const { return count_; }
+
+  /// Forgets the history: the next sample starts a new one and the time
+  /// since the last sample is not integrated (see the file comment).
+  constexpr void mark_gap() {
+    count_ = 0;
+    mode_ = Mode::none;
+  }
+
+  static constexpr RawScale make_raw_scale(double rad_per_lsb) {
+    return SoraIntegrator<T>::make_raw_scale(rad_per_lsb);
+  }
+  /// As SoraIntegrator::set_raw_scale. A new scale restarts the history
+  /// of raw samples (their spacing changed).
+  [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
+    const Status s = base_.set_raw_scale(rad_per_lsb);
+    if (s == Status::ok && mode_ == Mode::raw) keep_newest_only();
+    return s;
+  }
+  constexpr T raw_scale() const { return base_.raw_scale(); }
+
+  /// One body-frame rate sample (rad/s) taken dt_s after the previous one.
+  /// Returns ok; invalid_argument for a non-finite rate or a dt_s that is
+  /// NaN, Inf or <= 0; out_of_range if the interval's rotation exceeds
+  /// max_step_angle_rad or overflows. On any error nothing changes (the
+  /// sample is not stored either).
+  [[nodiscard]] constexpr Status update(const Vec3<T>& rate_rad_s, T dt_s) {
+    if (!(dt_s > T(0)) || !is_finite(dt_s) || !is_finite(rate_rad_s)) {
+      return Status::invalid_argument;
+    }
+    const std::uint8_t saved_count = count_;
+    const Vec3<T> saved_first = samples_[0];
+    if (mode_ != Mode::rate) {
+      count_ = 0;  // a new stream: raw counts are not rates
+    } else if (dt_s != scale_) {
+      keep_newest_only();
+    }
+    const Status s = step(rate_rad_s, dt_s);
+    if (s == Status::ok) {
+      mode_ = Mode::rate;
+    } else {
+      count_ = saved_count;  // step() stores nothing on error
+      samples_[0] = saved_first;
+    }
+    return s;
+  }
+
+  /// Fast path: one raw 16-bit body-frame sample, spacing and scale from
+  /// set_raw_scale(). Returns as SoraIntegrator::update_raw: ok;
+  /// failed_precondition without a scale (nothing changes); out_of_range
+  /// (nothing changes); data_loss when the new sample is clipped at a rail
+  /// (still used, counted in clipped_samples()).
+  [[nodiscard]] constexpr Status update_raw(const Vec3<std::int16_t>& raw) {
+    const T k = base_.raw_scale();
+    if (!(k > T(0))) return Status::failed_precondition;
+    const std::uint8_t saved_count = count_;
+    if (mode_ != Mode::raw) count_ = 0;
+    const Status s = step({static_cast<T>(raw.x), static_cast<T>(raw.y), static_cast<T>(raw.z)}, k);
+    if (s != Status::ok) {
+      count_ = saved_count;
+      return s;
+    }
+    mode_ = Mode::raw;
+    if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
+      ++clipped_samples_;
+      return Status::data_loss;
+    }
+    return Status::ok;
+  }
+
+  constexpr std::uint32_t clipped_samples() const { return clipped_samples_; }
+
+ private:
+  enum class Mode : std::uint8_t { none, rate, raw };
+
+  constexpr void keep_newest_only() {
+    if (count_ > 0) {
+      samples_[0] = samples_[count_ - 1];
+      count_ = 1;
+    }
+  }
+
+  // v: the new sample in "per scale" units (rad/s with scale = dt, or
+  // counts with scale = k).
+  constexpr Status step(const Vec3<T>& v, T scale) {
+    if (count_ > 0) {
+      // The window: the stored samples then v, oldest first, at most Order
+      // (Order 1 holds the older sample: the window is that sample alone).
+      Vec3<T> window[Order > 1 ? Order : 2] = {};
+      const int n = count_ + 1 < Order ? count_ + 1 : Order;
+      if constexpr (Order == 1) {
+        window[0] = samples_[0];
+      } else {
+        const int first = count_ - (n - 1);
+        for (int i = 0; i + 1 < n; ++i) window[i] = samples_[first + i];
+        window[n - 1] = v;
+      }
+      const Vec3<T> phi = coning_rotation_vector(window, n, scale);
+      if (!is_finite(phi)) return Status::out_of_range;
+      const Status s = base_.apply_rotation_vector(phi, Frame::body);
+      if (s != Status::ok) return s;
+    }
+    push(v);
+    scale_ = scale;
+    return Status::ok;
+  }
+
+  constexpr void push(const Vec3<T>& v) {
+    constexpr int keep = Order > 1 ? Order - 1 : 1;  // samples the next step needs
+    if (count_ == keep) {
+      for (int i = 0; i + 1 < keep; ++i) samples_[i] = samples_[i + 1];
+      samples_[keep - 1] = v;
+    } else {
+      samples_[count_++] = v;
+    }
+  }
+
+  SoraIntegrator<T> base_{};
+  Vec3<T> samples_[Order > 1 ? Order - 1 : 1] = {};  ///< oldest first
+  T scale_ = T(0);                                   ///< spacing of samples_
+  std::uint8_t count_ = 0;
+  Mode mode_ = Mode::none;
+  std::uint32_t clipped_samples_ = 0;
+};
+
+}  // namespace sora
