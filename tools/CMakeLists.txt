@@ -3,3 +3,4 @@
 add_subdirectory(sora_verify)
 add_subdirectory(accuracy)
 add_subdirectory(trig_error)
+add_subdirectory(coning)
