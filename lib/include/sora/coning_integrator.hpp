@@ -11,7 +11,7 @@
 //   Order 2  linear: trapezoid + (h^2/12) w_0 x w_1.
 //   Order 3  quadratic through the 3 newest samples.
 //   Order 4  cubic through the 4 newest: coning drift ~ (Omega h)^4 instead
-//            of ~ (Omega h)^2 (100x less at 10 Hz coning and 1 kHz).
+//            of ~ (Omega h)^2 (400x less at 10 Hz coning and 1 kHz).
 //
 // Timing: after the sample taken at t_k, orientation() is the attitude at
 // t_k. (SoraIntegrator<T> holds a sample forward, so after the sample at
@@ -30,7 +30,8 @@
 // A dropped sample of known length: update() with the actual spacing (2 dt).
 //
 // Cost per update (Order 4, on top of the single-sample step): 9 vector
-// subtractions and 33 multiplies (3 cross products among them); state:
+// subtractions and 54 multiplies (3 cross products among them; order 3:
+// 36, order 2: 21, order 1: 3); state:
 // Order samples, the scale and a count.
 #pragma once
 

@@ -109,7 +109,8 @@ struct ConingWeights {
 /// (oldest first, uniform spacing), each in "per scale" units: phi =
 /// scale * (linear part) + scale^2 * (cross part). scale is h for rates in
 /// rad/s, or k (rad per count per sample) for raw counts. n = 1 returns
-/// scale * v[0]. Cost for n = 4: 33 multiplies, 3 cross products included.
+/// scale * v[0]. Cost for n = 4: 54 multiplies, 3 cross products included
+/// (docs/coning.md, sec. 2).
 template <typename T>
 constexpr Vec3<T> coning_rotation_vector(const Vec3<T>* v, int n, T scale) {
   if (n <= 1) return scale * v[0];

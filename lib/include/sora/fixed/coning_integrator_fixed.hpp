@@ -23,10 +23,13 @@
 // mantissa * 2^-shift. For a constant rate d = 0, L = X = 0, and c is
 // r_new 2^30: the step is the single-sample one bit for bit.
 //
-// Cost per update beyond the single-sample step (Order 4): 9 16-bit
-// subtractions, 3 + 3 x 3 32-bit multiplies for L and sum G d, 3 cross
-// products (18 multiplies, 32 x 32 -> 64 where the operands exceed 16 bits),
-// 3 C-weightings (9), 3 + 3 64-bit multiplies for the two scalings.
+// Cost per update beyond the single-sample step (Order 4): 9 subtractions;
+// 9 + 9 multiplies for L and sum G d (17 x 11 bits: 32-bit products); 3
+// cross products (18, of which the 6 of r_new x Gd and the 6 of d_0 x w are
+// 32 x 32 -> 64) and 3 for the C weights; 3 each for X kx, L / 3 and c m
+// (64-bit products): 51 multiplies, about 21 of them 64-bit (a software
+// multiply of ~4 MULS on Cortex-M0, one UMULL/SMULL on M3 and up), plus two
+// bit-length searches.
 // State: Order - 1 samples (6 bytes each), two scales, a count.
 //
 // Only the raw-count path exists: a 32-bit Q rate (SoraIntegratorFixed::
@@ -205,14 +208,15 @@ class ConingIntegratorFixed {
       }
       // L = sum B_i d_i (|B| sum <= 25: < 2^21) and Gd = sum G_i d_i
       // (|G| sum <= 1708: < 2^27), both exact in 32 bits.
-      std::int64_t lin[3] = {};
-      std::int64_t gd[3] = {};
+      std::int32_t lin[3] = {};
+      std::int32_t gd32[3] = {};
       for (int i = 0; i + 1 < n; ++i) {
         for (int a = 0; a < 3; ++a) {
-          lin[a] += std::int64_t{rule.b[i]} * d[i][a];
-          gd[a] += std::int64_t{rule.g[i]} * d[i][a];
+          lin[a] += rule.b[i] * d[i][a];   // |b| <= 19: < 2^20.3 each
+          gd32[a] += rule.g[i] * d[i][a];  // |g| <= 1596: < 2^26.7 each
         }
       }
+      const std::int64_t gd[3] = {gd32[0], gd32[1], gd32[2]};
       // X = r_new x Gd + sum C_ij d_i x d_j, exact: |X| < 2^42.7 + 2^41.2.
       std::int64_t x[3] = {};
       detail::cross_wide(rn, gd, x);
@@ -248,7 +252,7 @@ class ConingIntegratorFixed {
         const std::int64_t xr = detail::round_shift_any(x[a], xdown);  // |xr| <= 2^31
         const std::int64_t crs = detail::round_shift_any(xr * kx_.mantissa, xshift);  // < 2^62
         c[a] = std::int64_t{rn[a]} * (std::int64_t{1} << 30) +
-               detail::round_shift<std::int64_t>(lin[a] * inv3_2p40, 13) + crs;
+               detail::round_shift<std::int64_t>(std::int64_t{lin[a]} * inv3_2p40, 13) + crs;
       }
       // c to 31 significant bits (|c| < 2^62.1 at most), then times m.
       std::uint64_t cmax = detail::abs_u64(c[0]);
