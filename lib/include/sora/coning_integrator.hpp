@@ -106,6 +106,14 @@ class ConingIntegrator {
     if (s == Status::ok && mode_ == Mode::raw) keep_newest_only();
     return s;
   }
+  /// As above, with a scale from make_raw_scale(). The interval's rotation
+  /// vector is formed from a combination of several samples, so this path
+  /// uses k = hi + lo rounded to T (raw_scale()), not the exact split.
+  [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
+    const Status s = base_.set_raw_scale(k);
+    if (s == Status::ok && mode_ == Mode::raw) keep_newest_only();
+    return s;
+  }
   constexpr T raw_scale() const { return base_.raw_scale(); }
 
   /// One body-frame rate sample (rad/s) taken dt_s after the previous one.

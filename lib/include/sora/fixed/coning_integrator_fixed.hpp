@@ -85,10 +85,6 @@ constexpr void cross_wide(const std::int32_t (&a)[3], const std::int64_t (&b)[3]
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-constexpr std::uint64_t abs_u64(std::int64_t v) {
-  return v < 0 ? static_cast<std::uint64_t>(-v) : static_cast<std::uint64_t>(v);
-}
-
 }  // namespace detail
 
 template <int Order>

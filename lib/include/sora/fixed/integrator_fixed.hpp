@@ -72,14 +72,9 @@ constexpr std::uint64_t round_shift_unsigned(std::uint64_t v, int s) {
   return (v >> s) + ((v >> (s - 1)) & 1u);
 }
 
-constexpr std::uint64_t magnitude(std::int64_t v) {
-  // Every caller passes |v| < 2^63, so -v is defined.
-  return v < 0 ? static_cast<std::uint64_t>(-v) : static_cast<std::uint64_t>(v);
-}
-
 // num / d rounded to nearest (ties away from zero), for d > 0 and |num| < 2^63.
 constexpr std::int64_t round_div(std::int64_t num, std::int64_t d) {
-  const auto mag = static_cast<std::int64_t>((magnitude(num) + static_cast<std::uint64_t>(d / 2)) /
+  const auto mag = static_cast<std::int64_t>((abs_u64(num) + static_cast<std::uint64_t>(d / 2)) /
                                              static_cast<std::uint64_t>(d));
   return num < 0 ? -mag : mag;
 }
@@ -275,9 +270,9 @@ class SoraIntegratorFixed {
 
   // phi_i = p_i * 2^-p_shift exactly, |p_i| < 2^62.
   constexpr Status apply(const std::int64_t (&p)[3], int p_shift, Frame frame) {
-    std::uint64_t largest = detail::magnitude(p[0]);
-    if (detail::magnitude(p[1]) > largest) largest = detail::magnitude(p[1]);
-    if (detail::magnitude(p[2]) > largest) largest = detail::magnitude(p[2]);
+    std::uint64_t largest = detail::abs_u64(p[0]);
+    if (detail::abs_u64(p[1]) > largest) largest = detail::abs_u64(p[1]);
+    if (detail::abs_u64(p[2]) > largest) largest = detail::abs_u64(p[2]);
     if (largest == 0) return Status::ok;  // no rotation: nothing to do
     // Mantissas m_i with 31 significant bits, |m_i| <= 2^31 (rounding may
     // reach 2^31 exactly, hence int64), and phi_i = m_i * 2^-e.

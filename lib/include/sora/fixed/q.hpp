@@ -75,6 +75,11 @@ constexpr W round_shift(W v, int s) {
   return v >= 0 ? static_cast<W>((v + half) >> s) : floor_shift(static_cast<W>(v + (half - 1)), s);
 }
 
+/// |v| as unsigned, defined for every v (INT64_MIN gives 2^63).
+constexpr std::uint64_t abs_u64(std::int64_t v) {
+  return v < 0 ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
+}
+
 /// v clamped to the range of S.
 template <typename S, typename W>
 constexpr S saturate(W v) {

@@ -52,11 +52,6 @@ namespace sora {
 
 namespace detail {
 
-/// |v| as uint64 (every caller has |v| < 2^63).
-constexpr std::uint64_t abs_u64(std::int64_t v) {
-  return v < 0 ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
-}
-
 /// Index of the highest set bit of v > 0 (0..63), from msb_index.
 constexpr int msb_index64(std::uint64_t v) {
   const auto hi = static_cast<std::uint32_t>(v >> 32);
