@@ -59,15 +59,7 @@ Status Mpu6xxx::read_sample(GyroSample& out) {
 }
 
 Status Mpu6xxx::read_available(Span<GyroSample> out, ReadResult& result) {
-  result = {};
-  if (!configured_) return Status::failed_precondition;
-  if (out.empty()) return Status::ok;
-  bool ready = false;
-  Status s = data_ready(ready);
-  if (s != Status::ok || !ready) return s;
-  s = read_sample(out[0]);
-  if (s == Status::ok) result.samples = result.available = 1;
-  return s;
+  return detail::read_one_when_ready(*this, configured_, out, result);
 }
 
 }  // namespace sora::port

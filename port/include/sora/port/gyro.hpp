@@ -126,5 +126,22 @@ Status poll_register(RegisterBus& bus, Delay& delay, std::uint8_t reg, std::uint
 /// Reads reg and returns whether (reg & mask) != 0 in `set`.
 Status test_bits(RegisterBus& bus, std::uint8_t reg, std::uint8_t mask, bool& set);
 
+/// read_available() of a driver without a FIFO: at most one sample, read
+/// only when the chip says a new one is ready (so none is read twice).
+/// Returns failed_precondition before configure(), else the bus status.
+template <typename Driver>
+Status read_one_when_ready(Driver& driver, bool configured, Span<GyroSample> out,
+                           ReadResult& result) {
+  result = {};
+  if (!configured) return Status::failed_precondition;
+  if (out.empty()) return Status::ok;
+  bool ready = false;
+  Status s = driver.data_ready(ready);
+  if (s != Status::ok || !ready) return s;
+  s = driver.read_sample(out[0]);
+  if (s == Status::ok) result.samples = result.available = 1;
+  return s;
+}
+
 }  // namespace detail
 }  // namespace sora::port
