@@ -142,15 +142,8 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
 
 Status Icm42688::read_available(Span<GyroSample> out, ReadResult& result) {
   result = {};
-  if (!configured_) return Status::failed_precondition;
-  if (fifo_) return read_fifo(out, result);
-  if (out.empty()) return Status::ok;
-  bool ready = false;
-  Status s = data_ready(ready);
-  if (s != Status::ok || !ready) return s;
-  s = read_sample(out[0]);
-  if (s == Status::ok) result.samples = result.available = 1;
-  return s;
+  if (configured_ && fifo_) return read_fifo(out, result);
+  return detail::read_one_when_ready(*this, configured_, out, result);
 }
 
 }  // namespace sora::port
