@@ -115,7 +115,7 @@ sora_add_test(sim_tests
 # The higher-order SORA step (sora/coning_*.hpp); the drift measurement is
 # host_sim's sora/sim/coning_drift.hpp.
 sora_add_test(coning_tests
-  SOURCES coning_test.cpp coning_fixed_test.cpp coning_traces_test.cpp
+  SOURCES coning_test.cpp coning_fixed_test.cpp coning_fixed_rate_test.cpp coning_traces_test.cpp
   LIBS sora::host_sim
   SANITIZED_LIBS ${_sim_sanitized_lib}
 )

@@ -6,9 +6,13 @@
 // attitude is compared with the truth at t_N = N h. Header-only, no I/O.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "sora/coning_integrator.hpp"
+#include "sora/fixed/fixed_scale.hpp"
+#include "sora/fixed/q.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
 #include "sora/sim/motion.hpp"
@@ -122,6 +126,43 @@ double coning_drift_raw_rad_s(Integrator& integrator, const ConingCase& c, doubl
     if (k == 0) integrator.set_orientation_to(Quat<double>::identity());
   }
   const double t_end = static_cast<double>(n) * h;
+  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
+         t_end;
+}
+
+/// As coning_drift_rad_s, with every rate rounded to Q<int32, F> rad/s and
+/// the spacing rounded to a FixedScale: the fixed-point rate path's input.
+/// An integrator whose Scalar is Q2_30 gets those words (update(Q rate,
+/// FixedScale dt)); any other gets exactly the same values converted to
+/// its scalar (the Q words and dt's FixedScale value are exact in double),
+/// so the figures of two integrators differ only by their arithmetic.
+template <int F, typename Integrator>
+double coning_drift_q_rate_rad_s(Integrator& integrator, const ConingCase& c) {
+  using Rate = Q<std::int32_t, F>;
+  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
+                    Quat<double>::identity()};
+  const double h = 1.0 / c.sample_rate_hz;
+  const FixedScale dt = FixedScale::from_double(h);
+  const double dt_exact = std::ldexp(static_cast<double>(dt.mantissa), -dt.shift);
+  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
+  integrator.reset_to(Quat<double>::identity());
+  for (int k = -3; k <= static_cast<int>(n); ++k) {
+    const Vec3<double> w = cone.rate_at(static_cast<double>(k) * dt_exact);
+    const Vec3<Rate> wq{Rate(w.x), Rate(w.y), Rate(w.z)};
+    Status s = Status::ok;
+    if constexpr (std::is_same_v<typename Integrator::Scalar, Q2_30>) {
+      s = integrator.update(wq, dt);
+    } else {
+      using T = typename Integrator::Scalar;
+      s = integrator.update(Vec3<T>{static_cast<T>(static_cast<double>(wq.x)),
+                                    static_cast<T>(static_cast<double>(wq.y)),
+                                    static_cast<T>(static_cast<double>(wq.z))},
+                            static_cast<T>(dt_exact));
+    }
+    if (s != Status::ok) return -1.0;
+    if (k == 0) integrator.set_orientation_to(Quat<double>::identity());
+  }
+  const double t_end = static_cast<double>(n) * dt_exact;
   return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
          t_end;
 }

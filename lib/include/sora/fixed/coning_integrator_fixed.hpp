@@ -1,39 +1,43 @@
 // sora — the higher-order SORA step in fixed point (Q2.30 attitude), from
-// raw 16-bit gyro counts.
+// raw 16-bit gyro counts or from 32-bit Q rates.
 //
-// Same rules, timing, start-up, gap and scale-change behaviour as
+// Same rules, timing, start-up, gap and spacing-change behaviour as
 // ConingIntegrator<T, Order> (sora/coning_integrator.hpp, docs/coning.md);
 // the exp-map step is SoraIntegratorFixed's own, through
 // apply_scaled_rotation_vector.
 //
-// Arithmetic (docs/coning.md, sec. 5). With counts r_i (oldest first, r_new
-// the newest), d_i = r_i - r_new (17 bits), the n-point rule in the
-// difference form of sora/coning_rule.hpp with integer numerators over the
-// common denominators 24 and 20160:
-//   phi / k = r_new + L / 24 + k X / 20160           (counts)
-//   L = sum_i B_i d_i,                               |L| < 2^21
-//   X = r_new x (sum_i G_i d_i) + sum C_ij d_i x d_j, |X| < 2^44
-// L and X are exact integers. c = phi/k is formed at 2^-30 counts:
-//   r_new 2^30 exactly; L 2^30/24 = L 2^27/3 by a 38-bit reciprocal of 3
-//   (relative error 2^-39, far below the 31-bit mantissa phi keeps);
-//   k X 2^30/20160 from X rounded to 31 significant bits times the
-//   precomputed FixedScale kx = k 2^30/20160 (set_raw_scale).
-// Every drop of bits rounds to nearest. c is then rounded to 31 significant
-// bits, multiplied by k's mantissa (exact, < 2^62) and handed over as
+// Arithmetic (docs/coning.md, sec. 5). For a window v_0 .. v_new (oldest
+// first) in the input's units, with d_i = v_i - v_new and the difference
+// form of sora/coning_rule.hpp on the integer numerators over the common
+// denominators 24 and 20160:
+//   phi / s = v_new + L / 24 + s X / 20160         (s: k, or dt 2^-F)
+//   L = sum_i B_i d_i
+//   X = v_new x (sum_i G_i d_i) + sum C_ij d_i x d_j
+// Raw counts (|v| <= 2^15): L (< 2^21) and X (< 2^44) are exact integers.
+// Q rates (|v| <= 2^31): L is exact in int64 (< 2^36.7); X is formed by
+// the same exact integer code from v_new rounded to 20 significant bits
+// and the exact differences d_i rounded to 21, each at its own power of two
+// (e = 0 for small values), then scaled back. The commutation term is the
+// small one (|s X / 20160| is at most ~0.3 theta |v| for a step of theta
+// rad, 2^-8 |v| at 2000 deg/s and 1 kHz), so its ~2^-20 relative error is
+// near 2^-28 of phi there, below float32's 2^-24; the linear part keeps the
+// full 32-bit rates.
+// c = phi / s is then formed in int64 at 2^-S input units (S = 30 raw,
+// 27 rate): v_new 2^S exactly; L 2^S / 24 from L rounded to 30 significant
+// bits times round(2^31 / 3) (relative error 2^-30); s X 2^S / 20160 from X
+// rounded to 30 significant bits times a 31-bit mantissa of s / 20160.
+// Every drop of bits rounds to nearest. c is rounded to 31 significant bits,
+// multiplied by the scale's mantissa (exact, < 2^62) and handed over as
 // mantissa * 2^-shift. For a constant rate d = 0, L = X = 0, and c is
-// r_new 2^30: the step is the single-sample one bit for bit.
+// v_new 2^S: the step is the single-sample one bit for bit.
 //
-// Cost per update beyond the single-sample step (Order 4): 9 subtractions;
-// 9 + 9 multiplies for L and sum G d (17 x 11 bits: 32-bit products); 3
-// cross products (18, of which the 6 of r_new x Gd and the 6 of d_0 x w are
-// 32 x 32 -> 64) and 3 for the C weights; 3 each for X kx, L / 3 and c m
-// (64-bit products): 51 multiplies, about 21 of them 64-bit (a software
-// multiply of ~4 MULS on Cortex-M0, one UMULL/SMULL on M3 and up), plus two
-// bit-length searches.
-// State: Order - 1 samples (6 bytes each), two scales, a count.
-//
-// Only the raw-count path exists: a 32-bit Q rate (SoraIntegratorFixed::
-// update) would need 66-bit cross products; see docs/coning.md.
+// Cost per update beyond the single-sample step (Order 4, steady state,
+// straight-line code with the weights folded in): 9 subtractions; 18 small
+// multiplies for L and sum G d; 3 cross products of 32 x 32 -> 64 products
+// (18) and 9 small ones for the C weights; 3 + 3 + 3 products for X, L and
+// the scale; two bit-length searches (three for rates, plus the window's
+// common exponent). State: Order - 1 samples (12 bytes each), one scratch
+// slot, the cross scale, the spacing, a count.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +45,7 @@
 #include "sora/coning_rule.hpp"
 #include "sora/fixed/fixed_scale.hpp"
 #include "sora/fixed/integrator_fixed.hpp"
+#include "sora/fixed/mul_wide.hpp"
 #include "sora/fixed/q.hpp"
 #include "sora/quat.hpp"
 #include "sora/status.hpp"
@@ -54,14 +59,21 @@ namespace detail {
 // over 20160 (sora/coning_rule.hpp; exact: every denominator divides these).
 struct ConingIntRule {
   std::int32_t b[3] = {};
+  std::int32_t bsum = 0;  ///< sum of b: L = sum b_i v_i - bsum v_new
   std::int32_t g[3] = {};
   std::int32_t c01 = 0, c02 = 0, c12 = 0;
+  std::int32_t gsum = 0;       ///< sum of g: sum G d = sum g_i v_i - gsum v_new
+  std::int32_t g_abs_sum = 0;  ///< sum |g_i|: bounds sum G d
+  std::int32_t c_abs_sum = 0;  ///< |c01| + |c02|: bounds the C weights of d_0
   constexpr explicit ConingIntRule(int n) {
     const ConingRule& r = coning_rules[n - 1];
     for (int i = 0; i + 1 < n; ++i) {
       b[i] = static_cast<std::int32_t>(r.b[i].num * (24 / r.b[i].den));
+      bsum += b[i];
       const ConingRational gi = coning_g(r, i);
       g[i] = static_cast<std::int32_t>(gi.num * (20160 / gi.den));
+      gsum += g[i];
+      g_abs_sum += g[i] < 0 ? -g[i] : g[i];
     }
     auto c = [&](int i, int j) {
       return static_cast<std::int32_t>(r.c[i][j].num * (20160 / r.c[i][j].den));
@@ -71,18 +83,81 @@ struct ConingIntRule {
       c02 = c(0, 2);
       c12 = c(1, 2);
     }
+    c_abs_sum = (c01 < 0 ? -c01 : c01) + (c02 < 0 ? -c02 : c02);
   }
 };
 
-inline constexpr ConingIntRule coning_int_rules[3] = {ConingIntRule{2}, ConingIntRule{3},
-                                                     ConingIntRule{4}};
+template <int N>
+inline constexpr ConingIntRule coning_int_rule{N};
 
-// a x b for 17-bit (|v| <= 2^16) a and 32-bit b, exact: products < 2^48.
-constexpr void cross_wide(const std::int32_t (&a)[3], const std::int64_t (&b)[3],
-                          std::int64_t (&out)[3]) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
+// Window entries are bounded by 2^19 (so d by 2^20) for the integer code
+// below: every sum that stays in 32 bits is checked here, for every rule.
+inline constexpr int kConingWindowBits = 19;
+template <int N>
+constexpr bool coning_int_rule_fits() {
+  constexpr ConingIntRule r{N};
+  constexpr std::int64_t d = std::int64_t{1} << (kConingWindowBits + 1);
+  return r.g_abs_sum * d < (std::int64_t{1} << 31) && r.c_abs_sum * d < (std::int64_t{1} << 31) &&
+         (r.c12 < 0 ? -r.c12 : r.c12) * d < (std::int64_t{1} << 31);
+}
+static_assert(coning_int_rule_fits<2>() && coning_int_rule_fits<3>() && coning_int_rule_fits<4>(),
+              "the coning rules' integer sums must fit 32 bits at the window bound");
+
+// a x b for 32-bit a and b, exact: each component is a difference of two
+// products below 2^62 in magnitude.
+constexpr void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b)[3],
+                              std::int64_t (&out)[3]) {
+  out[0] = mul_wide(a[1], b[2]) - mul_wide(a[2], b[1]);
+  out[1] = mul_wide(a[2], b[0]) - mul_wide(a[0], b[2]);
+  out[2] = mul_wide(a[0], b[1]) - mul_wide(a[1], b[0]);
+}
+
+// The commutation numerator is X = v_new x (sum G_i d_i) + B, with the
+// pair terms B = d_0 x (c01 d_1 + c02 d_2) + c12 d_1 x d_2 of the
+// differences d_i = v_i - v_new (oldest first). coning_pair_terms forms B
+// exactly for |d| <= 2^20 (the window bound): |B| < 2^50.0
+// (d_0 x (..) < 2^47.7, c12 d_1 x d_2 < 2^49.9).
+template <int N>
+constexpr void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
+  constexpr ConingIntRule r = coning_int_rule<N>;
+  for (int k = 0; k < 3; ++k) b[k] = 0;
+  if constexpr (N >= 3) {
+    std::int32_t w[3] = {};
+    for (int k = 0; k < 3; ++k) {
+      w[k] = r.c01 * d[1][k];
+      if constexpr (N == 4) w[k] += r.c02 * d[2][k];
+    }
+    cross_mul_wide(d[0], w, b);
+  }
+  if constexpr (N == 4) {
+    const std::int32_t cd1[3] = {r.c12 * d[1][0], r.c12 * d[1][1], r.c12 * d[1][2]};
+    std::int64_t t[3] = {};
+    cross_mul_wide(cd1, d[2], t);
+    for (int k = 0; k < 3; ++k) b[k] += t[k];
+  }
+}
+
+// Largest |v_a| of a 64-bit triple.
+constexpr std::uint64_t max_abs3(const std::int64_t (&v)[3]) {
+  std::uint64_t m = abs_u64(v[0]);
+  if (abs_u64(v[1]) > m) m = abs_u64(v[1]);
+  if (abs_u64(v[2]) > m) m = abs_u64(v[2]);
+  return m;
+}
+
+// Bits to drop so that a value of magnitude <= `largest` keeps `keep`
+// significant bits.
+constexpr int drop_to_bits(std::uint64_t largest, int keep) {
+  if (largest == 0) return 0;
+  const int bits = bit_length(largest);
+  return bits > keep ? bits - keep : 0;
+}
+
+// v 2^-s rounded to nearest for s >= 0; v 2^-s exactly for s < 0, where
+// the caller guarantees it fits.
+constexpr std::int64_t scale_pow2(std::int64_t v, int s) {
+  if (s >= 0) return round_shift_any(v, s);
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) << -s);
 }
 
 }  // namespace detail
@@ -121,9 +196,13 @@ class ConingIntegratorFixed {
     return base_.template orientation_as<T>();
   }
 
+  /// Samples in the history (0 .. Order - 1, or 1 for Order 1).
   constexpr int history_size() const { return count_; }
   /// Forgets the history; the next sample starts a new one (not integrated).
-  constexpr void mark_gap() { count_ = 0; }
+  constexpr void mark_gap() {
+    count_ = 0;
+    mode_ = Mode::none;
+  }
 
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     return SoraIntegratorFixed::make_raw_scale(rad_per_lsb);
@@ -131,9 +210,9 @@ class ConingIntegratorFixed {
   /// Sets k (rad per count per sample). Returns ok, or invalid_argument for
   /// an invalid scale or one above about 0.6 rad per count (a single count
   /// turning over half a radian per sample; the bound keeps the cross
-  /// term's shift non-negative, see integrate()); every k < 0.5 is accepted.
-  /// Nothing changes on error. A new
-  /// scale keeps only the newest sample (the spacing changed).
+  /// term's shift non-negative); every k < 0.5 is accepted. Nothing changes
+  /// on error. A new scale keeps only the newest raw sample (the spacing
+  /// changed).
   [[nodiscard]] constexpr Status set_raw_scale(FixedScale k) {
     if (!k.valid()) return Status::invalid_argument;
     // kx = k 2^30 / 20160 = (m / 20160) 2^(30 - s): the mantissa m 2^15 /
@@ -146,16 +225,13 @@ class ConingIntegratorFixed {
       mx = (mx + 1) >> 1;
       --sx;
     }
-    // integrate() shifts X down by up to 13 bits and then by sx - 13 >= 0;
-    // sx >= 16 holds for every k < 2^-1.
+    // The cross term shifts X_r kx right by sx - xdown, xdown <= 14 for
+    // raw X < 2^44 kept to 30 bits: sx >= 16 holds for every k < 2^-1.
     if (sx < 16) return Status::invalid_argument;
     const Status s = base_.set_raw_scale(k);
     if (s != Status::ok) return s;
     kx_ = {static_cast<std::uint32_t>(mx), sx};
-    if (count_ > 0) {
-      samples_[0] = samples_[count_ - 1];
-      count_ = 1;
-    }
+    if (mode_ == Mode::raw) keep_newest_only();
     return Status::ok;
   }
   constexpr FixedScale raw_scale() const { return base_.raw_scale(); }
@@ -173,25 +249,77 @@ class ConingIntegratorFixed {
     return update_raw_in(raw, Frame::reference);
   }
 
+  /// One body-frame rate (rad/s, any Q format with int32 storage) taken
+  /// dt_s after the previous one. Returns ok; invalid_argument for an
+  /// invalid dt_s (dt <= 0 cannot be represented); out_of_range past
+  /// max_step_angle_rad, or when the commutation term cannot be represented
+  /// (it exceeds 2^32 units of the rate format: steps of many radians,
+  /// where no coning rule means anything). Nothing changes on error (the
+  /// sample is not stored either). A dt_s different from the previous one
+  /// (mantissa or shift) keeps only the previous sample: the interval is
+  /// integrated with the 2-point rule at its true length and the order
+  /// ramps up again. A different Q format, or raw samples, start a new
+  /// history (different units).
+  template <int F>
+  [[nodiscard]] constexpr Status update(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
+                                        FixedScale dt_s) {
+    return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
+                          Frame::body);
+  }
+  /// As update(), for a rate expressed in the reference frame.
+  template <int F>
+  [[nodiscard]] constexpr Status update_reference(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
+                                                  FixedScale dt_s) {
+    return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
+                          Frame::reference);
+  }
+
   constexpr std::uint32_t clipped_samples() const { return clipped_samples_; }
 
  private:
-  static constexpr int kKeep = Order > 1 ? Order - 1 : 1;
+  enum class Mode : std::uint8_t { none, raw, rate };
+  using Sample = std::int32_t[3];
+
+  // History layout as in ConingIntegrator: the count_ stored samples sit
+  // right-aligned below the last slot, samples_[kNew - count_ .. kNew - 1],
+  // oldest first; samples_[kNew] is scratch for the incoming one, so a
+  // step's window is contiguous and a failed step moves nothing.
+  static constexpr int kNew = Order > 1 ? Order - 1 : 1;
+
+  constexpr void keep_newest_only() {
+    if (count_ > 0) count_ = 1;  // the newest is already at kNew - 1
+  }
+
+  constexpr void commit_new_sample() {
+    if constexpr (Order == 1) {
+      for (int a = 0; a < 3; ++a) samples_[0][a] = samples_[kNew][a];
+      count_ = 1;
+    } else {
+      for (int i = 0; i < kNew; ++i) {
+        for (int a = 0; a < 3; ++a) samples_[i][a] = samples_[i + 1][a];
+      }
+      if (count_ < kNew) ++count_;
+    }
+  }
 
   constexpr Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
     const FixedScale k = base_.raw_scale();
     if (!k.valid()) return Status::failed_precondition;
     const std::uint8_t saved_count = count_;
-    if (frame != frame_) count_ = 0;
+    if (mode_ != Mode::raw || frame != frame_) count_ = 0;
+    samples_[kNew][0] = raw.x;
+    samples_[kNew][1] = raw.y;
+    samples_[kNew][2] = raw.z;
     if (count_ > 0) {
-      const Status s = integrate(raw, k, frame);
+      const Status s = step_raw(k, frame);
       if (s != Status::ok) {
         count_ = saved_count;
         return s;
       }
     }
+    mode_ = Mode::raw;
     frame_ = frame;
-    push(raw);
+    commit_new_sample();
     if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
       ++clipped_samples_;
       return Status::data_loss;
@@ -199,107 +327,219 @@ class ConingIntegratorFixed {
     return Status::ok;
   }
 
-  constexpr Status integrate(const Vec3<std::int16_t>& raw, FixedScale k, Frame frame) {
-    const std::int64_t m = k.mantissa;
+  constexpr Status update_rate_in(const Sample& rate, int f, FixedScale dt, Frame frame) {
+    if (!dt.valid()) return Status::invalid_argument;
+    const std::uint8_t saved_count = count_;
+    if (mode_ != Mode::rate || frame != frame_ || f != rate_f_) {
+      count_ = 0;
+    } else if (dt.mantissa != dt_.mantissa || dt.shift != dt_.shift) {
+      keep_newest_only();
+    }
+    for (int a = 0; a < 3; ++a) samples_[kNew][a] = rate[a];
+    if (count_ > 0) {
+      const Status s = step_rate(f, dt, frame);
+      if (s != Status::ok) {
+        count_ = saved_count;
+        return s;
+      }
+    }
+    mode_ = Mode::rate;
+    frame_ = frame;
+    rate_f_ = static_cast<std::int8_t>(f);
+    dt_ = dt;
+    commit_new_sample();
+    return Status::ok;
+  }
+
+  // The held older sample (Order 1, SORA) times the scale mantissa m.
+  constexpr Status step_held(std::uint32_t m, int p_shift, Frame frame) {
+    const Sample& v = samples_[kNew - 1];
+    const auto mi = static_cast<std::int32_t>(m);
+    const std::int64_t p[3] = {detail::mul_wide(v[0], mi), detail::mul_wide(v[1], mi),
+                               detail::mul_wide(v[2], mi)};
+    return base_.apply_scaled_rotation_vector(p, p_shift, frame);
+  }
+
+  constexpr Status step_raw(FixedScale k, Frame frame) {
     if constexpr (Order == 1) {
-      // SORA's held sample: exactly SoraIntegratorFixed::update_raw(older).
-      const Vec3<std::int16_t>& r = samples_[0];
-      const std::int64_t p[3] = {r.x * m, r.y * m, r.z * m};
-      return base_.apply_scaled_rotation_vector(p, k.shift, frame);
+      return step_held(k.mantissa, k.shift, frame);  // update_raw(older) exactly
     } else {
-      const int n = count_ + 1 < Order ? count_ + 1 : Order;
-      const detail::ConingIntRule& rule = detail::coning_int_rules[n - 2];
-      const std::int32_t rn[3] = {raw.x, raw.y, raw.z};
-      // d_i = r_i - r_new, |d| <= 65535.
-      std::int32_t d[3][3] = {};
-      for (int i = 0; i + 1 < n; ++i) {
-        const Vec3<std::int16_t>& s = samples_[i];
-        d[i][0] = s.x - rn[0];
-        d[i][1] = s.y - rn[1];
-        d[i][2] = s.z - rn[2];
+      switch (count_ + 1 < Order ? count_ + 1 : Order) {
+        case 2: return step_raw_n<2>(k, frame);
+        case 3: return step_raw_n<Order >= 3 ? 3 : 2>(k, frame);
+        default: return step_raw_n<Order>(k, frame);
       }
-      // L = sum B_i d_i (|B| sum <= 25: < 2^21) and Gd = sum G_i d_i
-      // (|G| sum <= 1708: < 2^27), both exact in 32 bits.
-      std::int32_t lin[3] = {};
-      std::int32_t gd32[3] = {};
-      for (int i = 0; i + 1 < n; ++i) {
-        for (int a = 0; a < 3; ++a) {
-          lin[a] += rule.b[i] * d[i][a];   // |b| <= 19: < 2^20.3 each
-          gd32[a] += rule.g[i] * d[i][a];  // |g| <= 1596: < 2^26.7 each
-        }
-      }
-      const std::int64_t gd[3] = {gd32[0], gd32[1], gd32[2]};
-      // X = r_new x Gd + sum C_ij d_i x d_j, exact: |X| < 2^42.7 + 2^41.2.
-      std::int64_t x[3] = {};
-      detail::cross_wide(rn, gd, x);
-      if (n >= 3) {
-        std::int64_t w[3] = {};
-        for (int a = 0; a < 3; ++a) w[a] = std::int64_t{rule.c01} * d[1][a];
-        if (n == 4) {
-          for (int a = 0; a < 3; ++a) w[a] += std::int64_t{rule.c02} * d[2][a];
-        }
-        std::int64_t t[3] = {};
-        detail::cross_wide(d[0], w, t);  // |d0| 2^16 * |w| 2^25.2
-        for (int a = 0; a < 3; ++a) x[a] += t[a];
-      }
-      if (n == 4) {
-        const std::int64_t d2[3] = {d[2][0], d[2][1], d[2][2]};
-        std::int64_t t[3] = {};
-        detail::cross_wide(d[1], d2, t);  // < 2^33
-        for (int a = 0; a < 3; ++a) x[a] += std::int64_t{rule.c12} * t[a];
-      }
-      // X to 31 significant bits (common exponent), then times kx: the
-      // cross term in 2^-30 counts.
-      std::uint64_t xmax = detail::abs_u64(x[0]);
-      for (int a = 1; a < 3; ++a) {
-        if (detail::abs_u64(x[a]) > xmax) xmax = detail::abs_u64(x[a]);
-      }
-      const int xdown = xmax == 0 ? 0 : (detail::bit_length(xmax) > 31 ? detail::bit_length(xmax) - 31 : 0);
-      const int xshift = kx_.shift - xdown;  // >= 3: kx_.shift >= 16, xdown <= 13
-      // c = r_new 2^30 + L 2^27 / 3 + cross, at 2^-30 counts.
-      // round(2^40 / 3): L * it < 2^21 * 2^38.5; shift 13 leaves L 2^27 / 3.
-      constexpr std::int64_t inv3_2p40 = 366503875925;
-      std::int64_t c[3] = {};
-      for (int a = 0; a < 3; ++a) {
-        const std::int64_t xr = detail::round_shift_any(x[a], xdown);  // |xr| <= 2^31
-        const std::int64_t crs = detail::round_shift_any(xr * kx_.mantissa, xshift);  // < 2^62
-        // Reference frame: the commutation term changes sign (|crs| < 2^62
-        // either way, so the negation is defined).
-        c[a] = std::int64_t{rn[a]} * (std::int64_t{1} << 30) +
-               detail::round_shift<std::int64_t>(std::int64_t{lin[a]} * inv3_2p40, 13) +
-               (frame == Frame::reference ? -crs : crs);
-      }
-      // c to 31 significant bits (|c| < 2^62.1 at most), then times m.
-      std::uint64_t cmax = detail::abs_u64(c[0]);
-      for (int a = 1; a < 3; ++a) {
-        if (detail::abs_u64(c[a]) > cmax) cmax = detail::abs_u64(c[a]);
-      }
-      if (cmax == 0) return Status::ok;  // no rotation
-      const int bits = detail::bit_length(cmax);
-      const int down = bits > 31 ? bits - 31 : 0;
-      std::int64_t p[3] = {};
-      for (int a = 0; a < 3; ++a) {
-        const std::int64_t cr = detail::round_shift<std::int64_t>(c[a], down);  // |cr| <= 2^31
-        p[a] = cr * m;  // < 2^62 (m < 2^31; cr = 2^31 only with m < 2^31)
-      }
-      return base_.apply_scaled_rotation_vector(p, k.shift + 30 - down, frame);
     }
   }
 
-  constexpr void push(const Vec3<std::int16_t>& raw) {
-    if (count_ == kKeep) {
-      for (int i = 0; i + 1 < kKeep; ++i) samples_[i] = samples_[i + 1];
-      samples_[kKeep - 1] = raw;
+  constexpr Status step_rate(int f, FixedScale dt, Frame frame) {
+    if constexpr (Order == 1) {
+      return step_held(dt.mantissa, f + dt.shift, frame);  // SoraIntegratorFixed::update(older)
     } else {
-      samples_[count_++] = raw;
+      switch (count_ + 1 < Order ? count_ + 1 : Order) {
+        case 2: return step_rate_n<2>(f, dt, frame);
+        case 3: return step_rate_n<Order >= 3 ? 3 : 2>(f, dt, frame);
+        default: return step_rate_n<Order>(f, dt, frame);
+      }
     }
+  }
+
+  // Counts: the window itself is the integer input (|v| <= 2^15, |d| <= 2^16).
+  template <int N>
+  constexpr Status step_raw_n(FixedScale k, Frame frame) {
+    constexpr detail::ConingIntRule r = detail::coning_int_rule<N>;
+    const Sample* v = &samples_[kNew + 1 - N];
+    const Sample& vn = v[N - 1];
+    std::int32_t d[N - 1][3] = {};
+    for (int i = 0; i + 1 < N; ++i) {
+      for (int a = 0; a < 3; ++a) d[i][a] = v[i][a] - vn[a];
+    }
+    // L = sum B_i d_i: sum |B| <= 25, so |L| < 2^21.
+    std::int64_t lin[3] = {};
+    for (int a = 0; a < 3; ++a) {
+      std::int32_t l = 0;
+      for (int i = 0; i + 1 < N; ++i) l += r.b[i] * d[i][a];
+      lin[a] = l;
+    }
+    // X = v_new x G d + B, exact: G d < 1708 * 2^16, |X| < 2^44 here.
+    std::int32_t gd[3] = {};
+    for (int a = 0; a < 3; ++a) {
+      for (int i = 0; i + 1 < N; ++i) gd[a] += r.g[i] * d[i][a];
+    }
+    std::int64_t x[3] = {};
+    std::int64_t xb[3] = {};
+    detail::cross_mul_wide(vn, gd, x);
+    detail::coning_pair_terms<N>(d, xb);
+    for (int a = 0; a < 3; ++a) x[a] += xb[a];
+    // X = X_r 2^xdown, times kx = k 2^30 / 20160 (2^-sx): at 2^-30 counts.
+    const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
+    return finish(vn, 30, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
+                  k.shift, frame);
+  }
+
+  // Q rates (|v| <= 2^31). The linear part and G d from the full rates,
+  // exactly; v_new x G d from both rounded to 31 significant bits; the
+  // pair terms (second order in the differences, the smallest part) from
+  // the exact differences rounded to 21 bits at their own power of two.
+  template <int N>
+  constexpr Status step_rate_n(int f, FixedScale dt, Frame frame) {
+    constexpr detail::ConingIntRule r = detail::coning_int_rule<N>;
+    const Sample* v = &samples_[kNew + 1 - N];
+    const Sample& vn = v[N - 1];
+    // L = sum b_i v_i - bsum v_new, exact: |L| <= 25 * 2^32 < 2^36.7.
+    // G d = sum g_i v_i - gsum v_new, exact: |G d| <= 1708 * 2^32 < 2^42.8.
+    std::int64_t lin[3] = {};
+    std::int64_t gd[3] = {};
+    std::int64_t dw[N - 1][3] = {};  // |d| <= 2^32
+    std::uint64_t dmax = 0;
+    for (int a = 0; a < 3; ++a) {
+      std::int64_t l = -detail::mul_wide(r.bsum, vn[a]);
+      std::int64_t g = -detail::mul_wide(r.gsum, vn[a]);
+      for (int i = 0; i + 1 < N; ++i) {
+        l += detail::mul_wide(r.b[i], v[i][a]);
+        g += detail::mul_wide(r.g[i], v[i][a]);
+        dw[i][a] = std::int64_t{v[i][a]} - vn[a];
+        if (detail::abs_u64(dw[i][a]) > dmax) dmax = detail::abs_u64(dw[i][a]);
+      }
+      lin[a] = l;
+      gd[a] = g;
+    }
+    const std::int64_t vn64[3] = {vn[0], vn[1], vn[2]};
+    const int ldown = detail::drop_to_bits(detail::max_abs3(lin), 30);  // <= 7
+    const int ev = detail::drop_to_bits(detail::max_abs3(vn64), 30);     // <= 2
+    const int eg = detail::drop_to_bits(detail::max_abs3(gd), 30);       // <= 13
+    const int ed = detail::drop_to_bits(dmax, detail::kConingWindowBits + 1);  // <= 13
+    std::int32_t vs[3] = {};
+    std::int32_t gs[3] = {};
+    std::int32_t ds[N - 1][3] = {};
+    for (int a = 0; a < 3; ++a) {
+      // Rounded to nearest: |v_new 2^-ev|, |G d 2^-eg| <= 2^30, |d 2^-ed| <= 2^20.
+      vs[a] = static_cast<std::int32_t>(detail::round_shift_any(vn[a], ev));
+      gs[a] = static_cast<std::int32_t>(detail::round_shift_any(gd[a], eg));
+      for (int i = 0; i + 1 < N; ++i) {
+        ds[i][a] = static_cast<std::int32_t>(detail::round_shift_any(dw[i][a], ed));
+      }
+    }
+    // X at the unit 2^ex: v_new x G d (< 2^61) at 2^(ev + eg), B (< 2^50)
+    // at 2^(2 ed); the sum < 2^61.1.
+    std::int64_t xa[3] = {};
+    std::int64_t xb[3] = {};
+    detail::cross_mul_wide(vs, gs, xa);
+    detail::coning_pair_terms<N>(ds, xb);
+    const int ex = ev + eg >= 2 * ed ? ev + eg : 2 * ed;
+    std::int64_t x[3] = {};
+    for (int a = 0; a < 3; ++a) {
+      x[a] = detail::round_shift_any(xa[a], ex - ev - eg) + detail::round_shift_any(xb[a], ex - 2 * ed);
+    }
+    const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
+    // s / 20160 for s = dt 2^-F: kxm = round(dt_m 2^46 / 20160 / 2^32)
+    // = dt_m 2^14 / 20160 in [2^29.7, 2^30.7). The cross term at 2^-27
+    // rate units is X_r 2^(xdown + ex) kxm 2^(-14 - dt_shift - F + 27).
+    constexpr std::uint32_t inv20160_2p46 = 3490513104u;  // round(2^46 / 20160)
+    const auto kxm = static_cast<std::uint32_t>(
+        (detail::mul_wide_u(dt.mantissa, inv20160_2p46) + (std::uint64_t{1} << 31)) >> 32);
+    const int xshift = dt.shift + f - 13 - xdown - ex;
+    return finish(vn, 27, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
+  }
+
+  // c = v_new 2^S + L 2^S / 24 +- cross, at 2^-S input units (|c| < 2^60.6:
+  // v_new 2^S <= 2^58, the L part <= 2^59.1, the cross part < 2^59),
+  // rounded to 31 significant bits, times the scale mantissa m: phi =
+  // p 2^-(p_shift + S - down). lin: L exactly; L is rounded by ldown bits
+  // first (to 30 bits). x: X exactly, rounded by xdown bits, then times kxm and shifted
+  // right by xshift (left if negative, when it fits).
+  constexpr Status finish(const Sample& vn, int s, const std::int64_t (&lin)[3], int ldown,
+                          const std::int64_t (&x)[3], int xdown, std::uint32_t kxm, int xshift,
+                          std::uint32_t m, int p_shift, Frame frame) {
+    // round(2^31 / 3): L_r it <= 2^30 * 2^29.4; L 2^S / 24 = L_r it 2^(ldown + S - 34).
+    constexpr std::int32_t inv3_2p31 = 715827883;
+    const int lshift = 34 - s - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
+    // A cross term of 2^59 or more (at the rate path's 2^-27 units, 2^32
+    // rate units) cannot be represented next to the rate: out_of_range.
+    constexpr std::int64_t cross_limit = std::int64_t{1} << 59;
+    std::int64_t c[3] = {};
+    for (int a = 0; a < 3; ++a) {
+      const auto lr = static_cast<std::int32_t>(detail::round_shift_any(lin[a], ldown));  // <= 2^30
+      const std::int64_t lpart = detail::round_shift_any(detail::mul_wide(lr, inv3_2p31), lshift);
+      const auto xr = static_cast<std::int32_t>(detail::round_shift_any(x[a], xdown));  // <= 2^30
+      const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
+      std::int64_t crs = 0;
+      if (xshift >= 0) {
+        crs = detail::round_shift_any(xk, xshift);
+      } else {
+        if (xshift < -59 && xk != 0) return Status::out_of_range;
+        if (detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift))) return Status::out_of_range;
+        crs = detail::scale_pow2(xk, xshift);
+      }
+      if (crs >= cross_limit || crs <= -cross_limit) return Status::out_of_range;
+      // Reference frame: the commutation term changes sign.
+      c[a] = std::int64_t{vn[a]} * (std::int64_t{1} << s) + lpart +
+             (frame == Frame::reference ? -crs : crs);
+    }
+    const std::uint64_t cmax = detail::max_abs3(c);
+    if (cmax == 0) return Status::ok;  // no rotation
+    // The fewest bits dropped with |c 2^-down| <= 2^31 (so a c of exactly
+    // 2^(31 + down), e.g. a rate of -2^31, keeps the other components' 31st
+    // bit: the constant-rate step stays the single-sample one bit for bit).
+    const int down = detail::drop_to_bits(cmax - 1, 31);
+    std::int64_t p[3] = {};
+    for (int a = 0; a < 3; ++a) {
+      // |c_r| <= 2^31 and m < 2^31: |p| < 2^62, formed as an unsigned product.
+      const std::int64_t cr = detail::round_shift_any(c[a], down);
+      const std::uint64_t mag = detail::mul_wide_u(static_cast<std::uint32_t>(detail::abs_u64(cr)), m);
+      p[a] = cr < 0 ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
+    }
+    return base_.apply_scaled_rotation_vector(p, p_shift + s - down, frame);
   }
 
   SoraIntegratorFixed base_{};
-  Vec3<std::int16_t> samples_[kKeep] = {};  ///< oldest first
-  FixedScale kx_{};                        ///< k 2^30 / 20160
+  std::int32_t samples_[kNew + 1][3] = {};  ///< see kNew
+  FixedScale kx_{};                          ///< k 2^30 / 20160 (raw path)
+  FixedScale dt_{};                          ///< spacing of a rate history
   std::uint8_t count_ = 0;
+  Mode mode_ = Mode::none;
   Frame frame_ = Frame::body;
+  std::int8_t rate_f_ = 0;  ///< Q format of a rate history
   std::uint32_t clipped_samples_ = 0;
 };
 
