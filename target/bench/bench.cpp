@@ -112,6 +112,10 @@ __attribute__((noinline)) void impl_coning4_fixed_update_raw(State& s, std::uint
   (void)s.cx.update_raw(g_raw[i]);
 }
 
+__attribute__((noinline)) void impl_coning4_fixed_update(State& s, std::uint32_t i) {
+  (void)s.cx.update(g_rate_q[i], kDtFixed);
+}
+
 __attribute__((noinline)) void impl_coning4_float_update_raw(State& s, std::uint32_t i) {
   (void)s.cf.update_raw(g_raw[i]);
 }
@@ -275,6 +279,7 @@ int main() {
   write(" calls\n");
 #if SORA_BENCH_CONING
   report("coning4_fixed_update_raw", impl_coning4_fixed_update_raw);
+  report("coning4_fixed_update", impl_coning4_fixed_update);
   report("coning4_float_update_raw", impl_coning4_float_update_raw);
 #else
   report("fixed_update", impl_fixed_update);

@@ -28,11 +28,13 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CORES = ["cortex-m0", "cortex-m3", "cortex-m4f", "cortex-m7"]
 IMPLS = ["fixed_update_raw", "fixed_update", "float_update_raw", "float_update",
-         "coning4_fixed_update_raw", "coning4_float_update_raw", "naive_libm", "first_order"]
+         "coning4_fixed_update_raw", "coning4_fixed_update", "coning4_float_update_raw",
+         "naive_libm", "first_order"]
 SORA_IMPLS = IMPLS[:4]
 # The higher-order step and the single-sample step it is compared with
 # (issue 7: at most 2x the instructions on every core).
-CONING = {"coning4_fixed_update_raw": "fixed_update_raw", "coning4_float_update_raw": "float_update_raw"}
+CONING = {"coning4_fixed_update_raw": "fixed_update_raw", "coning4_fixed_update": "fixed_update",
+          "coning4_float_update_raw": "float_update_raw"}
 CONING_MAX_RATIO = 2.0
 DESCRIPTION = {
     "fixed_update_raw": "SoraIntegratorFixed::update_raw (16-bit counts)",
@@ -40,6 +42,7 @@ DESCRIPTION = {
     "float_update_raw": "SoraIntegrator<float>::update_raw",
     "float_update": "SoraIntegrator<float>::update (rad/s, dt)",
     "coning4_fixed_update_raw": "ConingIntegratorFixed<4>::update_raw (cubic + Bortz term)",
+    "coning4_fixed_update": "ConingIntegratorFixed<4>::update (Q8.24 rad/s, dt; cubic + Bortz term)",
     "coning4_float_update_raw": "ConingIntegrator<float, 4>::update_raw (cubic + Bortz term)",
     "naive_libm": "baseline: exact step, libm sqrtf/sinf/cosf + divide, normalise",
     "first_order": "baseline: q += 1/2 dt q (x) (0, w), normalise",

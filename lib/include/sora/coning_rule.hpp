@@ -121,18 +121,20 @@ constexpr Vec3<T> coning_rotation_vector_n(const Vec3<T>* v, T scale) {
   } else {
     const Vec3<T>& newest = v[N - 1];
     constexpr ConingWeights<T> w{N};
-    Vec3<T> d[N - 1] = {};
-    for (int i = 0; i + 1 < N; ++i) d[i] = v[i] - newest;
-    Vec3<T> lin{};
-    Vec3<T> gsum{};
-    for (int i = 0; i + 1 < N; ++i) {
-      lin = lin + w.b[i] * d[i];
-      gsum = gsum + w.g[i] * d[i];
+    // d_i formed where used (the compiler shares the subtractions): a local
+    // array of them would be zero-filled first, a memset call on the FPU
+    // cores that cost a quarter of the order-4 step.
+    auto d = [&](int i) { return v[i] - newest; };
+    Vec3<T> lin = w.b[0] * d(0);
+    Vec3<T> gsum = w.g[0] * d(0);
+    for (int i = 1; i + 1 < N; ++i) {
+      lin = lin + w.b[i] * d(i);
+      gsum = gsum + w.g[i] * d(i);
     }
     Vec3<T> crs = cross(newest, gsum);
-    if constexpr (N == 3) crs = crs + w.c01 * cross(d[0], d[1]);
+    if constexpr (N == 3) crs = crs + w.c01 * cross(d(0), d(1));
     if constexpr (N == 4) {
-      crs = crs + cross(d[0], w.c01 * d[1] + w.c02 * d[2]) + w.c12 * cross(d[1], d[2]);
+      crs = crs + cross(d(0), w.c01 * d(1) + w.c02 * d(2)) + w.c12 * cross(d(1), d(2));
     }
     // scale * newest first and alone, so a constant rate (d = 0, every other
     // term exactly 0) gives exactly the single-sample phi = scale * newest.

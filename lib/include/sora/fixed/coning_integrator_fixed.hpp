@@ -105,7 +105,7 @@ static_assert(coning_int_rule_fits<2>() && coning_int_rule_fits<3>() && coning_i
 
 // a x b for 32-bit a and b, exact: each component is a difference of two
 // products below 2^62 in magnitude.
-constexpr void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b)[3],
+SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b)[3],
                               std::int64_t (&out)[3]) {
   out[0] = mul_wide(a[1], b[2]) - mul_wide(a[2], b[1]);
   out[1] = mul_wide(a[2], b[0]) - mul_wide(a[0], b[2]);
@@ -118,11 +118,11 @@ constexpr void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b
 // exactly for |d| <= 2^20 (the window bound): |B| < 2^50.0
 // (d_0 x (..) < 2^47.7, c12 d_1 x d_2 < 2^49.9).
 template <int N>
-constexpr void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
+SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
   constexpr ConingIntRule r = coning_int_rule<N>;
   for (int k = 0; k < 3; ++k) b[k] = 0;
   if constexpr (N >= 3) {
-    std::int32_t w[3] = {};
+    std::int32_t w[3];
     for (int k = 0; k < 3; ++k) {
       w[k] = r.c01 * d[1][k];
       if constexpr (N == 4) w[k] += r.c02 * d[2][k];
@@ -131,7 +131,7 @@ constexpr void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3
   }
   if constexpr (N == 4) {
     const std::int32_t cd1[3] = {r.c12 * d[1][0], r.c12 * d[1][1], r.c12 * d[1][2]};
-    std::int64_t t[3] = {};
+    std::int64_t t[3];
     cross_mul_wide(cd1, d[2], t);
     for (int k = 0; k < 3; ++k) b[k] += t[k];
   }
@@ -153,10 +153,53 @@ constexpr int drop_to_bits(std::uint64_t largest, int keep) {
   return bits > keep ? bits - keep : 0;
 }
 
-// v 2^-s rounded to nearest for s >= 0; v 2^-s exactly for s < 0, where
-// the caller guarantees it fits.
+// Roundings of the per-sample path, by the word: a 64-bit shift by a
+// run-time count is a branchy libcall-sized sequence on ARMv6-M/v7-M, and
+// the counts here are known to stay below 32, so each result is built from
+// the two 32-bit words (as round_up_shift_to_i32 in integrator_fixed.hpp,
+// here for 0 <= s < 32, s = 0 included: (hi << 1) << (31 - s) keeps every
+// shift count below 32). Ties go up (floor(x + 1/2)), as inside the
+// single-sample step; magnitudes (round_shift_mag) round ties away from 0.
+
+// floor(v 2^-s + 1/2) for 0 <= s < 32, |v| < 2^62, as int64.
+constexpr std::int64_t round_up_shift_lt32(std::int64_t v, int s) {
+  const std::uint64_t u = static_cast<std::uint64_t>(v) + ((std::uint32_t{1} << s) >> 1);
+  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
+  const std::uint32_t rlo = (lo >> s) | ((hi << 1) << (31 - s));
+  const std::int32_t rhi = floor_shift(static_cast<std::int32_t>(hi), s);
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(rhi)) << 32) | rlo);
+}
+
+// The same when the result fits int32 (only the low word is formed).
+constexpr std::int32_t round_up_shift_lt32_to_i32(std::int64_t v, int s) {
+  const std::uint64_t u = static_cast<std::uint64_t>(v) + ((std::uint32_t{1} << s) >> 1);
+  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
+  return static_cast<std::int32_t>((lo >> s) | ((hi << 1) << (31 - s)));
+}
+
+// round(|v| 2^-s), ties away from zero, for 0 <= s < 32 when it fits 32 bits.
+constexpr std::uint32_t round_shift_mag(std::uint64_t mag, int s) {
+  const std::uint64_t u = mag + ((std::uint32_t{1} << s) >> 1);
+  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
+  return (lo >> s) | ((hi << 1) << (31 - s));
+}
+
+// floor(v 2^-s + 1/2) for any s >= 0 (0 once s >= 63), |v| < 2^62. For s >=
+// 32 the result fits 31 bits: floor(floor(v 2^-(s-1)) / 2 + 1/2), where the
+// inner floor is the high word shifted (s >= 33) or the top 33 bits (s = 32).
+constexpr std::int64_t round_up_shift_any(std::int64_t v, int s) {
+  if (s < 32) return round_up_shift_lt32(v, s);
+  if (s >= 63) return 0;
+  const auto u = static_cast<std::uint64_t>(v);
+  const auto hi = static_cast<std::int32_t>(static_cast<std::uint32_t>(u >> 32));
+  const std::int64_t t = s == 32 ? floor_shift(v, 31) : std::int64_t{floor_shift(hi, s - 33)};
+  return floor_shift<std::int64_t>(t + 1, 1);
+}
+
+// v 2^-s rounded as round_up_shift_any for s >= 0; v 2^-s exactly for
+// s < 0, where the caller guarantees it fits.
 constexpr std::int64_t scale_pow2(std::int64_t v, int s) {
-  if (s >= 0) return round_shift_any(v, s);
+  if (s >= 0) return round_up_shift_any(v, s);
   return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) << -s);
 }
 
@@ -239,13 +282,13 @@ class ConingIntegratorFixed {
   /// One raw body-frame sample. Returns ok; failed_precondition without a
   /// scale; out_of_range past max_step_angle_rad (nothing changes on
   /// either); data_loss when the new sample is clipped (still used, counted).
-  [[nodiscard]] constexpr Status update_raw(const Vec3<std::int16_t>& raw) {
+  [[nodiscard]] Status update_raw(const Vec3<std::int16_t>& raw) {
     return update_raw_in(raw, Frame::body);
   }
   /// As update_raw(), for counts of a reference-frame rate (q' = 1/2 w q):
   /// the rotation vector composes on the left and its commutation term X
   /// changes sign (docs/coning.md). Switching frames restarts the history.
-  [[nodiscard]] constexpr Status update_raw_reference(const Vec3<std::int16_t>& raw) {
+  [[nodiscard]] Status update_raw_reference(const Vec3<std::int16_t>& raw) {
     return update_raw_in(raw, Frame::reference);
   }
 
@@ -261,14 +304,14 @@ class ConingIntegratorFixed {
   /// ramps up again. A different Q format, or raw samples, start a new
   /// history (different units).
   template <int F>
-  [[nodiscard]] constexpr Status update(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
+  [[nodiscard]] Status update(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
                                         FixedScale dt_s) {
     return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
                           Frame::body);
   }
   /// As update(), for a rate expressed in the reference frame.
   template <int F>
-  [[nodiscard]] constexpr Status update_reference(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
+  [[nodiscard]] Status update_reference(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
                                                   FixedScale dt_s) {
     return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
                           Frame::reference);
@@ -302,7 +345,7 @@ class ConingIntegratorFixed {
     }
   }
 
-  constexpr Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
+  Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
     const FixedScale k = base_.raw_scale();
     if (!k.valid()) return Status::failed_precondition;
     const std::uint8_t saved_count = count_;
@@ -327,7 +370,7 @@ class ConingIntegratorFixed {
     return Status::ok;
   }
 
-  constexpr Status update_rate_in(const Sample& rate, int f, FixedScale dt, Frame frame) {
+  Status update_rate_in(const Sample& rate, int f, FixedScale dt, Frame frame) {
     if (!dt.valid()) return Status::invalid_argument;
     const std::uint8_t saved_count = count_;
     if (mode_ != Mode::rate || frame != frame_ || f != rate_f_) {
@@ -352,7 +395,7 @@ class ConingIntegratorFixed {
   }
 
   // The held older sample (Order 1, SORA) times the scale mantissa m.
-  constexpr Status step_held(std::uint32_t m, int p_shift, Frame frame) {
+  Status step_held(std::uint32_t m, int p_shift, Frame frame) {
     const Sample& v = samples_[kNew - 1];
     const auto mi = static_cast<std::int32_t>(m);
     const std::int64_t p[3] = {detail::mul_wide(v[0], mi), detail::mul_wide(v[1], mi),
@@ -360,7 +403,7 @@ class ConingIntegratorFixed {
     return base_.apply_scaled_rotation_vector(p, p_shift, frame);
   }
 
-  constexpr Status step_raw(FixedScale k, Frame frame) {
+  Status step_raw(FixedScale k, Frame frame) {
     if constexpr (Order == 1) {
       return step_held(k.mantissa, k.shift, frame);  // update_raw(older) exactly
     } else {
@@ -372,7 +415,7 @@ class ConingIntegratorFixed {
     }
   }
 
-  constexpr Status step_rate(int f, FixedScale dt, Frame frame) {
+  Status step_rate(int f, FixedScale dt, Frame frame) {
     if constexpr (Order == 1) {
       return step_held(dt.mantissa, f + dt.shift, frame);  // SoraIntegratorFixed::update(older)
     } else {
@@ -386,34 +429,34 @@ class ConingIntegratorFixed {
 
   // Counts: the window itself is the integer input (|v| <= 2^15, |d| <= 2^16).
   template <int N>
-  constexpr Status step_raw_n(FixedScale k, Frame frame) {
+  Status step_raw_n(FixedScale k, Frame frame) {
     constexpr detail::ConingIntRule r = detail::coning_int_rule<N>;
     const Sample* v = &samples_[kNew + 1 - N];
     const Sample& vn = v[N - 1];
-    std::int32_t d[N - 1][3] = {};
+    std::int32_t d[N - 1][3];
     for (int i = 0; i + 1 < N; ++i) {
       for (int a = 0; a < 3; ++a) d[i][a] = v[i][a] - vn[a];
     }
     // L = sum B_i d_i: sum |B| <= 25, so |L| < 2^21.
-    std::int64_t lin[3] = {};
+    std::int64_t lin[3];
     for (int a = 0; a < 3; ++a) {
       std::int32_t l = 0;
       for (int i = 0; i + 1 < N; ++i) l += r.b[i] * d[i][a];
       lin[a] = l;
     }
     // X = v_new x G d + B, exact: G d < 1708 * 2^16, |X| < 2^44 here.
-    std::int32_t gd[3] = {};
+    std::int32_t gd[3] = {0, 0, 0};
     for (int a = 0; a < 3; ++a) {
       for (int i = 0; i + 1 < N; ++i) gd[a] += r.g[i] * d[i][a];
     }
-    std::int64_t x[3] = {};
-    std::int64_t xb[3] = {};
+    std::int64_t x[3];
+    std::int64_t xb[3];
     detail::cross_mul_wide(vn, gd, x);
     detail::coning_pair_terms<N>(d, xb);
     for (int a = 0; a < 3; ++a) x[a] += xb[a];
     // X = X_r 2^xdown, times kx = k 2^30 / 20160 (2^-sx): at 2^-30 counts.
     const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
-    return finish(vn, 30, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
+    return finish<30>(vn, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
                   k.shift, frame);
   }
 
@@ -422,15 +465,15 @@ class ConingIntegratorFixed {
   // pair terms (second order in the differences, the smallest part) from
   // the exact differences rounded to 21 bits at their own power of two.
   template <int N>
-  constexpr Status step_rate_n(int f, FixedScale dt, Frame frame) {
+  Status step_rate_n(int f, FixedScale dt, Frame frame) {
     constexpr detail::ConingIntRule r = detail::coning_int_rule<N>;
     const Sample* v = &samples_[kNew + 1 - N];
     const Sample& vn = v[N - 1];
     // L = sum b_i v_i - bsum v_new, exact: |L| <= 25 * 2^32 < 2^36.7.
     // G d = sum g_i v_i - gsum v_new, exact: |G d| <= 1708 * 2^32 < 2^42.8.
-    std::int64_t lin[3] = {};
-    std::int64_t gd[3] = {};
-    std::int64_t dw[N - 1][3] = {};  // |d| <= 2^32
+    std::int64_t lin[3];
+    std::int64_t gd[3];
+    std::int64_t dw[N - 1][3];  // |d| <= 2^32
     std::uint64_t dmax = 0;
     for (int a = 0; a < 3; ++a) {
       std::int64_t l = -detail::mul_wide(r.bsum, vn[a]);
@@ -449,27 +492,26 @@ class ConingIntegratorFixed {
     const int ev = detail::drop_to_bits(detail::max_abs3(vn64), 30);     // <= 2
     const int eg = detail::drop_to_bits(detail::max_abs3(gd), 30);       // <= 13
     const int ed = detail::drop_to_bits(dmax, detail::kConingWindowBits + 1);  // <= 13
-    std::int32_t vs[3] = {};
-    std::int32_t gs[3] = {};
-    std::int32_t ds[N - 1][3] = {};
+    std::int32_t vs[3];
+    std::int32_t gs[3];
+    std::int32_t ds[N - 1][3];
     for (int a = 0; a < 3; ++a) {
       // Rounded to nearest: |v_new 2^-ev|, |G d 2^-eg| <= 2^30, |d 2^-ed| <= 2^20.
-      vs[a] = static_cast<std::int32_t>(detail::round_shift_any(vn[a], ev));
-      gs[a] = static_cast<std::int32_t>(detail::round_shift_any(gd[a], eg));
-      for (int i = 0; i + 1 < N; ++i) {
-        ds[i][a] = static_cast<std::int32_t>(detail::round_shift_any(dw[i][a], ed));
-      }
+      vs[a] = detail::round_up_shift_lt32_to_i32(vn[a], ev);
+      gs[a] = detail::round_up_shift_lt32_to_i32(gd[a], eg);
+      for (int i = 0; i + 1 < N; ++i) ds[i][a] = detail::round_up_shift_lt32_to_i32(dw[i][a], ed);
     }
     // X at the unit 2^ex: v_new x G d (< 2^61) at 2^(ev + eg), B (< 2^50)
     // at 2^(2 ed); the sum < 2^61.1.
-    std::int64_t xa[3] = {};
-    std::int64_t xb[3] = {};
+    std::int64_t xa[3];
+    std::int64_t xb[3];
     detail::cross_mul_wide(vs, gs, xa);
     detail::coning_pair_terms<N>(ds, xb);
     const int ex = ev + eg >= 2 * ed ? ev + eg : 2 * ed;
-    std::int64_t x[3] = {};
+    std::int64_t x[3];
     for (int a = 0; a < 3; ++a) {
-      x[a] = detail::round_shift_any(xa[a], ex - ev - eg) + detail::round_shift_any(xb[a], ex - 2 * ed);
+      x[a] = detail::round_up_shift_lt32(xa[a], ex - ev - eg) +
+             detail::round_up_shift_lt32(xb[a], ex - 2 * ed);  // shifts <= 26
     }
     const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
     // s / 20160 for s = dt 2^-F: kxm = round(dt_m 2^46 / 20160 / 2^32)
@@ -479,7 +521,7 @@ class ConingIntegratorFixed {
     const auto kxm = static_cast<std::uint32_t>(
         (detail::mul_wide_u(dt.mantissa, inv20160_2p46) + (std::uint64_t{1} << 31)) >> 32);
     const int xshift = dt.shift + f - 13 - xdown - ex;
-    return finish(vn, 27, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
+    return finish<27>(vn, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
   }
 
   // c = v_new 2^S + L 2^S / 24 +- cross, at 2^-S input units (|c| < 2^60.6:
@@ -488,32 +530,36 @@ class ConingIntegratorFixed {
   // p 2^-(p_shift + S - down). lin: L exactly; L is rounded by ldown bits
   // first (to 30 bits). x: X exactly, rounded by xdown bits, then times kxm and shifted
   // right by xshift (left if negative, when it fits).
-  constexpr Status finish(const Sample& vn, int s, const std::int64_t (&lin)[3], int ldown,
+  template <int S>
+  SORA_DETAIL_ALWAYS_INLINE Status finish(const Sample& vn, const std::int64_t (&lin)[3], int ldown,
                           const std::int64_t (&x)[3], int xdown, std::uint32_t kxm, int xshift,
                           std::uint32_t m, int p_shift, Frame frame) {
     // round(2^31 / 3): L_r it <= 2^30 * 2^29.4; L 2^S / 24 = L_r it 2^(ldown + S - 34).
     constexpr std::int32_t inv3_2p31 = 715827883;
-    const int lshift = 34 - s - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
+    const int lshift = 34 - S - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
     // A cross term of 2^59 or more (at the rate path's 2^-27 units, 2^32
     // rate units) cannot be represented next to the rate: out_of_range.
     constexpr std::int64_t cross_limit = std::int64_t{1} << 59;
-    std::int64_t c[3] = {};
-    for (int a = 0; a < 3; ++a) {
-      const auto lr = static_cast<std::int32_t>(detail::round_shift_any(lin[a], ldown));  // <= 2^30
-      const std::int64_t lpart = detail::round_shift_any(detail::mul_wide(lr, inv3_2p31), lshift);
-      const auto xr = static_cast<std::int32_t>(detail::round_shift_any(x[a], xdown));  // <= 2^30
-      const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
-      std::int64_t crs = 0;
-      if (xshift >= 0) {
-        crs = detail::round_shift_any(xk, xshift);
-      } else {
-        if (xshift < -59 && xk != 0) return Status::out_of_range;
-        if (detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift))) return Status::out_of_range;
-        crs = detail::scale_pow2(xk, xshift);
+    if (xshift < 0) {
+      // Only at absurd spacings (see update()): each X_r kx must fit 2^59 once scaled up.
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t xk = detail::mul_wide(detail::round_up_shift_lt32_to_i32(x[a], xdown),
+                                                 static_cast<std::int32_t>(kxm));
+        if (xk != 0 && (xshift < -59 || detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift)))) {
+          return Status::out_of_range;
+        }
       }
+    }
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const std::int32_t lr = detail::round_up_shift_lt32_to_i32(lin[a], ldown);  // |.| <= 2^30
+      const std::int64_t lpart = detail::round_up_shift_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
+      const std::int32_t xr = detail::round_up_shift_lt32_to_i32(x[a], xdown);  // |.| <= 2^30
+      const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
+      const std::int64_t crs = detail::scale_pow2(xk, xshift);
       if (crs >= cross_limit || crs <= -cross_limit) return Status::out_of_range;
       // Reference frame: the commutation term changes sign.
-      c[a] = std::int64_t{vn[a]} * (std::int64_t{1} << s) + lpart +
+      c[a] = std::int64_t{vn[a]} * (std::int64_t{1} << S) + lpart +
              (frame == Frame::reference ? -crs : crs);
     }
     const std::uint64_t cmax = detail::max_abs3(c);
@@ -521,15 +567,15 @@ class ConingIntegratorFixed {
     // The fewest bits dropped with |c 2^-down| <= 2^31 (so a c of exactly
     // 2^(31 + down), e.g. a rate of -2^31, keeps the other components' 31st
     // bit: the constant-rate step stays the single-sample one bit for bit).
+    // |c| < 2^60.6: down <= 30.
     const int down = detail::drop_to_bits(cmax - 1, 31);
-    std::int64_t p[3] = {};
+    std::int64_t p[3];
     for (int a = 0; a < 3; ++a) {
       // |c_r| <= 2^31 and m < 2^31: |p| < 2^62, formed as an unsigned product.
-      const std::int64_t cr = detail::round_shift_any(c[a], down);
-      const std::uint64_t mag = detail::mul_wide_u(static_cast<std::uint32_t>(detail::abs_u64(cr)), m);
-      p[a] = cr < 0 ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
+      const std::uint64_t mag = detail::mul_wide_u(detail::round_shift_mag(detail::abs_u64(c[a]), down), m);
+      p[a] = c[a] < 0 ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
     }
-    return base_.apply_scaled_rotation_vector(p, p_shift + s - down, frame);
+    return base_.apply_scaled_rotation_vector(p, p_shift + S - down, frame);
   }
 
   SoraIntegratorFixed base_{};
