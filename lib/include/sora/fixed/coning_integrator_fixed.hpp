@@ -51,6 +51,14 @@
 #include "sora/status.hpp"
 #include "sora/vec3.hpp"
 
+// Full unrolling of the short per-sample loops (components, window
+// samples): GCC -O2 keeps them as loops and spills their 64-bit values.
+#if defined(__GNUC__)
+#define SORA_DETAIL_UNROLL _Pragma("GCC unroll 4")
+#else
+#define SORA_DETAIL_UNROLL
+#endif
+
 namespace sora {
 
 namespace detail {
@@ -120,9 +128,11 @@ SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const 
 template <int N>
 SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
   constexpr ConingIntRule r = coning_int_rule<N>;
+  SORA_DETAIL_UNROLL
   for (int k = 0; k < 3; ++k) b[k] = 0;
   if constexpr (N >= 3) {
     std::int32_t w[3];
+    SORA_DETAIL_UNROLL
     for (int k = 0; k < 3; ++k) {
       w[k] = r.c01 * d[1][k];
       if constexpr (N == 4) w[k] += r.c02 * d[2][k];
@@ -133,6 +143,7 @@ SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std
     const std::int32_t cd1[3] = {r.c12 * d[1][0], r.c12 * d[1][1], r.c12 * d[1][2]};
     std::int64_t t[3];
     cross_mul_wide(cd1, d[2], t);
+    SORA_DETAIL_UNROLL
     for (int k = 0; k < 3; ++k) b[k] += t[k];
   }
 }
@@ -335,10 +346,13 @@ class ConingIntegratorFixed {
 
   constexpr void commit_new_sample() {
     if constexpr (Order == 1) {
+      SORA_DETAIL_UNROLL
       for (int a = 0; a < 3; ++a) samples_[0][a] = samples_[kNew][a];
       count_ = 1;
     } else {
+      SORA_DETAIL_UNROLL
       for (int i = 0; i < kNew; ++i) {
+        SORA_DETAIL_UNROLL
         for (int a = 0; a < 3; ++a) samples_[i][a] = samples_[i + 1][a];
       }
       if (count_ < kNew) ++count_;
@@ -378,6 +392,7 @@ class ConingIntegratorFixed {
     } else if (dt.mantissa != dt_.mantissa || dt.shift != dt_.shift) {
       keep_newest_only();
     }
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) samples_[kNew][a] = rate[a];
     if (count_ > 0) {
       const Status s = step_rate(f, dt, frame);
@@ -434,29 +449,36 @@ class ConingIntegratorFixed {
     const Sample* v = &samples_[kNew + 1 - N];
     const Sample& vn = v[N - 1];
     std::int32_t d[N - 1][3];
+    SORA_DETAIL_UNROLL
     for (int i = 0; i + 1 < N; ++i) {
+      SORA_DETAIL_UNROLL
       for (int a = 0; a < 3; ++a) d[i][a] = v[i][a] - vn[a];
     }
     // L = sum B_i d_i: sum |B| <= 25, so |L| < 2^21.
     std::int64_t lin[3];
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       std::int32_t l = 0;
+      SORA_DETAIL_UNROLL
       for (int i = 0; i + 1 < N; ++i) l += r.b[i] * d[i][a];
       lin[a] = l;
     }
     // X = v_new x G d + B, exact: G d < 1708 * 2^16, |X| < 2^44 here.
     std::int32_t gd[3] = {0, 0, 0};
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
+      SORA_DETAIL_UNROLL
       for (int i = 0; i + 1 < N; ++i) gd[a] += r.g[i] * d[i][a];
     }
     std::int64_t x[3];
     std::int64_t xb[3];
     detail::cross_mul_wide(vn, gd, x);
     detail::coning_pair_terms<N>(d, xb);
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) x[a] += xb[a];
     // X = X_r 2^xdown, times kx = k 2^30 / 20160 (2^-sx): at 2^-30 counts.
     const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
-    return finish<30>(vn, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
+    return finish<30, true>(vn, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
                   k.shift, frame);
   }
 
@@ -475,9 +497,11 @@ class ConingIntegratorFixed {
     std::int64_t gd[3];
     std::int64_t dw[N - 1][3];  // |d| <= 2^32
     std::uint64_t dmax = 0;
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       std::int64_t l = -detail::mul_wide(r.bsum, vn[a]);
       std::int64_t g = -detail::mul_wide(r.gsum, vn[a]);
+      SORA_DETAIL_UNROLL
       for (int i = 0; i + 1 < N; ++i) {
         l += detail::mul_wide(r.b[i], v[i][a]);
         g += detail::mul_wide(r.g[i], v[i][a]);
@@ -495,10 +519,12 @@ class ConingIntegratorFixed {
     std::int32_t vs[3];
     std::int32_t gs[3];
     std::int32_t ds[N - 1][3];
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // Rounded to nearest: |v_new 2^-ev|, |G d 2^-eg| <= 2^30, |d 2^-ed| <= 2^20.
       vs[a] = detail::round_up_shift_lt32_to_i32(vn[a], ev);
       gs[a] = detail::round_up_shift_lt32_to_i32(gd[a], eg);
+      SORA_DETAIL_UNROLL
       for (int i = 0; i + 1 < N; ++i) ds[i][a] = detail::round_up_shift_lt32_to_i32(dw[i][a], ed);
     }
     // X at the unit 2^ex: v_new x G d (< 2^61) at 2^(ev + eg), B (< 2^50)
@@ -509,6 +535,7 @@ class ConingIntegratorFixed {
     detail::coning_pair_terms<N>(ds, xb);
     const int ex = ev + eg >= 2 * ed ? ev + eg : 2 * ed;
     std::int64_t x[3];
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       x[a] = detail::round_up_shift_lt32(xa[a], ex - ev - eg) +
              detail::round_up_shift_lt32(xb[a], ex - 2 * ed);  // shifts <= 26
@@ -521,7 +548,7 @@ class ConingIntegratorFixed {
     const auto kxm = static_cast<std::uint32_t>(
         (detail::mul_wide_u(dt.mantissa, inv20160_2p46) + (std::uint64_t{1} << 31)) >> 32);
     const int xshift = dt.shift + f - 13 - xdown - ex;
-    return finish<27>(vn, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
+    return finish<27, false>(vn, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
   }
 
   // c = v_new 2^S + L 2^S / 24 +- cross, at 2^-S input units (|c| < 2^60.6:
@@ -530,18 +557,21 @@ class ConingIntegratorFixed {
   // p 2^-(p_shift + S - down). lin: L exactly; L is rounded by ldown bits
   // first (to 30 bits). x: X exactly, rounded by xdown bits, then times kxm and shifted
   // right by xshift (left if negative, when it fits).
-  template <int S>
+  // Raw: L needs no rounding (|L| < 2^21, ldown = 0) and xshift >= 2
+  // (set_raw_scale), so those steps fold away.
+  template <int S, bool kRaw>
   SORA_DETAIL_ALWAYS_INLINE Status finish(const Sample& vn, const std::int64_t (&lin)[3], int ldown,
                           const std::int64_t (&x)[3], int xdown, std::uint32_t kxm, int xshift,
                           std::uint32_t m, int p_shift, Frame frame) {
     // round(2^31 / 3): L_r it <= 2^30 * 2^29.4; L 2^S / 24 = L_r it 2^(ldown + S - 34).
     constexpr std::int32_t inv3_2p31 = 715827883;
-    const int lshift = 34 - S - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
+    const int lshift = kRaw ? 34 - S : 34 - S - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
     // A cross term of 2^59 or more (at the rate path's 2^-27 units, 2^32
     // rate units) cannot be represented next to the rate: out_of_range.
     constexpr std::int64_t cross_limit = std::int64_t{1} << 59;
-    if (xshift < 0) {
+    if (!kRaw && xshift < 0) {
       // Only at absurd spacings (see update()): each X_r kx must fit 2^59 once scaled up.
+      SORA_DETAIL_UNROLL
       for (int a = 0; a < 3; ++a) {
         const std::int64_t xk = detail::mul_wide(detail::round_up_shift_lt32_to_i32(x[a], xdown),
                                                  static_cast<std::int32_t>(kxm));
@@ -551,8 +581,10 @@ class ConingIntegratorFixed {
       }
     }
     std::int64_t c[3];
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
-      const std::int32_t lr = detail::round_up_shift_lt32_to_i32(lin[a], ldown);  // |.| <= 2^30
+      const std::int32_t lr = kRaw ? static_cast<std::int32_t>(lin[a])
+                                   : detail::round_up_shift_lt32_to_i32(lin[a], ldown);  // |.| <= 2^30
       const std::int64_t lpart = detail::round_up_shift_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
       const std::int32_t xr = detail::round_up_shift_lt32_to_i32(x[a], xdown);  // |.| <= 2^30
       const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
@@ -570,6 +602,7 @@ class ConingIntegratorFixed {
     // |c| < 2^60.6: down <= 30.
     const int down = detail::drop_to_bits(cmax - 1, 31);
     std::int64_t p[3];
+    SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // |c_r| <= 2^31 and m < 2^31: |p| < 2^62, formed as an unsigned product.
       const std::uint64_t mag = detail::mul_wide_u(detail::round_shift_mag(detail::abs_u64(c[a]), down), m);
