@@ -109,7 +109,7 @@ struct ConingWeights {
 /// (oldest first, uniform spacing), each in "per scale" units: phi =
 /// scale * (linear part) + scale^2 * (cross part). scale is h for rates in
 /// rad/s, or k (rad per count per sample) for raw counts. N = 1 returns
-/// scale * v[0]. Cost for N = 4: 54 multiplies, 3 cross products included
+/// scale * v[0]. Cost for N = 4: 48 multiplies, 2 cross products included
 /// (docs/coning.md, sec. 2). N is a template parameter so that the loops
 /// unroll and the weights fold into the code (the integrators' per-sample
 /// path); coning_rotation_vector(v, n, scale) dispatches on a run-time n.
@@ -134,7 +134,13 @@ constexpr Vec3<T> coning_rotation_vector_n(const Vec3<T>* v, T scale) {
     Vec3<T> crs = cross(newest, gsum);
     if constexpr (N == 3) crs = crs + w.c01 * cross(d(0), d(1));
     if constexpr (N == 4) {
-      crs = crs + cross(d(0), w.c01 * d(1) + w.c02 * d(2)) + w.c12 * cross(d(1), d(2));
+      // The pair terms c01 d0 x d1 + c02 d0 x d2 + c12 d1 x d2 as one cross
+      // product: (d0 - (c12/c01) d2) x (c01 d1 + c02 d2), c12/c01 = 157
+      // exactly (docs/coning.md, sec. 5; the fixed step uses the same).
+      static_assert(coning_rules[3].c[1][2].num * coning_rules[3].c[0][1].den ==
+                        157 * coning_rules[3].c[0][1].num * coning_rules[3].c[1][2].den,
+                    "c12 = 157 c01 in the 4-point rule");
+      crs = crs + cross(d(0) - T(157) * d(2), w.c01 * d(1) + w.c02 * d(2));
     }
     // scale * newest first and alone, so a constant rate (d = 0, every other
     // term exactly 0) gives exactly the single-sample phi = scale * newest.

@@ -105,8 +105,9 @@ template <int N>
 constexpr bool coning_int_rule_fits() {
   constexpr ConingIntRule r{N};
   constexpr std::int64_t d = std::int64_t{1} << (kConingWindowBits + 1);
+  const std::int64_t a2 = r.c01 != 0 ? r.c12 / r.c01 : 0;
   return r.g_abs_sum * d < (std::int64_t{1} << 31) && r.c_abs_sum * d < (std::int64_t{1} << 31) &&
-         (r.c12 < 0 ? -r.c12 : r.c12) * d < (std::int64_t{1} << 31);
+         (1 + (a2 < 0 ? -a2 : a2)) * d < (std::int64_t{1} << 31);
 }
 static_assert(coning_int_rule_fits<2>() && coning_int_rule_fits<3>() && coning_int_rule_fits<4>(),
               "the coning rules' integer sums must fit 32 bits at the window bound");
@@ -121,30 +122,44 @@ SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const 
 }
 
 // The commutation numerator is X = v_new x (sum G_i d_i) + B, with the
-// pair terms B = d_0 x (c01 d_1 + c02 d_2) + c12 d_1 x d_2 of the
-// differences d_i = v_i - v_new (oldest first). coning_pair_terms forms B
-// exactly for |d| <= 2^20 (the window bound): |B| < 2^50.0
-// (d_0 x (..) < 2^47.7, c12 d_1 x d_2 < 2^49.9).
+// pair terms B = sum_{i<j<n-1} C_ij d_i x d_j of the differences
+// d_i = v_i - v_new (oldest first). B is an antisymmetric bilinear form in
+// at most three vectors, so it is one cross product: with C = a b^T - b a^T,
+//   B = (sum a_i d_i) x (sum b_i d_i),
+// and for the 4-point rule a = (1, 0, -C_12 / C_01), b = (0, C_01, C_02)
+// (integers: C_12 = 471 = 157 C_01). Check: a_0 b_1 - a_1 b_0 = C_01,
+// a_0 b_2 - a_2 b_0 = C_02, a_1 b_2 - a_2 b_1 = 157 C_01 = C_12. So
+//   B = (d_0 - 157 d_2) x (C_01 d_1 + C_02 d_2)
+// (3-point rule: B = (C_01 d_0) x d_1): one cross product (6 products)
+// instead of two. Exact for |d| <= 2^20 (the window bound): the factors are
+// below 2^27.4 and 2^26.8, their products below 2^54.2, and B itself, the
+// same value as the sum of pair terms, below 2^50.0 (raw counts: 2^41.2).
+template <int N>
+struct ConingPairFactors {
+  static constexpr ConingIntRule r{N};
+  static_assert(N < 4 || (r.c01 != 0 && r.c12 % r.c01 == 0), "integer factors of the pair terms");
+  static constexpr std::int32_t a2 = N == 4 ? -(r.c12 / r.c01) : 0;
+};
+
 template <int N>
 SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
   constexpr ConingIntRule r = coning_int_rule<N>;
-  SORA_DETAIL_UNROLL
-  for (int k = 0; k < 3; ++k) b[k] = 0;
-  if constexpr (N >= 3) {
+  if constexpr (N < 3) {
+    SORA_DETAIL_UNROLL
+    for (int k = 0; k < 3; ++k) b[k] = 0;
+  } else if constexpr (N == 3) {
+    const std::int32_t u[3] = {r.c01 * d[0][0], r.c01 * d[0][1], r.c01 * d[0][2]};
+    cross_mul_wide(u, d[1], b);
+  } else {
+    constexpr std::int32_t a2 = ConingPairFactors<N>::a2;
+    std::int32_t u[3];
     std::int32_t w[3];
     SORA_DETAIL_UNROLL
     for (int k = 0; k < 3; ++k) {
-      w[k] = r.c01 * d[1][k];
-      if constexpr (N == 4) w[k] += r.c02 * d[2][k];
+      u[k] = d[0][k] + a2 * d[2][k];           // < 158 * 2^20
+      w[k] = r.c01 * d[1][k] + r.c02 * d[2][k];  // < 107 * 2^20
     }
-    cross_mul_wide(d[0], w, b);
-  }
-  if constexpr (N == 4) {
-    const std::int32_t cd1[3] = {r.c12 * d[1][0], r.c12 * d[1][1], r.c12 * d[1][2]};
-    std::int64_t t[3];
-    cross_mul_wide(cd1, d[2], t);
-    SORA_DETAIL_UNROLL
-    for (int k = 0; k < 3; ++k) b[k] += t[k];
+    cross_mul_wide(u, w, b);
   }
 }
 
