@@ -30,8 +30,8 @@
 // A dropped sample of known length: update() with the actual spacing (2 dt).
 //
 // Cost per update (Order 4, on top of the single-sample step): 9 vector
-// subtractions and 54 multiplies (3 cross products among them; order 3:
-// 36, order 2: 21, order 1: 3); state:
+// subtractions and 48 multiplies (2 cross products among them; order 3:
+// 36, order 2: 21, order 1: 3), measured in docs/benchmark.md; state:
 // Order samples, the scale and a count.
 #pragma once
 

@@ -12,32 +12,35 @@
 // denominators 24 and 20160:
 //   phi / s = v_new + L / 24 + s X / 20160         (s: k, or dt 2^-F)
 //   L = sum_i B_i d_i
-//   X = v_new x (sum_i G_i d_i) + sum C_ij d_i x d_j
+//   X = v_new x (sum_i G_i d_i) + B,  B = sum C_ij d_i x d_j
+// with B evaluated as one cross product (coning_pair_terms below).
 // Raw counts (|v| <= 2^15): L (< 2^21) and X (< 2^44) are exact integers.
-// Q rates (|v| <= 2^31): L is exact in int64 (< 2^36.7); X is formed by
-// the same exact integer code from v_new rounded to 20 significant bits
-// and the exact differences d_i rounded to 21, each at its own power of two
-// (e = 0 for small values), then scaled back. The commutation term is the
-// small one (|s X / 20160| is at most ~0.3 theta |v| for a step of theta
-// rad, 2^-8 |v| at 2000 deg/s and 1 kHz), so its ~2^-20 relative error is
-// near 2^-28 of phi there, below float32's 2^-24; the linear part keeps the
-// full 32-bit rates.
+// Q rates (|v| <= 2^31): L and G d are exact in int64 (< 2^36.7, 2^42.8);
+// v_new x G d takes both rounded to 30 significant bits, and B the exact
+// differences rounded to 21 bits at their own power of two (B is second
+// order in the differences, the smallest part). The commutation term is
+// itself small (|s X / 20160| is at most ~0.3 theta |v| for a step of theta
+// rad, 2^-8 |v| at 2000 deg/s and 1 kHz), so these roundings stay at or
+// below phi's own 31-bit rounding; the linear part keeps the full rates.
 // c = phi / s is then formed in int64 at 2^-S input units (S = 30 raw,
 // 27 rate): v_new 2^S exactly; L 2^S / 24 from L rounded to 30 significant
 // bits times round(2^31 / 3) (relative error 2^-30); s X 2^S / 20160 from X
 // rounded to 30 significant bits times a 31-bit mantissa of s / 20160.
-// Every drop of bits rounds to nearest. c is rounded to 31 significant bits,
-// multiplied by the scale's mantissa (exact, < 2^62) and handed over as
+// Every drop of bits rounds to nearest. c is rounded to the fewest bits
+// that leave |c| <= 2^31, multiplied by the scale's mantissa (exact,
+// < 2^62) and handed over as
 // mantissa * 2^-shift. For a constant rate d = 0, L = X = 0, and c is
 // v_new 2^S: the step is the single-sample one bit for bit.
 //
 // Cost per update beyond the single-sample step (Order 4, steady state,
-// straight-line code with the weights folded in): 9 subtractions; 18 small
-// multiplies for L and sum G d; 3 cross products of 32 x 32 -> 64 products
-// (18) and 9 small ones for the C weights; 3 + 3 + 3 products for X, L and
-// the scale; two bit-length searches (three for rates, plus the window's
-// common exponent). State: Order - 1 samples (12 bytes each), one scratch
-// slot, the cross scale, the spacing, a count.
+// straight-line code with the weights folded in; measured in
+// docs/benchmark.md): counts: 9 subtractions, 18 small multiplies for L and
+// sum G d, 9 for the pair factors, 2 cross products (12 32 x 32 -> 64
+// products), 3 + 3 + 3 64-bit products for L / 24, the cross scale and the
+// scale mantissa, two bit-length searches. Q rates add 24 64-bit products
+// for the exact L and G d, two more bit-length searches and fifteen
+// roundings. State: Order - 1 samples (12 bytes each), one scratch slot,
+// the cross scale, the spacing, a count.
 #pragma once
 
 #include <cstdint>
@@ -498,7 +501,7 @@ class ConingIntegratorFixed {
   }
 
   // Q rates (|v| <= 2^31). The linear part and G d from the full rates,
-  // exactly; v_new x G d from both rounded to 31 significant bits; the
+  // exactly; v_new x G d from both rounded to 30 significant bits; the
   // pair terms (second order in the differences, the smallest part) from
   // the exact differences rounded to 21 bits at their own power of two.
   template <int N>
