@@ -2,7 +2,9 @@
 // ../shared/traces/broad, CC BY 4.0; Laidig et al., Data 6(7):72, 2021).
 // At these rates sensor error dominates (README of the traces: ~2-4 deg),
 // so this only checks that ConingIntegrator<double, 4> is not worse against
-// the optical truth than single-sample SORA on the same samples.
+// the optical truth than single-sample SORA on the same samples, and the
+// same for the fixed-point pair (ConingIntegratorFixed<4> against
+// SoraIntegratorFixed, both on the rates rounded to Q8.24).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +16,8 @@
 #include <gtest/gtest.h>
 
 #include "sora/coning_integrator.hpp"
+#include "sora/fixed/coning_integrator_fixed.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
 
@@ -77,27 +81,52 @@ TEST(ConingTraces, HigherOrderIsNoWorseThanSingleSampleAgainstTruth) {
     ASSERT_LT(j + 1000, rows.size()) << t.file;
     auto rate = [&](std::size_t k) { return rows[k].gyro - t.rest_bias; };
 
+    using RateQ = Q<std::int32_t, 24>;
+    auto rate_q = [&](std::size_t k) {
+      const Vec3<double> w = rate(k);
+      return Vec3<RateQ>{RateQ(w.x), RateQ(w.y), RateQ(w.z)};
+    };
+    const FixedScale dt_fixed = FixedScale::from_double(dt);
+
     SoraIntegrator<double> sora(rows[j].truth);
     ConingIntegrator<double, 4> coning;
-    for (std::size_t k = j - 3; k <= j; ++k) ASSERT_EQ(coning.update(rate(k), dt), Status::ok);
+    SoraIntegratorFixed sora_fixed;
+    sora_fixed.reset_to(rows[j].truth);
+    ConingIntegratorFixed<4> coning_fixed;
+    for (std::size_t k = j - 3; k <= j; ++k) {
+      ASSERT_EQ(coning.update(rate(k), dt), Status::ok);
+      ASSERT_EQ(coning_fixed.update(rate_q(k), dt_fixed), Status::ok);
+    }
     coning.set_orientation(rows[j].truth);  // history primed, attitude at t_j
-    Errors e_sora, e_coning;
+    coning_fixed.set_orientation_to(rows[j].truth);
+    Errors e_sora, e_coning, e_sora_fixed, e_coning_fixed;
     for (std::size_t k = j; k + 1 < rows.size(); ++k) {
       ASSERT_EQ(sora.update(rate(k), dt), Status::ok);         // now at t_{k+1}
       ASSERT_EQ(coning.update(rate(k + 1), dt), Status::ok);   // now at t_{k+1}
+      ASSERT_EQ(sora_fixed.update(rate_q(k), dt_fixed), Status::ok);
+      ASSERT_EQ(coning_fixed.update(rate_q(k + 1), dt_fixed), Status::ok);
       const Quat<double>& truth = rows[k + 1].truth;
       if (!is_finite(truth)) continue;
       e_sora.add(angle_between(sora.orientation(), truth));
       e_coning.add(angle_between(coning.orientation(), truth));
+      e_sora_fixed.add(angle_between(sora_fixed.orientation_as<double>(), truth));
+      e_coning_fixed.add(angle_between(coning_fixed.orientation_as<double>(), truth));
     }
     const double deg = 180.0 / 3.14159265358979323846;
     std::printf("  %s: final/max/rms deg  SORA %.3f/%.3f/%.3f  order 4 %.3f/%.3f/%.3f\n", t.file,
                 e_sora.final_rad * deg, e_sora.max_rad * deg, e_sora.rms() * deg,
                 e_coning.final_rad * deg, e_coning.max_rad * deg, e_coning.rms() * deg);
+    std::printf("  %s (fixed, Q8.24): SORA %.3f/%.3f/%.3f  order 4 %.3f/%.3f/%.3f\n", t.file,
+                e_sora_fixed.final_rad * deg, e_sora_fixed.max_rad * deg, e_sora_fixed.rms() * deg,
+                e_coning_fixed.final_rad * deg, e_coning_fixed.max_rad * deg,
+                e_coning_fixed.rms() * deg);
     // No harm: within 0.1 % (both are dominated by the sensor's 2-4 deg).
     EXPECT_LE(e_coning.rms(), e_sora.rms() * 1.001) << t.file;
     EXPECT_LE(e_coning.final_rad, e_sora.final_rad * 1.001) << t.file;
     EXPECT_LE(e_coning.max_rad, e_sora.max_rad * 1.001) << t.file;
+    EXPECT_LE(e_coning_fixed.rms(), e_sora_fixed.rms() * 1.001) << t.file;
+    EXPECT_LE(e_coning_fixed.final_rad, e_sora_fixed.final_rad * 1.001) << t.file;
+    EXPECT_LE(e_coning_fixed.max_rad, e_sora_fixed.max_rad * 1.001) << t.file;
   }
 }
 
