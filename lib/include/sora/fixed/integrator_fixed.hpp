@@ -394,21 +394,25 @@ class SoraIntegratorFixed {
     if (detail::abs_u64(p[2]) > largest) largest = detail::abs_u64(p[2]);
     if (largest == 0) return Status::ok;  // no rotation: nothing to do
     const int bits = detail::bit_length(largest);
-    std::int32_t m[3] = {};
-    int e = p_shift;
+    // Up (exact) or down (rounded) to max |m_i| in [2^30, 2^31). The
+    // mantissas are initialised in place: a zero-filled array assigned
+    // afterwards is a memset call on Cortex-M0.
+    int down = 0;
+    int up = 0;
     if (bits > 31) {
-      int down = bits - 31;
+      down = bits - 31;
       // Rounding can carry the largest to 2^31: then one bit fewer.
       if (((largest >> (down - 1)) + 1) >> 1 == (std::uint64_t{1} << 31)) ++down;
       // |p_i| < 2^62, so bits <= 62 and down <= 32.
-      for (int i = 0; i < 3; ++i) m[i] = detail::round_up_shift_to_i32_le32(p[i], down);
-      e -= down;
     } else {
-      const std::int32_t up = std::int32_t{1} << (31 - bits);
-      for (int i = 0; i < 3; ++i) m[i] = static_cast<std::int32_t>(p[i]) * up;  // exact, < 2^31
-      e += 31 - bits;
+      up = 31 - bits;
     }
-    return apply_mantissas(m, e, frame);
+    auto mantissa = [&](std::int64_t v) {
+      return down > 0 ? detail::round_up_shift_to_i32_le32(v, down)
+                      : static_cast<std::int32_t>(v) * (std::int32_t{1} << up);  // exact, < 2^31
+    };
+    const std::int32_t m[3] = {mantissa(p[0]), mantissa(p[1]), mantissa(p[2])};
+    return apply_mantissas(m, p_shift - down + up, frame);
   }
 
   // phi_i = m_i 2^-e with max |m_i| in [2^30, 2^31).
