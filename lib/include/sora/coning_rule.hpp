@@ -82,6 +82,16 @@ constexpr ConingRational coning_g(const ConingRule& rule, int m) {
   return {num, den};
 }
 
+/// The pair terms of the 4-point rule are one cross product (docs/coning.md,
+/// sec. 2): c_12 = ratio * c_01 exactly, so
+///   sum_{i<j<3} c_ij d_i x d_j = (d_0 - ratio d_2) x (c_01 d_1 + c_02 d_2).
+inline constexpr std::int64_t coning4_pair_ratio =
+    (coning_rules[3].c[1][2].num * coning_rules[3].c[0][1].den) /
+    (coning_rules[3].c[1][2].den * coning_rules[3].c[0][1].num);
+static_assert(coning_rules[3].c[1][2].num * coning_rules[3].c[0][1].den ==
+                  coning4_pair_ratio * coning_rules[3].c[0][1].num * coning_rules[3].c[1][2].den,
+              "c_12 is an integer multiple of c_01 in the 4-point rule (157)");
+
 /// Coefficients of one rule in the scalar type T, difference form.
 template <typename T>
 struct ConingWeights {
@@ -134,13 +144,9 @@ constexpr Vec3<T> coning_rotation_vector_n(const Vec3<T>* v, T scale) {
     Vec3<T> crs = cross(newest, gsum);
     if constexpr (N == 3) crs = crs + w.c01 * cross(d(0), d(1));
     if constexpr (N == 4) {
-      // The pair terms c01 d0 x d1 + c02 d0 x d2 + c12 d1 x d2 as one cross
-      // product: (d0 - (c12/c01) d2) x (c01 d1 + c02 d2), c12/c01 = 157
-      // exactly (docs/coning.md, sec. 5; the fixed step uses the same).
-      static_assert(coning_rules[3].c[1][2].num * coning_rules[3].c[0][1].den ==
-                        157 * coning_rules[3].c[0][1].num * coning_rules[3].c[1][2].den,
-                    "c12 = 157 c01 in the 4-point rule");
-      crs = crs + cross(d(0) - T(157) * d(2), w.c01 * d(1) + w.c02 * d(2));
+      // The pair terms as one cross product (coning4_pair_ratio above; the
+      // fixed step uses the same).
+      crs = crs + cross(d(0) - T(coning4_pair_ratio) * d(2), w.c01 * d(1) + w.c02 * d(2));
     }
     // scale * newest first and alone, so a constant rate (d = 0, every other
     // term exactly 0) gives exactly the single-sample phi = scale * newest.

@@ -44,6 +44,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "sora/coning_rule.hpp"
 #include "sora/fixed/fixed_scale.hpp"
@@ -108,12 +109,14 @@ template <int N>
 constexpr bool coning_int_rule_fits() {
   constexpr ConingIntRule r{N};
   constexpr std::int64_t d = std::int64_t{1} << (kConingWindowBits + 1);
-  const std::int64_t a2 = r.c01 != 0 ? r.c12 / r.c01 : 0;
+  constexpr std::int64_t ratio = N == 4 ? coning4_pair_ratio : 0;  // the pair factor d_0 - ratio d_2
   return r.g_abs_sum * d < (std::int64_t{1} << 31) && r.c_abs_sum * d < (std::int64_t{1} << 31) &&
-         (1 + (a2 < 0 ? -a2 : a2)) * d < (std::int64_t{1} << 31);
+         (1 + ratio) * d < (std::int64_t{1} << 31);
 }
 static_assert(coning_int_rule_fits<2>() && coning_int_rule_fits<3>() && coning_int_rule_fits<4>(),
               "the coning rules' integer sums must fit 32 bits at the window bound");
+static_assert(coning_int_rule<4>.c12 == coning4_pair_ratio * coning_int_rule<4>.c01,
+              "the integer pair terms factor as in the float rule");
 
 // a x b for 32-bit a and b, exact: each component is a difference of two
 // products below 2^62 in magnitude.
@@ -130,20 +133,13 @@ SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const 
 // at most three vectors, so it is one cross product: with C = a b^T - b a^T,
 //   B = (sum a_i d_i) x (sum b_i d_i),
 // and for the 4-point rule a = (1, 0, -C_12 / C_01), b = (0, C_01, C_02)
-// (integers: C_12 = 471 = 157 C_01). Check: a_0 b_1 - a_1 b_0 = C_01,
+// (integers: C_12 = 471 = 157 C_01, coning4_pair_ratio). Check: a_0 b_1 - a_1 b_0 = C_01,
 // a_0 b_2 - a_2 b_0 = C_02, a_1 b_2 - a_2 b_1 = 157 C_01 = C_12. So
 //   B = (d_0 - 157 d_2) x (C_01 d_1 + C_02 d_2)
 // (3-point rule: B = (C_01 d_0) x d_1): one cross product (6 products)
 // instead of two. Exact for |d| <= 2^20 (the window bound): the factors are
 // below 2^27.4 and 2^26.8, their products below 2^54.2, and B itself, the
 // same value as the sum of pair terms, below 2^50.0 (raw counts: 2^41.2).
-template <int N>
-struct ConingPairFactors {
-  static constexpr ConingIntRule r{N};
-  static_assert(N < 4 || (r.c01 != 0 && r.c12 % r.c01 == 0), "integer factors of the pair terms");
-  static constexpr std::int32_t a2 = N == 4 ? -(r.c12 / r.c01) : 0;
-};
-
 template <int N>
 SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
   constexpr ConingIntRule r = coning_int_rule<N>;
@@ -154,24 +150,16 @@ SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std
     const std::int32_t u[3] = {r.c01 * d[0][0], r.c01 * d[0][1], r.c01 * d[0][2]};
     cross_mul_wide(u, d[1], b);
   } else {
-    constexpr std::int32_t a2 = ConingPairFactors<N>::a2;
+    constexpr auto ratio = static_cast<std::int32_t>(coning4_pair_ratio);
     std::int32_t u[3];
     std::int32_t w[3];
     SORA_DETAIL_UNROLL
     for (int k = 0; k < 3; ++k) {
-      u[k] = d[0][k] + a2 * d[2][k];           // < 158 * 2^20
+      u[k] = d[0][k] - ratio * d[2][k];        // < 158 * 2^20
       w[k] = r.c01 * d[1][k] + r.c02 * d[2][k];  // < 107 * 2^20
     }
     cross_mul_wide(u, w, b);
   }
-}
-
-// Largest |v_a| of a 64-bit triple.
-constexpr std::uint64_t max_abs3(const std::int64_t (&v)[3]) {
-  std::uint64_t m = abs_u64(v[0]);
-  if (abs_u64(v[1]) > m) m = abs_u64(v[1]);
-  if (abs_u64(v[2]) > m) m = abs_u64(v[2]);
-  return m;
 }
 
 // Bits to drop so that a value of magnitude <= `largest` keeps `keep`
@@ -377,24 +365,36 @@ class ConingIntegratorFixed {
     }
   }
 
-  Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
-    const FixedScale k = base_.raw_scale();
-    if (!k.valid()) return Status::failed_precondition;
-    const std::uint8_t saved_count = count_;
-    if (mode_ != Mode::raw || frame != frame_) count_ = 0;
-    samples_[kNew][0] = raw.x;
-    samples_[kNew][1] = raw.y;
-    samples_[kNew][2] = raw.z;
+  // The common part of both entries, after the stream checks (which may
+  // have shortened count_ from saved_count): v into the scratch slot, the
+  // interval integrated if there is a history, and v committed. On error
+  // the history is as it was (saved_count restored, nothing moved).
+  template <typename Step>
+  Status take_sample(std::int32_t x, std::int32_t y, std::int32_t z, std::uint8_t saved_count,
+                     Step step) {
+    samples_[kNew][0] = x;
+    samples_[kNew][1] = y;
+    samples_[kNew][2] = z;
     if (count_ > 0) {
-      const Status s = step_raw(k, frame);
+      const Status s = step();
       if (s != Status::ok) {
         count_ = saved_count;
         return s;
       }
     }
+    commit_new_sample();
+    return Status::ok;
+  }
+
+  Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
+    const FixedScale k = base_.raw_scale();
+    if (!k.valid()) return Status::failed_precondition;
+    const std::uint8_t saved_count = count_;
+    if (mode_ != Mode::raw || frame != frame_) count_ = 0;
+    const Status s = take_sample(raw.x, raw.y, raw.z, saved_count, [&] { return step_raw(k, frame); });
+    if (s != Status::ok) return s;
     mode_ = Mode::raw;
     frame_ = frame;
-    commit_new_sample();
     if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
       ++clipped_samples_;
       return Status::data_loss;
@@ -410,20 +410,13 @@ class ConingIntegratorFixed {
     } else if (dt.mantissa != dt_.mantissa || dt.shift != dt_.shift) {
       keep_newest_only();
     }
-    SORA_DETAIL_UNROLL
-    for (int a = 0; a < 3; ++a) samples_[kNew][a] = rate[a];
-    if (count_ > 0) {
-      const Status s = step_rate(f, dt, frame);
-      if (s != Status::ok) {
-        count_ = saved_count;
-        return s;
-      }
-    }
+    const Status s =
+        take_sample(rate[0], rate[1], rate[2], saved_count, [&] { return step_rate(f, dt, frame); });
+    if (s != Status::ok) return s;
     mode_ = Mode::rate;
     frame_ = frame;
     rate_f_ = static_cast<std::int8_t>(f);
     dt_ = dt;
-    commit_new_sample();
     return Status::ok;
   }
 
@@ -436,15 +429,23 @@ class ConingIntegratorFixed {
     return base_.apply_scaled_rotation_vector(p, p_shift, frame);
   }
 
+  // Calls step(std::integral_constant<int, n>) for the window's point
+  // count n = min(count_ + 1, Order), 2..Order (Order >= 2): the rules are
+  // compiled per n, so the steady state runs straight-line code.
+  template <typename Step>
+  Status with_points(Step step) const {
+    switch (count_ + 1 < Order ? count_ + 1 : Order) {
+      case 2: return step(std::integral_constant<int, 2>{});
+      case 3: return step(std::integral_constant<int, Order >= 3 ? 3 : 2>{});
+      default: return step(std::integral_constant<int, Order>{});
+    }
+  }
+
   Status step_raw(FixedScale k, Frame frame) {
     if constexpr (Order == 1) {
       return step_held(k.mantissa, k.shift, frame);  // update_raw(older) exactly
     } else {
-      switch (count_ + 1 < Order ? count_ + 1 : Order) {
-        case 2: return step_raw_n<2>(k, frame);
-        case 3: return step_raw_n<Order >= 3 ? 3 : 2>(k, frame);
-        default: return step_raw_n<Order>(k, frame);
-      }
+      return with_points([&](auto n) { return step_raw_n<decltype(n)::value>(k, frame); });
     }
   }
 
@@ -452,11 +453,7 @@ class ConingIntegratorFixed {
     if constexpr (Order == 1) {
       return step_held(dt.mantissa, f + dt.shift, frame);  // SoraIntegratorFixed::update(older)
     } else {
-      switch (count_ + 1 < Order ? count_ + 1 : Order) {
-        case 2: return step_rate_n<2>(f, dt, frame);
-        case 3: return step_rate_n<Order >= 3 ? 3 : 2>(f, dt, frame);
-        default: return step_rate_n<Order>(f, dt, frame);
-      }
+      return with_points([&](auto n) { return step_rate_n<decltype(n)::value>(f, dt, frame); });
     }
   }
 

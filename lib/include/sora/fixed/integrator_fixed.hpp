@@ -87,8 +87,6 @@ namespace sora {
 
 namespace detail {
 
-// v / 2^s rounded to nearest for any s >= 0; 0 once s >= 63 (|v| < 2^62 at
-// every call site, so the exact result rounds to 0 there too).
 // floor(v / 2^s + 1/2) for 0 < s < 32 when the result fits int32, from the
 // two 32-bit words of v + 2^(s-1): ties up, like round_up_shift.
 constexpr std::int32_t round_up_shift_to_i32(std::int64_t v, int s) {
@@ -121,9 +119,12 @@ constexpr std::uint32_t abs_u32(std::int32_t v) {
   return v < 0 ? 0u - static_cast<std::uint32_t>(v) : static_cast<std::uint32_t>(v);
 }
 
-constexpr std::int64_t round_shift_any(std::int64_t v, int s) {
-  if (s >= 63) return 0;
-  return round_shift<std::int64_t>(v, s);
+/// max(|v_0|, |v_1|, |v_2|) of a 64-bit triple, defined for every value.
+constexpr std::uint64_t max_abs3(const std::int64_t (&v)[3]) {
+  std::uint64_t m = abs_u64(v[0]);
+  if (abs_u64(v[1]) > m) m = abs_u64(v[1]);
+  if (abs_u64(v[2]) > m) m = abs_u64(v[2]);
+  return m;
 }
 
 constexpr std::uint64_t round_shift_unsigned(std::uint64_t v, int s) {
@@ -389,9 +390,7 @@ class SoraIntegratorFixed {
   // The rule depends on phi alone, so every entry (raw, rate, rotation
   // vector) that gives the same phi takes the same step.
   constexpr Status apply(const std::int64_t (&p)[3], int p_shift, Frame frame) {
-    std::uint64_t largest = detail::abs_u64(p[0]);
-    if (detail::abs_u64(p[1]) > largest) largest = detail::abs_u64(p[1]);
-    if (detail::abs_u64(p[2]) > largest) largest = detail::abs_u64(p[2]);
+    const std::uint64_t largest = detail::max_abs3(p);
     if (largest == 0) return Status::ok;  // no rotation: nothing to do
     const int bits = detail::bit_length(largest);
     // Up (exact) or down (rounded) to max |m_i| in [2^30, 2^31). The
