@@ -19,12 +19,8 @@ using RateQ = Q<std::int32_t, 24>;  // Q8.24 rad/s
 constexpr double kPi = 3.14159265358979323846;
 constexpr FixedScale kDt = FixedScale::from_double(1e-3);
 
-double value_of(FixedScale s) { return std::ldexp(static_cast<double>(s.mantissa), -s.shift); }
-
-Vec3<RateQ> q_rate(const Vec3<double>& w) { return {RateQ(w.x), RateQ(w.y), RateQ(w.z)}; }
-Vec3<double> as_double(const Vec3<RateQ>& w) {
-  return {static_cast<double>(w.x), static_cast<double>(w.y), static_cast<double>(w.z)};
-}
+Vec3<RateQ> q_rate(const Vec3<double>& w) { return vec3_cast<RateQ>(w); }
+Vec3<double> as_double(const Vec3<RateQ>& w) { return vec3_cast<double>(w); }
 
 template <int Order, int F>
 void expect_constant_rate_equals_single_sample(const Vec3<Q<std::int32_t, F>>& w, FixedScale dt,
@@ -87,16 +83,16 @@ double fixed_vs_double_rad(const sim::Coning& cone, int samples, Frame frame) {
   ConingIntegrator<double, Order> d;
   double worst = 0.0;
   for (int k = 0; k < samples; ++k) {
-    const double t = k * value_of(kDt);
+    const double t = k * kDt.to_double();
     Vec3<double> w = cone.rate_at(t);
     if (frame == Frame::reference) w = rotate(cone.attitude_at(t), w);
     const Vec3<RateQ> wq = q_rate(w);
     if (frame == Frame::body) {
       EXPECT_EQ(f.update(wq, kDt), Status::ok);
-      EXPECT_EQ(d.update(as_double(wq), value_of(kDt)), Status::ok);
+      EXPECT_EQ(d.update(as_double(wq), kDt.to_double()), Status::ok);
     } else {
       EXPECT_EQ(f.update_reference(wq, kDt), Status::ok);
-      EXPECT_EQ(d.update_reference(as_double(wq), value_of(kDt)), Status::ok);
+      EXPECT_EQ(d.update_reference(as_double(wq), kDt.to_double()), Status::ok);
     }
     const double e = angle_between(f.template orientation_as<double>(), d.orientation());
     if (e > worst) worst = e;
@@ -113,7 +109,7 @@ double fixed_vs_double_rad(const sim::Coning& cone, int samples, Frame frame) {
 // 2.4e-7 coning). Bound: 2^-30 of the total angle turned.
 double rate_path_floor_rad(const sim::Coning& cone, int samples) {
   const double rate_rad_s = std::sqrt(dot(cone.rate_at(0.0), cone.rate_at(0.0)));
-  return rate_rad_s * samples * value_of(kDt) * std::ldexp(1.0, -30);
+  return rate_rad_s * samples * kDt.to_double() * std::ldexp(1.0, -30);
 }
 
 TEST(ConingFixedRate, TracksTheDoubleRuleOnTheSameRates) {
@@ -176,11 +172,11 @@ TEST(ConingFixedRate, StartUpSpacingFormatAndModeChanges) {
   // Start-up: the first sample only starts the history, then the order
   // ramps 2, 3, 4 as in the double rule (compared step by step).
   ASSERT_EQ(f.update(seq[0], kDt), Status::ok);
-  ASSERT_EQ(d.update(as_double(seq[0]), value_of(kDt)), Status::ok);
+  ASSERT_EQ(d.update(as_double(seq[0]), kDt.to_double()), Status::ok);
   EXPECT_EQ(f.orientation(), Quat<Q2_30>::identity()) << "one sample: history only";
   for (int i = 1; i < 5; ++i) {
     ASSERT_EQ(f.update(seq[i], kDt), Status::ok);
-    ASSERT_EQ(d.update(as_double(seq[i]), value_of(kDt)), Status::ok);
+    ASSERT_EQ(d.update(as_double(seq[i]), kDt.to_double()), Status::ok);
     EXPECT_LT(angle_between(f.orientation_as<double>(), d.orientation()), 1e-9) << i;
   }
   EXPECT_EQ(f.history_size(), 3);
@@ -188,7 +184,7 @@ TEST(ConingFixedRate, StartUpSpacingFormatAndModeChanges) {
   // true length, as in the double rule.
   const FixedScale dt2 = FixedScale::from_double(2e-3);
   ASSERT_EQ(f.update(seq[1], dt2), Status::ok);
-  ASSERT_EQ(d.update(as_double(seq[1]), value_of(dt2)), Status::ok);
+  ASSERT_EQ(d.update(as_double(seq[1]), dt2.to_double()), Status::ok);
   EXPECT_EQ(f.history_size(), 2);
   EXPECT_LT(angle_between(f.orientation_as<double>(), d.orientation()), 1e-9);
   // Errors change nothing, not even the history.

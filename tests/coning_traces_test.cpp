@@ -82,10 +82,7 @@ TEST(ConingTraces, HigherOrderIsNoWorseThanSingleSampleAgainstTruth) {
     auto rate = [&](std::size_t k) { return rows[k].gyro - t.rest_bias; };
 
     using RateQ = Q<std::int32_t, 24>;
-    auto rate_q = [&](std::size_t k) {
-      const Vec3<double> w = rate(k);
-      return Vec3<RateQ>{RateQ(w.x), RateQ(w.y), RateQ(w.z)};
-    };
+    auto rate_q = [&](std::size_t k) { return vec3_cast<RateQ>(rate(k)); };
     const FixedScale dt_fixed = FixedScale::from_double(dt);
 
     SoraIntegrator<double> sora(rows[j].truth);

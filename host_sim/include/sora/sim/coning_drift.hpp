@@ -6,7 +6,6 @@
 // attitude is compared with the truth at t_N = N h. Header-only, no I/O.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 #include <type_traits>
 
@@ -69,30 +68,46 @@ struct ConingCase {
   double duration_s = 1.0;
 };
 
+namespace detail {
+
+// The measurement every entry below shares: the case's cone sampled at
+// spacing h from -3h to n h, each true rate handed to feed(rate) (which
+// passes it on in the integrator's input form and returns its Status);
+// restart() sets the attitude to the identity after the sample at t = 0.
+// Returns the error angle against the truth at n h divided by n h, or -1
+// if any update fails. Priming with the samples at -3h .. 0 first means
+// the figure is the drift of the steady state, not the one-off error of the
+// start-up rules (which is O(h^3) for the first, 2-point interval;
+// tests/coning_test.cpp checks it).
+template <typename Integrator, typename Feed, typename Restart>
+double coning_drift_run(Integrator& integrator, const ConingCase& c, double h, Feed feed,
+                        Restart restart) {
+  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
+                    Quat<double>::identity()};
+  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
+  for (int k = -3; k <= static_cast<int>(n); ++k) {
+    if (feed(cone.rate_at(static_cast<double>(k) * h)) != Status::ok) return -1.0;
+    if (k == 0) restart();
+  }
+  const double t_end = static_cast<double>(n) * h;
+  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
+         t_end;
+}
+
+}  // namespace detail
+
 /// Error angle (rad) of `integrator` (update(rate, dt), set_orientation, orientation_as)
 /// against the closed-form truth after duration_s, divided by duration_s:
 /// the drift rate in rad/s. Samples and dt are formed in double and cast to
 /// the integrator's scalar, as a gyro driver would hand them over.
 template <typename Integrator, typename T = typename Integrator::Scalar>
 double coning_drift_rad_s(Integrator& integrator, const ConingCase& c) {
-  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
-                    Quat<double>::identity()};
   const double h = 1.0 / c.sample_rate_hz;
-  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
   integrator.reset_to(Quat<double>::identity());
-  // Prime the history with the samples at -3h .. 0, then start the attitude
-  // at t = 0 (identity, the truth there): the table measures the drift of
-  // the steady state, not the one-off error of the start-up rules (which is
-  // O(h^3) for the first, 2-point interval; tests/coning_test.cpp checks it).
-  for (int k = -3; k <= static_cast<int>(n); ++k) {
-    const Vec3<double> w = cone.rate_at(static_cast<double>(k) * h);
-    const Status s = integrator.update(vec3_cast<T>(w), static_cast<T>(h));
-    if (s != Status::ok) return -1.0;
-    if (k == 0) integrator.set_orientation(Quat<T>::identity());
-  }
-  const double t_end = static_cast<double>(n) * h;
-  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
-         t_end;
+  return detail::coning_drift_run(
+      integrator, c, h,
+      [&](const Vec3<double>& w) { return integrator.update(vec3_cast<T>(w), static_cast<T>(h)); },
+      [&] { integrator.set_orientation(Quat<T>::identity()); });
 }
 
 /// Raw counts of a rate: round(rate / lsb) per axis, clamped to int16.
@@ -114,20 +129,13 @@ inline Vec3<std::int16_t> counts_of(const Vec3<double>& rate_rad_s, double lsb_r
 /// their arithmetic.
 template <typename Integrator>
 double coning_drift_raw_rad_s(Integrator& integrator, const ConingCase& c, double lsb_rad_s) {
-  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
-                    Quat<double>::identity()};
   const double h = 1.0 / c.sample_rate_hz;
-  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
   integrator.reset_to(Quat<double>::identity());
   if (integrator.set_raw_scale(Integrator::make_raw_scale(lsb_rad_s * h)) != Status::ok) return -1.0;
-  for (int k = -3; k <= static_cast<int>(n); ++k) {
-    const Status s = integrator.update_raw(counts_of(cone.rate_at(static_cast<double>(k) * h), lsb_rad_s));
-    if (s != Status::ok) return -1.0;
-    if (k == 0) integrator.set_orientation_to(Quat<double>::identity());
-  }
-  const double t_end = static_cast<double>(n) * h;
-  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
-         t_end;
+  return detail::coning_drift_run(
+      integrator, c, h,
+      [&](const Vec3<double>& w) { return integrator.update_raw(counts_of(w, lsb_rad_s)); },
+      [&] { integrator.set_orientation_to(Quat<double>::identity()); });
 }
 
 /// As coning_drift_rad_s, with every rate rounded to Q<int32, F> rad/s and
@@ -139,32 +147,21 @@ double coning_drift_raw_rad_s(Integrator& integrator, const ConingCase& c, doubl
 template <int F, typename Integrator>
 double coning_drift_q_rate_rad_s(Integrator& integrator, const ConingCase& c) {
   using Rate = Q<std::int32_t, F>;
-  const Coning cone{c.half_angle_rad, 2.0 * Constants<double>::pi * c.coning_hz,
-                    Quat<double>::identity()};
-  const double h = 1.0 / c.sample_rate_hz;
-  const FixedScale dt = FixedScale::from_double(h);
-  const double dt_exact = std::ldexp(static_cast<double>(dt.mantissa), -dt.shift);
-  const auto n = static_cast<std::uint64_t>(c.duration_s * c.sample_rate_hz + 0.5);
+  const FixedScale dt = FixedScale::from_double(1.0 / c.sample_rate_hz);
+  const double dt_exact = dt.to_double();
   integrator.reset_to(Quat<double>::identity());
-  for (int k = -3; k <= static_cast<int>(n); ++k) {
-    const Vec3<double> w = cone.rate_at(static_cast<double>(k) * dt_exact);
-    const Vec3<Rate> wq{Rate(w.x), Rate(w.y), Rate(w.z)};
-    Status s = Status::ok;
-    if constexpr (std::is_same_v<typename Integrator::Scalar, Q2_30>) {
-      s = integrator.update(wq, dt);
-    } else {
-      using T = typename Integrator::Scalar;
-      s = integrator.update(Vec3<T>{static_cast<T>(static_cast<double>(wq.x)),
-                                    static_cast<T>(static_cast<double>(wq.y)),
-                                    static_cast<T>(static_cast<double>(wq.z))},
-                            static_cast<T>(dt_exact));
-    }
-    if (s != Status::ok) return -1.0;
-    if (k == 0) integrator.set_orientation_to(Quat<double>::identity());
-  }
-  const double t_end = static_cast<double>(n) * dt_exact;
-  return angle_between(integrator.template orientation_as<double>(), cone.attitude_at(t_end)) /
-         t_end;
+  return detail::coning_drift_run(
+      integrator, c, dt_exact,
+      [&](const Vec3<double>& w) {
+        const Vec3<Rate> wq = vec3_cast<Rate>(w);
+        if constexpr (std::is_same_v<typename Integrator::Scalar, Q2_30>) {
+          return integrator.update(wq, dt);
+        } else {
+          using T = typename Integrator::Scalar;
+          return integrator.update(vec3_cast<T>(vec3_cast<double>(wq)), static_cast<T>(dt_exact));
+        }
+      },
+      [&] { integrator.set_orientation_to(Quat<double>::identity()); });
 }
 
 }  // namespace sora::sim
