@@ -16,10 +16,10 @@
 namespace sora::sim::chip {
 namespace {
 
-using test::le;  // chip_test_util.hpp
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
+// chip_test_util.hpp
+using test::kPi;
+using test::kRadPerDeg;
+using test::le;
 
 /// A toy gyro: WHO_AM_I 0x0F (read-only, 0xA5), STATUS 0x1F (bit 0 data
 /// ready, clear on read), OUT 0x20..0x25 (x, y, z little-endian, latched

@@ -18,10 +18,12 @@
 namespace sora::sim::chip {
 namespace {
 
-using test::be;  // chip_test_util.hpp
+// chip_test_util.hpp
+using test::be;
+using test::kPi;
+using test::kRadPerDeg;
+using test::wr;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
 constexpr std::uint64_t kMs = 1000000;  // ns
 /// Table 1: gyroscope start-up time 30 ms.
 constexpr std::uint64_t kStartUpNs = 30 * kMs;
@@ -296,11 +298,8 @@ TEST(Icm42688Model, BurstIsOneSampleWhileSingleByteReadsCanTear) {
   VirtualClock clock;
   AlternatingRate alt;
   Icm42688Model chip(clock, alt);
-  auto w = [&](std::uint8_t reg, std::uint8_t v) {
-    ASSERT_EQ(chip.write_registers(reg, port::ConstByteSpan(&v, 1)), Status::ok);
-  };
-  w(kGyroConfig0, 0x06);
-  w(kPwrMgmt0, 0x0C);
+  wr(chip, kGyroConfig0, 0x06);
+  wr(chip, kPwrMgmt0, 0x0C);
   const std::uint64_t first = clock.now_ns() + kStartUpNs + kMs;
   const long plus = expected_counts(100.0, 16.4);
   const long minus = expected_counts(-100.0, 16.4);
@@ -394,13 +393,10 @@ TEST(Icm42688Model, StreamOverflowDropsTheOldestAndCountsLostPackets) {
   VirtualClock clock;
   RampRate ramp;
   Icm42688Model chip(clock, ramp);
-  auto w = [&](std::uint8_t reg, std::uint8_t v) {
-    ASSERT_EQ(chip.write_registers(reg, port::ConstByteSpan(&v, 1)), Status::ok);
-  };
-  w(kGyroConfig0, 0x06);
-  w(kFifoConfig1, 0x06);
-  w(kFifoConfig, 0x40);
-  w(kPwrMgmt0, 0x0C);
+  wr(chip, kGyroConfig0, 0x06);
+  wr(chip, kFifoConfig1, 0x06);
+  wr(chip, kFifoConfig, 0x40);
+  wr(chip, kPwrMgmt0, 0x0C);
   const std::uint64_t first = clock.now_ns() + kStartUpNs + kMs;
   constexpr std::uint64_t kCapacityPackets = 2048 / 8;
   constexpr std::uint64_t kSamples = 300;
@@ -427,13 +423,10 @@ TEST(Icm42688Model, StopOnFullKeepsTheOldest) {
   VirtualClock clock;
   RampRate ramp;
   Icm42688Model chip(clock, ramp);
-  auto w = [&](std::uint8_t reg, std::uint8_t v) {
-    ASSERT_EQ(chip.write_registers(reg, port::ConstByteSpan(&v, 1)), Status::ok);
-  };
-  w(kGyroConfig0, 0x06);
-  w(kFifoConfig1, 0x06);
-  w(kFifoConfig, 0x80);  // stop-on-full
-  w(kPwrMgmt0, 0x0C);
+  wr(chip, kGyroConfig0, 0x06);
+  wr(chip, kFifoConfig1, 0x06);
+  wr(chip, kFifoConfig, 0x80);  // stop-on-full
+  wr(chip, kPwrMgmt0, 0x0C);
   const std::uint64_t first = clock.now_ns() + kStartUpNs + kMs;
   clock.advance_to_ns(first + 299 * kMs);
   std::uint8_t p[8] = {};

@@ -17,10 +17,10 @@
 namespace sora::sim::chip {
 namespace {
 
-using test::le;  // chip_test_util.hpp
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
+// chip_test_util.hpp
+using test::kPi;
+using test::kRadPerDeg;
+using test::le;
 
 // Datasheet facts, written independently of the model and the driver.
 constexpr std::uint8_t kWhoAmI = 0x0F, kCtrl2G = 0x11, kCtrl3C = 0x12, kCtrl5C = 0x14;

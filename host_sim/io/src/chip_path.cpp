@@ -65,6 +65,15 @@ double default_odr(const Choice<Code> (&table)[N]) {
   return best;
 }
 
+// The full-scale code (nominal exactly) and the ODR code (within
+// kOdrRelTol; the rate nearest 1 kHz when the config leaves it open).
+template <typename Range, std::size_t NR, typename Odr, std::size_t NO>
+bool pick_range_and_odr(const ChipPathConfig& c, const Choice<Range> (&ranges)[NR], Range& range,
+                        const Choice<Odr> (&rates)[NO], Odr& odr, std::string& why) {
+  return pick(ranges, c.full_scale_dps, 0.0, range, "full scale", "deg/s", why) &&
+         pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, odr, "ODR", "Hz", why);
+}
+
 // --- per chip: model type, driver type, config from (range, rate) ---------
 
 struct Icm {
@@ -85,9 +94,7 @@ struct Icm {
                                       {500, O::hz500},     {200, O::hz200},     {100, O::hz100},
                                       {50, O::hz50},       {25, O::hz25},       {12.5, O::hz12_5}};
     out.use_fifo = c.use_fifo;
-    return pick(ranges, c.full_scale_dps, 0.0, out.full_scale, "full scale", "deg/s", why) &&
-           pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, out.odr, "ODR",
-                "Hz", why);
+    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -109,9 +116,7 @@ struct Lsm {
                                       {833, O::hz833},   {1660, O::hz1660}, {3330, O::hz3330},
                                       {6660, O::hz6660}};
     out.use_fifo = c.use_fifo;
-    return pick(ranges, c.full_scale_dps, 0.0, out.full_scale, "full scale", "deg/s", why) &&
-           pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, out.odr, "ODR",
-                "Hz", why);
+    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -132,9 +137,7 @@ struct Bmi {
     static const Choice<B> rates[] = {{2000, B::odr2000_bw532}, {1000, B::odr1000_bw116},
                                       {400, B::odr400_bw47},    {200, B::odr200_bw64},
                                       {100, B::odr100_bw32}};
-    return pick(ranges, c.full_scale_dps, 0.0, out.range, "full scale", "deg/s", why) &&
-           pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, out.bandwidth,
-                "ODR", "Hz", why);
+    return pick_range_and_odr(c, ranges, out.range, rates, out.bandwidth, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -159,10 +162,7 @@ struct Mpu {
     static const Choice<Rate> rates[] = {{8000, {0, 0}}, {1000, {1, 0}}, {500, {1, 1}},
                                          {250, {1, 3}},  {200, {1, 4}},  {100, {1, 9}}};
     Rate r{};
-    if (!pick(ranges, c.full_scale_dps, 0.0, out.full_scale, "full scale", "deg/s", why) ||
-        !pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, r, "ODR", "Hz", why)) {
-      return false;
-    }
+    if (!pick_range_and_odr(c, ranges, out.full_scale, rates, r, why)) return false;
     out.dlpf_cfg = r.dlpf;
     out.smplrt_div = r.div;
     return true;
@@ -182,9 +182,7 @@ struct L3g {
     using O = port::L3gd20hOdr;
     static const Choice<F> ranges[] = {{2000, F::dps2000}, {500, F::dps500}, {245, F::dps245}};
     static const Choice<O> rates[] = {{800, O::hz800}, {400, O::hz400}, {200, O::hz200}, {100, O::hz100}};
-    return pick(ranges, c.full_scale_dps, 0.0, out.full_scale, "full scale", "deg/s", why) &&
-           pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, out.odr, "ODR",
-                "Hz", why);
+    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
