@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.20)
 project(sora VERSION 0.1.0 DESCRIPTION "SORA gyroscope integration for microcontrollers" LANGUAGES CXX)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora::host_sim — motion generators with exact truth, a quantised 16-bit gyro
 # model and the accuracy harness. Double precision, heap-free and free of host
 # I/O (printing and files live in tools/), so it can also be cross-compiled

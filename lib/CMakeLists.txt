@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora::core — the freestanding, heap-free core. Header templates plus the
 # sources below; links with -nostdlib (no libm, no libstdc++ runtime).
 add_library(sora_core STATIC

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora::port — the bus seam (SPI/I2C register transports, the C platform
 # header) and the gyro drivers. Same firmware rules as sora::core: no heap,
 # no exceptions, no RTTI, no libm, freestanding headers only.

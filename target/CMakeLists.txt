@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora target images — built only in a cross build with
 # -DSORA_BUILD_TARGET_IMAGES=ON (tests/target drives that from the host CTest):
 #   sora_target_tests.elf   the core's target-safe test subset (QEMU, semihosting)

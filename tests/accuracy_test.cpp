@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contracts of the accuracy harness (sora/sim/accuracy.hpp) and the
 // project's accuracy claim measured with it.
 #include <cmath>

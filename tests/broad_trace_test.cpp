@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // End to end on the shared BROAD recordings (../shared/traces/broad, CC BY
 // 4.0, Laidig et al. 2021): reader -> 16-bit gyro model -> fixed, float and
 // double integrators, against the optical truth and an exact double

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // BMI088 gyroscope chip model (sora/sim/chip/bmi088_gyro_model.hpp) against
 // the data sheet BST-BMI088-DS001 rev 1.3, at the register level and end to
 // end with the firmware's own Bmi088Gyro driver over SPI and I2C.

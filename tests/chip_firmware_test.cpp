@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The whole firmware path on the host (sora/sim/chip/firmware_run.hpp): the
 // same function the target image runs (target/tests/firmware_path.cpp),
 // checked here for what it must do, independently of the stored bits: every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The chip-model framework (sora/sim/chip/): wire framing, bursts, the
 // virtual clock, the sensor front end and the fault-injection layer, on a
 // toy chip defined here (so these tests depend on no real chip's model).

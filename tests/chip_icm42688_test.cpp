@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The ICM-42688-P model (sora/sim/chip/icm42688_model.hpp) against the
 // datasheet DS-000347 rev 1.7 at the register level, then end to end with
 // the firmware's own driver over SPI and I2C. Expected values come from the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // L3GD20H chip model (sora/sim/chip/l3gd20h_model.hpp) against the
 // datasheet DocID023469 rev 2, at the register level (raw SPI and I2C
 // frames for the MS / SUB auto-increment rules) and end to end with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The LSM6DSO model (sora/sim/chip/lsm6dso_model.hpp) against DS12140 rev 2
 // at the register level, then end to end with the firmware's own driver
 // (sora/port/drivers/lsm6dso.hpp) over SPI and I2C. Expected values come

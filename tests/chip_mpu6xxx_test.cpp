@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // MPU-6050 / MPU-6000 / MPU-6500 chip model (sora/sim/chip/mpu6xxx_model.hpp)
 // against the register maps RM-MPU-6000A-00 / RM-MPU-6500A-00 and the
 // product specifications, at the register level and end to end with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io's mocked-chip gyro path (sora/sim_io/chip_path.hpp): chip
 // selection and bring-up errors, one sample per read at the chip's ODR, and
 // a replay of generated motion with exact truth through every chip.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the chip-model tests share: a rate input that is a known function of
 // time (recording when the chip sampled it), single-register access without
 // wire framing, and the sample-accounting identity every model keeps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The higher-order SORA step in fixed point from Q rates
 // (ConingIntegratorFixed::update(Q rate, FixedScale dt)).
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The higher-order SORA step in fixed point (sora/fixed/coning_integrator_fixed.hpp).
 #include <cinttypes>
 #include <cmath>

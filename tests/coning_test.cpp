@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The higher-order SORA step (sora/coning_rule.hpp, sora/coning_integrator.hpp).
 #include <cmath>
 #include <cstdint>

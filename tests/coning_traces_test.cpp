@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // No-harm check of the higher-order step on recorded gyro data (BROAD,
 // ../shared/traces/broad, CC BY 4.0; Laidig et al., Data 6(7):72, 2021).
 // At these rates sensor error dominates (README of the traces: ~2-4 deg),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Each item of sora/conventions.hpp, checked numerically.
 #include <cmath>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Euler angles: all 24 conventions, against an independent matrix product.
 #include <cmath>
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fixed-point SORA integrator (Q2.30) against double-precision exp maps.
 #include <cmath>
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contract tests for sora/fixed/fixed_math.hpp (integer/Q sqrt, atan2 to a
 // binary angle).
 //

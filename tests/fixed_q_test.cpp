@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contract tests for sora/fixed/q.hpp.
 //
 // References are computed independently of the implementation: conversions

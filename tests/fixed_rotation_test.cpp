@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contract tests for sora/fixed/rotation_fixed.hpp and euler_fixed.hpp.
 //
 // References: double <cmath> formulas written here (log/exp map, matrix) and

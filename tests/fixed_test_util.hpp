@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Test helpers for the fixed-point core: failure messages that show raw
 // values in two's-complement hex of their storage width and in decimal.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contract tests for sora/fixed/trig.hpp (sin/cos of a binary angle, Q1.31).
 //
 // References: double std::sin / std::cos from <cmath>, independent of the

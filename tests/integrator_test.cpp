@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The floating-point SORA integrator.
 #include <cmath>
 #include <limits>

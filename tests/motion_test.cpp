@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contracts of the motion generators (sora/sim/motion.hpp) and their PRNG.
 //
 // Truth is checked against independent computations: closed forms evaluated

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The port seam: span, SPI/I2C framing per chip family, bank selection and
 // the C platform structs.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* A C99 translation unit using sora_port.h the way C firmware does: the
  * platform functions and the structs that carry them. The bus tests drive
  * the C++ drivers through these. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* The C test platform (port_c_platform.c), callable from C and C++. */
 #ifndef SORA_TESTS_PORT_C_PLATFORM_H_
 #define SORA_TESTS_PORT_C_PLATFORM_H_

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The five gyro drivers: exact register sequences against scripted bus
 // mocks over SPI and I2C, behaviour and every error path against register-
 // file fakes. Register values, identities and sensitivities in the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Test doubles for the port layer: scripted bus mocks (an expected list of
 // register transactions, checked at the wire for SPI or I2C, then checked
 // all consumed) and a register-file fake with hooks for behaviour tests.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // gyro -> integrator: every sample once, calibrated, with its real dt, and
 // the counts of integrated / skipped / lost samples. Expected attitudes come
 // from the physics (rate * time about a fixed axis) and the datasheet

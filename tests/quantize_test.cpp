@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contracts of the quantised gyro model (sora/sim/quantize.hpp).
 #include <cmath>
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contracts of the replay pipeline, metrics and writers (sora/sim_io/
 // replay.hpp, metrics.hpp, outputs.hpp) on synthetic cases with known answers.
 #include <cmath>

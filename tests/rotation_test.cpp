@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Conversions between rotation vector, axis-angle, quaternion and matrix.
 #include <cmath>
 

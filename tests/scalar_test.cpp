@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The core's own sqrt / sincos / atan2 against libm (double references).
 #include <cmath>
 #include <limits>

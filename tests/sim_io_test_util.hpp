@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Helpers for the sora::sim_io tests: small fixture files in a temp dir.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # End-to-end check of sora-sim's exit codes, messages and outputs (the
 # library behind it is unit-tested in tests/*_test.cpp). Run by CTest:
 #   cmake -DTOOL=<sora-sim> -DWORK_DIR=<scratch dir> -P this

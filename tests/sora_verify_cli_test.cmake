@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # End-to-end check of sora-verify's exit codes and streams (the parser itself
 # is unit-tested in verify_test.cpp). Run by CTest: cmake -DTOOL=<exe> -P this.
 if(NOT TOOL)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared helpers for the core tests: hard-case inputs, seeded random
 // rotations, and tolerance conventions. Host-only (uses <random>, <cmath>).
 #pragma once

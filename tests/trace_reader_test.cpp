@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Contracts of the streaming trace readers (sora/sim_io/trace_reader.hpp):
 // each format on small inline fixtures, every error path with its line and
 // column, and the handling of duplicated rows.

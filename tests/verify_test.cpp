@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Tests for sora-verify's library: the SORA paper's eq. (24), the 1/n
 // convergence of the approximating sequences (eq. (19)-(23)), the BCH
 // prediction of their error, the body/reference equivalences, the powers used

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora — CMake toolchain file for GCC arm-none-eabi (Cortex-M, bare metal).
 #
 #   cmake -S . -B build-m4f --toolchain toolchain/arm-none-eabi.cmake -DSORA_CPU=cortex-m4f

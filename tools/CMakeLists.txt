@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Host tools. Each lives in its own folder with a small library (tested in
 # tests/) and a thin main.
 add_subdirectory(sora_verify)

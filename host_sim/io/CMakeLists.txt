@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora::sim_io — host-only trace readers, replay pipeline, metrics and
 # writers (CSV, TUM, SVG, summary). Kept apart from sora::host_sim, whose
 # models stay heap-free and free of I/O so they also build for a target:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — BMI088 gyroscope model.
 #include "sora/sim/chip/bmi088_gyro_model.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — ICM-42688-P model (DS-000347 rev 1.7); see the header
 // for what is modelled and which facts are unconfirmed.
 #include "sora/sim/chip/icm42688_model.hpp"

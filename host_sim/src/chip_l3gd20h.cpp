@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — L3GD20H gyroscope model.
 #include "sora/sim/chip/l3gd20h_model.hpp"
 

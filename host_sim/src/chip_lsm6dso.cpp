@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — ST LSM6DSO model (DS12140 rev 2; see the header for
 // what is modelled and which facts are unconfirmed).
 #include "sora/sim/chip/lsm6dso_model.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — wire framing and bursts shared by every chip model.
 #include "sora/sim/chip/chip_model.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — MPU-6050 / MPU-6000 / MPU-6500 gyroscope model.
 #include "sora/sim/chip/mpu6xxx_model.hpp"
 

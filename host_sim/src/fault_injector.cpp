@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — fault injection in front of a chip model.
 #include "sora/sim/chip/fault_injector.hpp"
 

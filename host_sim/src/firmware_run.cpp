@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the firmware path end to end (see firmware_run.hpp).
 #include "sora/sim/chip/firmware_run.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora/sim/motion.hpp"
 
 #include "sora/scalar.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — ODR ticks, imperfections and quantisation.
 #include "sora/sim/chip/sensor_front_end.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Explicit instantiations of the fixed-point core: every Q alias is compiled
 // with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
 // whenever sora::core is built, host or target.

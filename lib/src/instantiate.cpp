@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Explicit instantiations: every core template is compiled for both scalar
 // types with the full warning set whenever sora::core is built, host or
 // target, even where no test uses a particular member.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The STM32-HAL sketch, compiled (not linked) against a stub of the HAL's
 # declarations, with the firmware flags.
 add_library(sora_stm32_hal_sketch OBJECT stm32_hal/stm32_hal_sketch.cpp)

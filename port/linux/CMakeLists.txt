@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Linux user-space adapters (spidev, i2c-dev) and a demo; host only, not
 # part of sora::port.
 add_library(sora_port_linux STATIC linux_bus.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port Linux adapters: spidev (SPI_IOC_MESSAGE) and i2c-dev (I2C_RDWR).
 #include "linux_bus.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port Linux adapters (host only, not part of sora::port): a gyro on a
 // Raspberry Pi-class board from user space, through spidev and i2c-dev.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-linux-gyro: integrates a real gyro on a Linux board (spidev or
 // i2c-dev) and prints the attitude once a second.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — BMI088 gyroscope driver (BST-BMI088-DS001 rev 1.3).
 #include "sora/port/drivers/bmi088_gyro.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — SPI and I2C register transports.
 #include "sora/port/bus.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — helpers shared by the drivers.
 #include "sora/port/gyro.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — ICM-42688-P driver (DS-000347 rev 1.7).
 #include "sora/port/drivers/icm42688.hpp"
 

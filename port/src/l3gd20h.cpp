@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — L3GD20H driver (DocID023469 rev 2).
 #include "sora/port/drivers/l3gd20h.hpp"
 

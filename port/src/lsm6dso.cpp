@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — LSM6DSO driver (DS12140 rev 2).
 #include "sora/port/drivers/lsm6dso.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — MPU-6050 / MPU-6500 driver.
 #include "sora/port/drivers/mpu6xxx.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora benchmark image — executed instructions per update under QEMU -icount.
 //
 // With -icount shift=5 every executed instruction advances QEMU's virtual

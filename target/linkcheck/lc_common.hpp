@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora link check — shared bits of the minimal -nostdlib images. Inputs come
 // from volatile objects so nothing is constant-folded away; every checked
 // entry point is a noinline extern "C" function (lc_*), a root for the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora link check — the fixed-point path alone: SoraIntegratorFixed (raw and
 // rate paths, which use the table sin/cos and isqrt above 1/4 rad per sample).
 // Budget (issue 6): <= 4 KiB of flash above lc_empty at -Os on Cortex-M0.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora link check — everything a firmware may call: fixed and float
 // integrators (rates and raw), fixed-point conversions (log/exp map, matrix,
 // Euler), table sin/cos, atan2, isqrt, conversions (exp/log map, matrix,

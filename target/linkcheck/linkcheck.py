@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """sora freestanding link check (issue 6), for one cross build directory.
 
   linkcheck.py --core cortex-m0 --build <cross build dir> [--prefix arm-none-eabi-]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "semihost.hpp"
 
 namespace sora_target {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target support — ARM semihosting (output and exit status under QEMU or
 // a debugger) and a tiny formatter. No stdio: everything goes through
 // SYS_WRITE0, one string at a time.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target support — vector table, reset handler and the few C library
 // functions GCC may emit calls to (memcpy, memset, memmove) for images linked
 // with -nostdlib. Boots from a vector table at address 0 (QEMU mps2-an38x,

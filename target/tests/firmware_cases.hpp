@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — the whole-firmware-path cases, shared by the target
 // image (firmware_path.cpp) and the host generator of their expected bits
 // (gen_firmware_reference.cpp), so both run exactly the same inputs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target image — the whole firmware path inside the emulated core:
 // mocked ICM-42688-P (compiled for the target) -> SpiRegisterBus -> the
 // ICM-42688-P driver's FIFO reads -> GyroPipeline -> SoraIntegratorFixed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — the fixed-point conversions of kConversionPhis, shared by
 // the target image (target_tests.cpp) and the host generator of its reference
 // values (gen_reference.cpp): both compute the very same outputs, and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — host generator of firmware_reference.hpp: runs the
 // firmware-path cases (firmware_cases.hpp) on the host and prints what the
 // target image must reproduce bit for bit.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — the command line every host generator of committed
 // reference data shares (gen_reference.cpp, gen_firmware_reference.cpp):
 //   <tool>              prints the generated header to stdout

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — the deterministic inputs shared by the target test image
 // and the host program that generates its reference values
 // (gen_reference.cpp). Integer arithmetic only, so host and target see the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora target tests — the core's target-safe test subset (no GoogleTest, no
 // libc): conversions, the sin/cos error sweep, atan2 and isqrt, the fixed,
 // float and double integrators against an exact double-precision

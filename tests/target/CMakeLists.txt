@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora — on-target checks, registered from the host build.
 #
 # For each core a CTest fixture cross-builds target/ (toolchain/arm-none-eabi.cmake,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # sora — one step of the on-target checks, run by CTest (tests/target/CMakeLists.txt):
 #   target_step.sh build     <core> <source dir> <cross build dir> <generator>
 #   target_step.sh test      <core> <source dir> <cross build dir>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora-accuracy: prints the accuracy table of every integrator against the
 # double reference (the harness itself lives in sora::host_sim, tested in
 # tests/accuracy_test.cpp; this is only the printing main).

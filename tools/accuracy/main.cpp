@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-accuracy: the project's accuracy claim, measured.
 //
 // Feeds one quantised gyro stream to each integrator and to the double

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-coning: coning drift of the higher-order SORA step, as a table.
 //
 // For classical coning (half-angle 1 deg, ideal point samples, 1 s) it

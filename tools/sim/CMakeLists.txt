@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora-sim: replay gyro traces (or generated motion) through the integrators
 # and measure them. The work is in sora::sim_io (tested in tests/); this is
 # the command line around it. Exit codes: see main.cpp.

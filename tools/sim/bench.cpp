@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-sim-bench: samples per second of trace reader + gyro path +
 // integrators + metrics, on a generated trace (or a given one).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-sim: the host simulator's command line.
 //
 //   sora-sim                 the default scenario: 180 s of the project's

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sora-verify: the SORA paper's numerical check of R_SORA (eq. (19)-(24)).
 # sora_verify_lib holds the computations, argument parsing and formatting
 # (tested in tests/verify_test.cpp); main.cpp only wires them to argv/stdout.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-verify: the SORA paper's numerical check, on the command line.
 // All the work is in sora_verify_lib; this file only connects it to argv and
 // the standard streams. Usage and exit codes: --help, docs/sora_verify.md.

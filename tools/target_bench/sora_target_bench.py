@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """sora-target-bench: executed instructions per update on emulated Cortex-M cores.
 
   sora_target_bench.py run   [--build-root build] [--cores ...] [--write docs/benchmark.md]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-trig-error: prints the error table of the fixed-point sin/cos
 // (sora/fixed/trig.hpp) against double std::sin/std::cos, in LSB of Q1.31.
 //

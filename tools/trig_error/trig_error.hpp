@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-trig-error — error of the fixed-point sin/cos against double <cmath>.
 //
 // Header-only so that the tool (tools/trig_error/main.cpp) and the contract

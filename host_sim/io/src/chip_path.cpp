@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — mocked-chip gyro paths: model + firmware bus + driver.
 #include "sora/sim_io/chip_path.hpp"
 

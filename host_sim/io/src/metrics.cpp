@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora/sim_io/metrics.hpp"
 
 #include <cmath>

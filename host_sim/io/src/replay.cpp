@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora/sim_io/replay.hpp"
 
 #include <cmath>

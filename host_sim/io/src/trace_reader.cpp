@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora/sim_io/trace_reader.hpp"
 
 #include <charconv>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the higher-order SORA step from rate samples (floating point).
 //
 // ConingIntegrator<T, Order> keeps the Order newest gyro samples and, per

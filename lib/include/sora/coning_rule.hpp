@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the interval rules of the higher-order SORA step (docs/coning.md).
 //
 // A gyro delivers rate samples w_0 .. w_{n-1} (oldest first) at uniform

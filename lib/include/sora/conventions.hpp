@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the conventions, stated once. Every other header follows these, and
 // tests/conventions_test.cpp checks each of them numerically.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — Euler angles in all 24 conventions the SORA paper counts.
 //
 // 12 axis sequences (6 Tait–Bryan: xyz xzy yxz yzx zxy zyx; 6 proper Euler:

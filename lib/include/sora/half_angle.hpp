@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the two even functions of the rotation angle that the exp map needs.
 //
 // For a rotation vector phi with angle theta = |phi|, the unit quaternion is

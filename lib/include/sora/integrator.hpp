@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the SORA integrator (floating point).
 //
 // State: one unit quaternion (body -> reference). Each gyro sample is one

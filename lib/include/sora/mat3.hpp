@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — 3x3 matrix value type, row-major.
 //
 // A rotation matrix R maps body to reference coordinates, v_ref = R v_body, so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — Hamilton quaternion value type, scalar first.
 //
 // Convention (see sora/conventions.hpp): q = w + x i + y j + z k with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — conversions between rotation representations.
 //
 // Rotation vector (the SORA vector phi = omega * dt: angle |phi|, axis

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — freestanding scalar math for float and double: sqrt, sin/cos, atan2.
 //
 // The core links with -nostdlib, so it cannot call libm. These are small,

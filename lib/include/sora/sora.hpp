@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — umbrella header for the floating-point core.
 #pragma once
 

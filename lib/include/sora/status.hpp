@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — status codes shared by the core, the port layer and the simulator.
 //
 // One small enum with canonical meanings (after Pigweed's pw_status): every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — 3-vector value type (rotation vectors, rates, axes).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Sketch: sora on an STM32 with the Cube HAL. The platform code is the two
 // small classes below (SPI with a GPIO chip select, I2C via Mem_Read for the
 // repeated start); everything else is sora. Compiled in CI against

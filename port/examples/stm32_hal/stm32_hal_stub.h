@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* The few STM32Cube HAL declarations the sketch uses, so CI can compile it
  * without a vendor tree. Signatures as in stm32xxxx_hal_spi.h / _i2c.h /
  * _gpio.h; on a real board include "stm32f4xx_hal.h" (or your family's)

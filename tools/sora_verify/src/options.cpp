@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora_verify/options.hpp"
 
 #include <cmath>

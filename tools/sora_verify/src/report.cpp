@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora_verify/report.hpp"
 
 #include <cmath>

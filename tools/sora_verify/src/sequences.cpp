@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "sora_verify/sequences.hpp"
 
 #include <cmath>

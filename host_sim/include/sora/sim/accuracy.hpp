@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — accuracy harness: the same quantised gyro stream, fed to every
 // integrator under test and to the double reference, errors compared per step.
 //

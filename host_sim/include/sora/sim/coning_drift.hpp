@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — coning drift of an integrator: classical coning (sora/sim/
 // motion.hpp's Coning), ideal point samples, error angle after a given time.
 //

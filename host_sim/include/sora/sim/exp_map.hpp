@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — the exp map in double precision, computed directly.
 //
 // The simulator's truth attitudes and its reference integrator use this

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — motion generators with exact (or finely integrated) truth.
 //
 // Every generator gives, as a function of the time tau_s since it started,

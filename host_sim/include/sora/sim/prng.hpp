@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — small seeded pseudo-random generators, bit-identical everywhere.
 //
 // <random>'s engines are portable but its distributions are not (the standard

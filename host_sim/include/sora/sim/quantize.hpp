@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — quantised 16-bit gyro model: rate (rad/s) <-> raw counts.
 //
 // The model is a MEMS gyro's output register: one signed 16-bit two's

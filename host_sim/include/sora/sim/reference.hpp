@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim — the double-precision reference integrator of the accuracy harness.
 //
 // Same method as the SORA integrator (one rotation exp(phi/2), phi = rate*dt,

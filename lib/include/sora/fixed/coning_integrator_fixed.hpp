@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the higher-order SORA step in fixed point (Q2.30 attitude), from
 // raw 16-bit gyro counts or from 32-bit Q rates.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — Euler angles in fixed point, all 24 conventions of sora/euler.hpp.
 //
 // Angles are binary angles: std::int32_t with a full turn = 2^32 (2^30 = 90

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — fixed-point square root and atan2 (to a binary angle).
 //
 // Used by the fixed-point quaternion -> Euler conversion and log map. No

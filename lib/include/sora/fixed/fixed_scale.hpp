@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — a positive scale factor with 31 significant bits at any magnitude.
 //
 // The fixed-point integrator's constants span many decades: a gyro's

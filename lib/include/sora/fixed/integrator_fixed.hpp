@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — the SORA integrator in fixed point (Q2.30 quaternion), for cores
 // without an FPU.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — exact 32 x 32 -> 64-bit products (detail::mul_wide, mul_wide_u),
 // the same on every core: one SMULL/UMULL on Cortex-M3/M4/M7, four MULS
 // from 16-bit halves on Cortex-M0/M0+ (where GCC would otherwise call

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — signed fixed-point numbers in Q format: Q<Storage, FracBits>.
 //
 // A Q<Storage, F> holds the integer raw value r and means r * 2^-F. Storage is

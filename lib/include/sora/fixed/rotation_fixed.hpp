@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — rotation conversions in fixed point: log / exp map, rotation matrix,
 // and binary angles <-> Q4.28 rad. Quaternion -> Euler is in euler_fixed.hpp.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora — sin and cos of a binary angle, in Q1.31, from a quarter-wave table.
 //
 // Angles are binary angles (BAM): an unsigned integer where a full turn is

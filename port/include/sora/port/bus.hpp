@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — the bus seam.
 //
 // Two layers, after Pigweed's pw_spi/pw_i2c and its register-device helper:

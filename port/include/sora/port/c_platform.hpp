@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — C++ adapters over the C platform structs of sora_port.h, so a
 // C firmware's transfer/delay functions drive the C++ drivers unchanged.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — gyro calibration on raw counts: bias offset and mounting
 // matrix, applied in integer arithmetic so the fixed-point integrator's raw
 // fast path sees calibrated counts with no float on the per-sample path.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — what every gyro driver shares: the sample type, probe and
 // FIFO results, the scale of a configuration, register field and endianness
 // helpers, and the bounded-polling helpers the drivers build on.

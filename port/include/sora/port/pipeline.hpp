@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — the gyro -> integrator glue a firmware main loop or interrupt
 // handler calls: reads what the driver has (register or FIFO), calibrates,
 // feeds every sample to the integrator exactly once with its real dt, and

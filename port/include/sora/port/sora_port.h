@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* sora::port — the platform seam for firmware written in C (C99 and C++).
  *
  * A sensor node's C code fills one of these structs with a function pointer

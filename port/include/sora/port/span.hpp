@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — a minimal non-owning view of a contiguous array (C++17 has no
 // std::span). Used for every byte buffer that crosses the bus seam.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-verify — command-line options. Parsing is pure (strings in, a result
 // out) so every bad-argument case is testable without running the tool.
 #pragma once

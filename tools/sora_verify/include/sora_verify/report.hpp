@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-verify — text formatting of the results. Host-only: the computations
 // in sequences.hpp never print; main.cpp writes these strings to stdout.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora-verify — the SORA paper's numerical check of its central claim.
 //
 // Claim (Tomazic & Stancin, "Simultaneous orthogonal rotation angle",

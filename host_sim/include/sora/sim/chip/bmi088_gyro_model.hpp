@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — Bosch BMI088, the gyroscope die (its own chip select /
 // I2C address; the accelerometer die is a separate device, not modelled).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — a chip FIFO's storage: a fixed-capacity byte ring that
 // holds whole frames (a frame is one FIFO packet / word in the chip's own
 // format). Heap-free; what happens when it is full is the chip's policy, so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the base of every mocked gyro: a register file seen only
 // through its bus.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — a fault-injection layer in front of any chip model.
 //
 // FaultInjector is itself a port::SpiDevice and port::I2cDevice: put the

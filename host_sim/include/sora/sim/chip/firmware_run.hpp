@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the whole firmware path in one heap-free function, so
 // the host and an emulated Cortex-M4F run the very same code and must end on
 // the same bits:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — TDK InvenSense ICM-42688-P gyroscope, as a register file
 // on the virtual clock. Written from the datasheet DS-000347 rev 1.7 (section
 // and table numbers below refer to it), independently of the driver in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — ST L3GD20H three-axis gyroscope.
 //
 // Source: L3GD20H datasheet DocID023469 rev 2 (March 2013), cited by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — ST LSM6DSO (gyroscope side), from the datasheet DS12140
 // rev 2 and the application note AN5192. An independent reading of those
 // documents: nothing here comes from the driver in sora/port.

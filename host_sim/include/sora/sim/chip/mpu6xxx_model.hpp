@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — InvenSense MPU-6050 / MPU-6000 / MPU-6500, the gyroscope
 // as seen through its registers.
 //

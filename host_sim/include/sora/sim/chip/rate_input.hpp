@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the physical input of a mocked gyro: the body rate it
 // senses, in rad/s, in the sensor's own axes, as a function of virtual time.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the sensing part every mocked gyro shares: an output
 // data rate on the virtual clock, the physical rate sampled at each tick,
 // optional imperfections, quantisation to 16-bit counts at the configured

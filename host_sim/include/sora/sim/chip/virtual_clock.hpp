@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim::chip — the virtual clock every mocked chip runs on.
 //
 // Nothing in the simulator reads the host's clock: time moves only when the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — the mocked-chip gyro path: a trace's rate becomes counts
 // the way it does on hardware, through a chip model, the firmware's bus and
 // the firmware's driver.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — orientation error metrics for replayed traces.
 //
 // Error angle: the angle of the rotation q_est (x) q_truth*, in [0, pi]. It

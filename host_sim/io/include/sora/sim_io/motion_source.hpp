@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — a motion generator as a trace source (exact truth).
 #pragma once
 

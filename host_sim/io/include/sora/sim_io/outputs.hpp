@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — what a replay writes: trajectory CSV, TUM trajectory, an SVG
 // plot, a one-screen text summary, and synthetic traces (sora-sim gen).
 //

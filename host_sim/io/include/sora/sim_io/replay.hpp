@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — replay a trace through the gyro path into the integrators,
 // with metrics against truth and against an exact double integration.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — host-only trace input: one gyro sample with optional truth,
 // and the source interface every reader and generator stream implements.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::sim_io — streaming readers for recorded gyro traces.
 //
 // Three layouts, one reader; the format is chosen by the header line:

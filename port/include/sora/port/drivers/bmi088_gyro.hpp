@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — Bosch BMI088, gyroscope die (the accelerometer die is a
 // separate device with its own chip select / address). Facts from the data
 // sheet BST-BMI088-DS001 rev 1.3, cited by section.

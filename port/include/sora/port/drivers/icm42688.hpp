@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — TDK InvenSense ICM-42688-P gyroscope (the accelerometer is
 // left off). Facts from the datasheet DS-000347 rev 1.7, cited by section.
 //

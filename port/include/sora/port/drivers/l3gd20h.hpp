@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — ST L3GD20H gyroscope. Facts from the datasheet DocID023469
 // rev 2, cited by section.
 //

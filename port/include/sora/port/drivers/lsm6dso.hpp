@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — ST LSM6DSO gyroscope (the accelerometer is left powered
 // down). Facts from the datasheet DS12140 rev 2, cited by section.
 //

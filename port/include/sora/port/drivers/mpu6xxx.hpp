@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // sora::port — InvenSense MPU-6050 and MPU-6500 gyroscope. Facts from the
 // register maps RM-MPU-6000A-00 rev 4.2 and RM-MPU-6500A-00 rev 2.1 and the
 // product specifications PS-MPU-6000A-00 rev 3.4 / PS-MPU-6500A-01 rev 1.1.
