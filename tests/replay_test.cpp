@@ -378,7 +378,7 @@ TEST(Outputs, TrajectoryCsvTumSvgAndSummary) {
   sora::sim_io::TrajectoryCsvWriter csv;
   sora::sim_io::TumWriter tum;
   ASSERT_EQ(csv.open(csv_path, config.run, why), Status::ok) << why;
-  ASSERT_EQ(tum.open(tum_path, IntegratorKind::fixed, 100.0, why), Status::ok) << why;
+  ASSERT_EQ(tum.open(tum_path, IntegratorKind::fixed, why), Status::ok) << why;
   ReplayHooks hooks;
   hooks.on_step = [&](const ReplayStep& s) {
     csv.write(s);
@@ -406,7 +406,7 @@ TEST(Outputs, TrajectoryCsvTumSvgAndSummary) {
   ASSERT_EQ(tum_rows.size(), 1u + 1001u);
   EXPECT_EQ(tum_rows[0][0], "#");
   ASSERT_EQ(tum_rows.back().size(), 8u) << "t tx ty tz qx qy qz qw";
-  EXPECT_NEAR(std::stod(tum_rows.back()[0]), 101.0, 1e-9) << "absolute time";
+  EXPECT_NEAR(std::stod(tum_rows.back()[0]), 1.0, 1e-9) << "a generator starts at 0 s";
   EXPECT_EQ(tum_rows.back()[1], "0");
   const Quatd tq{std::stod(tum_rows.back()[7]), std::stod(tum_rows.back()[4]),
                  std::stod(tum_rows.back()[5]), std::stod(tum_rows.back()[6])};

@@ -123,7 +123,9 @@ expect_run(2 "--sensitivity needs --chip none" run --trace "${WORK_DIR}/spin.csv
 expect_run(2 "need a chip" run --trace "${WORK_DIR}/spin.csv" --chip none --bus i2c)
 expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" --chip-noise-dps 0.1 --chip-bias-dps 0.5,0,0
   --chip-scale-error 0.001,0,0 --chip-lag 2 --seed 9)
-expect_run(0 "" run --trace "${WORK_DIR}/varied.csv" --format csv --rest-bias 0.5)
+# The varied scenario does not start at rest: the estimate is made, and a warning says so.
+expect_run(0 "warning: --rest-bias 0.5: the window is not at rest: rms rate [0-9.e+-]+ rad/s" run
+  --trace "${WORK_DIR}/varied.csv" --format csv --rest-bias 0.5)
 
 # An output that cannot be written: 1.
 expect_run(1 "cannot create" run --trace "${WORK_DIR}/spin.csv" --csv "${WORK_DIR}/no/such/dir.csv")

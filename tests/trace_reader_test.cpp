@@ -262,7 +262,7 @@ TEST(TraceReaderErrors, BadTruth) {
 }
 
 TEST(TraceReaderErrors, BlankLineInsideTheData) {
-  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n\n0.1,1,2,3\n", 3, 0, "empty line");
+  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n\n0.1,1,2,3\n", 3, 1, "empty line");
 }
 
 TEST(TraceReaderErrors, MessageNamesFileLineAndColumn) {
@@ -294,7 +294,7 @@ TEST(TraceReaderDuplicates, IdenticalRowsAreDroppedAndCounted) {
 }
 
 TEST(TraceReaderDuplicates, StrictPolicyRejectsThem) {
-  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n0,1,2,3\n", 3, 0, "duplicated row",
+  expect_row_error("t_s,gx,gy,gz\n0,1,2,3\n0,1,2,3\n", 3, 1, "duplicated row",
                    TraceFormat::auto_detect, DuplicatePolicy::error);
 }
 

@@ -4,11 +4,13 @@
 # models stay heap-free and free of I/O so they also build for a target:
 # this library uses std::string, std::vector, files and virtual calls.
 add_library(sora_sim_io STATIC
+  src/spacing.cpp
   src/trace_reader.cpp
   src/metrics.cpp
   src/replay.cpp
   src/outputs.cpp
   src/chip_path.cpp
+  src/output_file.cpp
 )
 add_library(sora::sim_io ALIAS sora_sim_io)
 target_include_directories(sora_sim_io PUBLIC

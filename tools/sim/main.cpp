@@ -9,12 +9,17 @@
 //   sora-sim gen --motion KIND [options] --out FILE   write a synthetic trace
 //   sora-sim [run|gen] --help
 //
-// Exit status: 0 success; 1 an output file could not be written; 2 bad usage
-// (unknown option, bad value); 3 bad input data (unreadable or malformed
-// trace, nothing to integrate); 4 an accuracy check (--max-error-deg,
-// --max-numerical-rad, or the default scenario's targets) failed.
+// Exit status: 0 success; 1 an output file (or standard output) could not be
+// written; 2 bad usage (unknown option, bad or absurd value, an output that
+// is the same file as the input or another output); 3 bad input data
+// (unreadable or malformed trace, implausible time unit, nothing to
+// integrate); 4 an accuracy check (--max-error-deg, --max-numerical-rad, or
+// the default scenario's targets) failed, or a lane went non-finite (NaN).
+// Outputs are written to temporary files and renamed into place only when
+// the run completes (exit 0 or 4).
 #include <unistd.h>  // isatty: the progress line only goes to a terminal
 
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdint>
@@ -29,6 +34,7 @@
 #include "sora/sim/motion.hpp"
 #include "sora/sim_io/chip_path.hpp"
 #include "sora/sim_io/motion_source.hpp"
+#include "sora/sim_io/output_file.hpp"
 #include "sora/sim_io/outputs.hpp"
 #include "sora/sim_io/replay.hpp"
 #include "sora/sim_io/trace_reader.hpp"
@@ -48,6 +54,36 @@ constexpr double pi = 3.14159265358979323846;
 constexpr double deg = pi / 180.0;
 constexpr std::uint64_t default_seed = 0x50A4'2024'0001ULL;  // sora-accuracy's
 
+// Limits on what a run may be asked to generate (bounded work).
+// The fastest output data rate of any supported chip is the ICM-42688-P's
+// 32 kHz (DS-000347 section 14.42); 100 kHz leaves room and stops a typo
+// (1e9) from generating billions of samples.
+constexpr double max_rate_hz = 100e3;
+// gen writes at most 10^7 rows (about 1.5 GB of CSV at 17 digits).
+constexpr double max_gen_samples = 1e7;
+// Rates: 5 x the widest range of any supported gyro (4000 deg/s); a trace
+// beyond it only clips, and far beyond it (1e300) the motion's phase has no
+// precision left and the "truth" stops moving.
+constexpr double max_motion_rate_dps = 20000.0;
+// A gap is a step longer than this multiple of the recording's median
+// spacing (the shared x-io traces' longest step is 5 x their median).
+constexpr double default_gap_factor = 10.0;
+// Plausible median spacings: more than 1 s, or less than 10 us (above any
+// supported chip's 32 kHz), is a unit error (ms under an s header, s under
+// an ms one) until --confirm-time-unit says otherwise.
+constexpr double max_plausible_spacing_s = 1.0;
+constexpr double min_plausible_spacing_s = 1e-5;
+// "Far" beyond the full scale: twice it. A real trace of the chip never
+// exceeds its range; deg/s under a rad/s header is 57 x.
+constexpr double rate_warning_factor = 2.0;
+// --rest-bias: a window at rest has an rms deviation near the gyro's noise,
+// ~1e-3 rad/s (ICM-42688-P: 2.8 mdeg/s/sqrt(Hz) over ~500 Hz, DS-000347
+// Table 1); 0.02 rad/s is ~20 x that. A mean beyond 0.35 rad/s (20 deg/s,
+// the MPU-6050's zero-rate offset tolerance, the widest of the supported
+// chips) is not a bias either.
+constexpr double rest_max_deviation_rad_s = 0.02;
+constexpr double rest_max_mean_rad_s = 0.35;
+
 const char* const main_help =
     "usage: sora-sim                      run the default scenario\n"
     "       sora-sim run --trace FILE [options]\n"
@@ -61,7 +97,7 @@ const char* const main_help =
     "samples; fails (exit 4) if either misses its target.\n"
     "\n"
     "exit status: 0 ok, 1 output not written, 2 bad usage, 3 bad input data,\n"
-    "             4 accuracy check failed\n";
+    "             4 accuracy check failed or a lane went non-finite (NaN)\n";
 
 const char* const run_help =
     "usage: sora-sim run --trace FILE [options]\n"
@@ -89,11 +125,23 @@ const char* const run_help =
     "  --seed N                seed of the chip's noise (default 1)\n"
     "  --every SECONDS         list the error every SECONDS\n"
     "  --strict-duplicates     a duplicated row is an error (default: dropped and counted)\n"
-    "  --csv OUT               write t_s and each integrator's quaternion\n"
-    "  --tum OUT               write the first integrator's trajectory in TUM format\n"
+    "  --repeated-time P       a time repeated with different values: error (default),\n"
+    "                          first, last or average (of the rows of that time)\n"
+    "  --gaps hold|interpolate a step longer than --gap-factor x the median spacing is a\n"
+    "                          gap: hold the attitude across it (default) or integrate it\n"
+    "  --gap-factor F          gap threshold, a multiple of the median spacing (default 10)\n"
+    "  --confirm-time-unit     accept a median spacing over 1 s or under 10 us (otherwise\n"
+    "                          an error: likely ms under an s header or the reverse)\n"
+    "  --csv OUT               write t_s and each integrator's quaternion; t_s is the time\n"
+    "                          since the trace's first sample (s), as the summary prints it\n"
+    "  --tum OUT               write the first integrator's trajectory in TUM format, with\n"
+    "                          absolute timestamps: the trace's own times, in s\n"
     "  --svg OUT               plot error angle and rate over time\n"
+    "                          (outputs appear only when the run completes; none may be the\n"
+    "                          trace or another output)\n"
     "  --max-error-deg D       exit 4 if any integrator's final or max error vs truth > D\n"
     "  --max-numerical-rad R   exit 4 if any integrator's max error vs exact double > R\n"
+    "                          (a lane that goes non-finite is exit 4 in any case)\n"
     "  --progress              show a progress line on stderr (default: only on a terminal)\n";
 
 const char* const gen_help =
@@ -101,12 +149,14 @@ const char* const gen_help =
     "  --motion KIND           constant, coning, random or varied\n"
     "  --out FILE              the trace to write (t_s,gx,gy,gz,qw,qx,qy,qz; rad/s, exact truth)\n"
     "  --duration S            seconds of motion (default 60; varied: at most 1000)\n"
-    "  --rate-hz HZ            sample rate (default 1000)\n"
+    "  --rate-hz HZ            sample rate (default 1000, at most 100000; at most 10^7\n"
+    "                          samples in all)\n"
     "  --seed N                seed of every random choice (default sora-accuracy's)\n"
-    "  --rate-dps X,Y,Z        constant: body rate (default 30,-20,90)\n"
-    "  --half-angle-deg A      coning: cone half-angle (default 5)\n"
-    "  --coning-hz F           coning: coning frequency (default 2)\n"
-    "  --max-rate-dps D        random: largest sum of amplitudes per axis (default 500)\n";
+    "  --rate-dps X,Y,Z        constant: body rate (default 30,-20,90; each at most 20000)\n"
+    "  --half-angle-deg A      coning: cone half-angle, 0..90 (default 5)\n"
+    "  --coning-hz F           coning: coning frequency, at most half --rate-hz (default 2)\n"
+    "  --max-rate-dps D        random: largest sum of amplitudes per axis (default 500,\n"
+    "                          at most 20000)\n";
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "sora-sim: %s (see sora-sim --help)\n", message.c_str());
@@ -122,8 +172,9 @@ bool parse_double(const char* text, double& out) {
 bool parse_u64(const char* text, std::uint64_t& out) {
   char* end = nullptr;
   if (*text == '-') return false;
+  errno = 0;
   out = std::strtoull(text, &end, 0);
-  return end != text && *end == '\0';
+  return end != text && *end == '\0' && errno != ERANGE;  // no silent saturation
 }
 
 bool parse_vec3(const std::string& text, sora::Vec3<double>& out) {
@@ -200,14 +251,14 @@ std::string chip_note(const ChipPathStats& cs) {
 // Returns exit_ok or exit_accuracy, printing each failure to stderr.
 int check_accuracy(const ReplayReport& r, const Checks& c) {
   int code = exit_ok;
+  // Failed updates and non-finite lanes fail whatever checks were asked for.
+  for (const std::string& failure : replay_failures(r)) {
+    std::fprintf(stderr, "sora-sim: accuracy check failed: %s\n", failure.c_str());
+    code = exit_accuracy;
+  }
   for (const LaneReport& l : r.lanes) {
     if (!l.active) continue;
     const char* name = to_string(l.kind);
-    if (l.failed_updates != 0) {
-      std::fprintf(stderr, "sora-sim: accuracy check failed: %s: %" PRIu64 " updates failed (%s)\n",
-                   name, l.failed_updates, sora::to_string(l.first_failure));
-      code = exit_accuracy;
-    }
     if (c.max_error_deg >= 0.0) {
       const double worst = std::fmax(l.vs_truth.final_rad(), l.vs_truth.max_rad()) / deg;
       if (!(worst <= c.max_error_deg)) {
@@ -339,6 +390,9 @@ int run_trace(Args a) {
   double sensitivity = sora::sim::fs2000_sensitivity_lsb_per_dps;
   double full_scale = 2000.0;
   DuplicatePolicy duplicates = DuplicatePolicy::drop;
+  RepeatedTimePolicy repeated = RepeatedTimePolicy::error;
+  double gap_factor = default_gap_factor;
+  bool confirm_time_unit = false;
   std::string csv_out, tum_out, svg_out;
   Checks checks;
   bool force_progress = false;
@@ -385,8 +439,9 @@ int run_trace(Args a) {
       bias_given = true;
     } else if (opt == "--odr") {
       if (!need("a rate in Hz")) return exit_usage;
-      if (!parse_double(v, odr_hz) || !(odr_hz > 0.0)) {
-        return usage_error(std::string("--odr needs a rate > 0, not '") + v + "'");
+      if (!parse_double(v, odr_hz) || !(odr_hz > 0.0) || odr_hz > max_rate_hz) {
+        return usage_error(std::string("--odr needs a rate > 0 and at most 100000 Hz, not '") + v +
+                           "'");
       }
     } else if (opt == "--full-scale-dps") {
       if (!need("a range")) return exit_usage;
@@ -452,6 +507,24 @@ int run_trace(Args a) {
       }
     } else if (opt == "--strict-duplicates") {
       duplicates = DuplicatePolicy::error;
+    } else if (opt == "--repeated-time") {
+      if (!need("error, first, last or average")) return exit_usage;
+      if (!parse_repeated_time_policy(v, repeated)) {
+        return usage_error(std::string("--repeated-time needs error, first, last or average, not '") +
+                           v + "'");
+      }
+    } else if (opt == "--gaps") {
+      if (!need("hold or interpolate")) return exit_usage;
+      if (!parse_gap_policy(v, config.gap_policy)) {
+        return usage_error(std::string("--gaps needs hold or interpolate, not '") + v + "'");
+      }
+    } else if (opt == "--gap-factor") {
+      if (!need("a multiple of the median spacing")) return exit_usage;
+      if (!parse_double(v, gap_factor) || !(gap_factor > 1.0)) {
+        return usage_error(std::string("--gap-factor needs a number > 1, not '") + v + "'");
+      }
+    } else if (opt == "--confirm-time-unit") {
+      confirm_time_unit = true;
     } else if (opt == "--csv") {
       if (!need("a file")) return exit_usage;
       csv_out = v;
@@ -484,6 +557,14 @@ int run_trace(Args a) {
   if (!use_chip && (bus_given || !chip.use_fifo)) {
     return usage_error("--bus and --no-fifo need a chip (not --chip none)");
   }
+  {
+    // Never destroy input: no output may be the trace or another output.
+    std::vector<NamedFile> files{{"--trace", trace, false}};
+    if (!csv_out.empty()) files.push_back({"--csv", csv_out, true});
+    if (!tum_out.empty()) files.push_back({"--tum", tum_out, true});
+    if (!svg_out.empty()) files.push_back({"--svg", svg_out, true});
+    if (std::string why; check_distinct_files(files, why) != Status::ok) return usage_error(why);
+  }
   if (use_chip && chip.chip == ChipKind::mpu6050 && !bus_given) chip.bus = BusKind::i2c;
   chip.full_scale_dps = full_scale;
   chip.odr_hz = odr_hz;
@@ -510,24 +591,78 @@ int run_trace(Args a) {
   };
   std::unique_ptr<GyroPath> gyro_holder;
   if (const int code = make_gyro(gyro_holder); code != exit_ok) return code;
+  const double full_scale_rad_s = 32768.0 * gyro_holder->rad_s_per_lsb();
+  if (bias_given) {
+    if (std::string why; check_bias(config.bias_rad_s, gyro_holder->rad_s_per_lsb(), config.run[0],
+                                    why) != Status::ok) {
+      return usage_error("--bias: " + why);
+    }
+  }
   std::vector<std::string> notes;
 
-  // A source: the file, resampled when --odr is given. Built twice when the
-  // rest bias is estimated (a first pass over the opening rest only), so
-  // memory stays constant however long the trace.
+  // First pass: what the recording is (its own spacing, gaps, rate range),
+  // before anything is integrated. Memory stays constant (SpacingStats).
+  TraceStats recorded;
+  double gap_threshold_s = 0.0;
+  {
+    TraceReader scan;
+    if (scan.open(trace, format, duplicates, repeated) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: %s\n", scan.error().to_string().c_str());
+      return exit_data;
+    }
+    TraceSample s;
+    while (true) {
+      const ReadResult r = scan.next(s);
+      if (r == ReadResult::error) {
+        std::fprintf(stderr, "sora-sim: %s\n", scan.error().to_string().c_str());
+        return exit_data;
+      }
+      if (r == ReadResult::end_of_trace) break;
+    }
+    recorded = scan.stats();
+    const double median = recorded.spacing.median_s();
+    if (recorded.spacing.count() != 0 && !confirm_time_unit &&
+        (median > max_plausible_spacing_s || median < min_plausible_spacing_s)) {
+      const bool slow = median > max_plausible_spacing_s;
+      std::fprintf(stderr,
+                   "sora-sim: %s: the median spacing of the samples is %.6g s (%.6g Hz) under "
+                   "the time column '%s': %s; name the column's unit right (t_s, t_ms, t_us, "
+                   "t_ns) or pass --confirm-time-unit if the recording really is this %s\n",
+                   trace.c_str(), median, 1.0 / median, scan.time_column().c_str(),
+                   slow ? "are the times in ms or us under a header that says s?"
+                        : "are the times in s under a header that says ms, us or ns?",
+                   slow ? "slow" : "fast");
+      return exit_data;
+    }
+    if (recorded.spacing.count() != 0) gap_threshold_s = gap_factor * median;
+    const double span_s = s.t_s;  // the last sample's time since the first
+    if (config.every_s > 0.0 &&
+        span_s / config.every_s > static_cast<double>(ErrorTrack::max_checkpoints)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "--every %g s would list more than %zu checkpoints over the trace's %g s",
+                    config.every_s, ErrorTrack::max_checkpoints, span_s);
+      return usage_error(buf);
+    }
+  }
+
+  // A source: the file, resampled when --odr is given or a chip runs. Built
+  // once per pass (the rest bias is read in a pass of its own), so memory
+  // stays constant however long the trace.
   struct Pipeline {
     TraceReader reader;
     std::unique_ptr<ResampledSource> resampled;
     TraceSource* source = nullptr;
   };
   auto open_pipeline = [&](Pipeline& p) -> int {
-    if (p.reader.open(trace, format, duplicates) != Status::ok) {
+    if (p.reader.open(trace, format, duplicates, repeated) != Status::ok) {
       std::fprintf(stderr, "sora-sim: %s\n", p.reader.error().to_string().c_str());
       return exit_data;
     }
+    p.reader.set_gap_threshold_s(gap_threshold_s);
     p.source = &p.reader;
     if (odr_hz > 0.0) {
-      p.resampled = std::make_unique<ResampledSource>(p.reader, odr_hz);
+      p.resampled = std::make_unique<ResampledSource>(p.reader, odr_hz, config.gap_policy);
       p.source = p.resampled.get();
     }
     return exit_ok;
@@ -541,10 +676,25 @@ int run_trace(Args a) {
     std::unique_ptr<GyroPath> first_gyro;
     if (const int code = make_gyro(first_gyro); code != exit_ok) return code;
     if (estimate_rest_bias(*first.source, *first_gyro, rest_bias_s, bias, error) != Status::ok) {
-      std::fprintf(stderr, "sora-sim: rest bias: %s\n", error.to_string().c_str());
+      if (error.file.empty()) error.file = trace;
+      std::fprintf(stderr, "sora-sim: --rest-bias: %s\n", error.to_string().c_str());
       return exit_data;
     }
     config.bias_rad_s = bias.bias_rad_s();
+    const Vec3d mean = bias.bias_rad_s();
+    const double mean_norm = std::sqrt(mean.x * mean.x + mean.y * mean.y + mean.z * mean.z);
+    if (bias.rms_deviation_rad_s() > rest_max_deviation_rad_s || mean_norm > rest_max_mean_rad_s) {
+      std::fprintf(stderr,
+                   "sora-sim: warning: --rest-bias %g: the window is not at rest: rms rate %.3g "
+                   "rad/s (%.3g rad/s about its mean of |%.3g| rad/s), far above a gyro's noise "
+                   "at rest (~0.001 rad/s); the bias removed is that mean\n",
+                   rest_bias_s, bias.rms_rate_rad_s(), bias.rms_deviation_rad_s(), mean_norm);
+    }
+    if (std::string why; check_bias(config.bias_rad_s, gyro_holder->rad_s_per_lsb(),
+                                    config.run[0], why) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: --rest-bias: %s\n", why.c_str());
+      return exit_data;
+    }
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "  bias: mean of the first %g s (%" PRIu64 " samples, rms deviation %.3g rad/s)",
@@ -569,8 +719,7 @@ int run_trace(Args a) {
     std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
     return exit_output;
   }
-  if (!tum_out.empty() &&
-      tum.open(tum_out, first_lane, pipeline.source->start_time_s(), why) != Status::ok) {
+  if (!tum_out.empty() && tum.open(tum_out, first_lane, why) != Status::ok) {
     std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
     return exit_output;
   }
@@ -593,9 +742,21 @@ int run_trace(Args a) {
     TraceError e = report.error;
     if (e.file.empty()) e.file = trace;
     std::fprintf(stderr, "sora-sim: %s\n", e.to_string().c_str());
-    return exit_data;
+    return exit_data;  // the writers go out of scope uncommitted: no partial files
   }
-  if (csv.close(why) != Status::ok || tum.close(why) != Status::ok) {
+  // The SVG first: if it cannot be written, the other outputs are not put in
+  // place either (all or nothing).
+  OutputFile svg;
+  if (!svg_out.empty()) {
+    const std::string text = render_svg(report, "sora-sim: " + trace);
+    if (svg.open(svg_out, why) != Status::ok) {
+      std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
+      return exit_output;
+    }
+    std::fwrite(text.data(), 1, text.size(), svg.file());
+  }
+  if (csv.close(why) != Status::ok || tum.close(why) != Status::ok ||
+      (!svg_out.empty() && svg.commit(why) != Status::ok)) {
     std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
     return exit_output;
   }
@@ -605,18 +766,41 @@ int run_trace(Args a) {
   }
   const TraceStats& stats = pipeline.reader.stats();
   {
-    char buf[200];
+    char buf[400];
     std::snprintf(buf, sizeof buf,
                   "  rows %" PRIu64 ": %" PRIu64 " duplicated rows dropped, %" PRIu64
                   " samples repeat the previous rates, truth gaps %" PRIu64,
                   stats.data_rows, stats.duplicate_rows, stats.repeated_rates, stats.truth_gaps);
-    notes.insert(notes.begin(), buf);
-  }
-  if (!svg_out.empty()) {
-    if (write_text_file(svg_out, render_svg(report, "sora-sim: " + trace), why) != Status::ok) {
-      std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
-      return exit_output;
+    std::vector<std::string> head{buf};
+    if (stats.repeated_times != 0) {
+      std::snprintf(buf, sizeof buf, "  repeated times: %" PRIu64 " rows merged (--repeated-time %s)",
+                    stats.repeated_times, to_string(repeated));
+      head.emplace_back(buf);
     }
+    std::snprintf(buf, sizeof buf,
+                  "  recorded spacing: min %.6g ms, median %.6g ms, max %.6g ms; gaps (steps > "
+                  "%g x median): %" PRIu64 "%s",
+                  stats.spacing.min_s() * 1e3, stats.spacing.median_s() * 1e3,
+                  stats.spacing.max_s() * 1e3, gap_factor, stats.gaps,
+                  stats.gaps == 0 ? "" : config.gap_policy == GapPolicy::hold
+                                             ? ", attitude held across them (--gaps interpolate fills them)"
+                                             : ", interpolated (--gaps interpolate)");
+    head.emplace_back(buf);
+    if (stats.gaps != 0) {
+      std::snprintf(buf, sizeof buf, "  gap time: %.6g s in all, the longest %.6g s",
+                    stats.gap_time_s, stats.spacing.max_s());
+      head.emplace_back(buf);
+    }
+    notes.insert(notes.begin(), head.begin(), head.end());
+  }
+  if (recorded.max_abs_rate_rad_s > rate_warning_factor * full_scale_rad_s) {
+    std::fprintf(stderr,
+                 "sora-sim: warning: the trace's peak rate, %.4g rad/s (%.4g deg/s), is %.1f x the "
+                 "gyro's full scale (+-%.4g deg/s): %" PRIu64
+                 " samples clipped; are the rates in deg/s under a rad/s header?\n",
+                 recorded.max_abs_rate_rad_s, recorded.max_abs_rate_rad_s / deg,
+                 recorded.max_abs_rate_rad_s / full_scale_rad_s, full_scale_rad_s / deg,
+                 report.clipped_samples);
   }
   std::fputs(format_summary(report, notes).c_str(), stdout);
   if (checks.max_error_deg >= 0.0 && report.exact_vs_truth.count() == 0) {
@@ -669,25 +853,45 @@ int run_gen(Args a) {
       if (!(duration_s > 0.0)) return usage_error("--duration must be > 0");
     } else if (opt == "--rate-hz") {
       if (!number(rate_hz, "a rate in Hz")) return exit_usage;
-      if (!(rate_hz > 0.0)) return usage_error("--rate-hz must be > 0");
+      if (!(rate_hz > 0.0) || rate_hz > max_rate_hz) {
+        return usage_error("--rate-hz must be > 0 and at most 100000");
+      }
     } else if (opt == "--seed") {
       if (!a.value(v) || !parse_u64(v, seed))
-        return usage_error("--seed needs an unsigned integer");
+        return usage_error("--seed needs an unsigned 64-bit integer");
     } else if (opt == "--rate-dps") {
       if (!a.value(v) || !parse_vec3(v, rate_dps)) return usage_error("--rate-dps needs X,Y,Z");
+      for (int i = 0; i < 3; ++i) {
+        if (std::fabs(rate_dps[i]) > max_motion_rate_dps)
+          return usage_error("--rate-dps: each rate at most 20000 deg/s in magnitude");
+      }
     } else if (opt == "--half-angle-deg") {
       if (!number(half_angle_deg, "degrees")) return exit_usage;
+      if (!(half_angle_deg >= 0.0 && half_angle_deg <= 90.0))
+        return usage_error("--half-angle-deg must be in 0..90");
     } else if (opt == "--coning-hz") {
       if (!number(coning_hz, "a frequency")) return exit_usage;
     } else if (opt == "--max-rate-dps") {
       if (!number(max_rate_dps, "deg/s")) return exit_usage;
-      if (!(max_rate_dps > 0.0)) return usage_error("--max-rate-dps must be > 0");
+      if (!(max_rate_dps > 0.0) || max_rate_dps > max_motion_rate_dps)
+        return usage_error("--max-rate-dps must be > 0 and at most 20000");
     } else {
       return usage_error("unknown option '" + opt + "' for gen");
     }
   }
   if (motion.empty()) return usage_error("gen needs --motion constant|coning|random|varied");
   if (out.empty()) return usage_error("gen needs --out FILE");
+  // Above half the sample rate the samples alias: the trace is not the cone.
+  if (!(std::fabs(coning_hz) <= 0.5 * rate_hz)) {
+    return usage_error("--coning-hz must be at most half --rate-hz (the samples would alias)");
+  }
+  if (!(duration_s * rate_hz <= max_gen_samples)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "--duration %g s at --rate-hz %g is %.3g samples: at most %.0f (10^7) per trace",
+                  duration_s, rate_hz, duration_s * rate_hz, max_gen_samples);
+    return usage_error(buf);
+  }
 
   sora::sim::Xoshiro256StarStar rng(seed);
   sora::sim::Scenario scenario(sora::sim::random_attitude(rng));
@@ -729,9 +933,7 @@ int run_gen(Args a) {
   return exit_ok;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int dispatch(int argc, char** argv) {
   if (argc < 2) return run_default();
   const std::string command = argv[1];
   Args a{argc, argv, 1};
@@ -743,4 +945,17 @@ int main(int argc, char** argv) {
   if (command == "gen") return run_gen(a);
   return usage_error("unknown command '" + command +
                      "' (run, gen, or none for the default scenario)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int code = dispatch(argc, argv);
+  // A summary that never reached its reader (> /dev/full, a closed pipe) is
+  // a failed output, not a success.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::fprintf(stderr, "sora-sim: cannot write to standard output: %s\n", std::strerror(errno));
+    return code == exit_ok ? exit_output : code;
+  }
+  return code;
 }

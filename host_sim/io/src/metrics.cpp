@@ -8,22 +8,37 @@ namespace sora::sim_io {
 void ErrorTrack::add(double t_s, double error_rad) {
   stats_.add(error_rad);
   final_t_s_ = t_s;
+  if (std::isnan(error_rad) && nan_count_++ == 0) first_nan_t_s_ = t_s;
   if (stats_.max_rad == error_rad || std::isnan(error_rad)) max_t_s_ = t_s;
   if (every_s_ > 0.0 && t_s >= next_checkpoint_s_) {
-    checkpoints_.push_back({t_s, error_rad});
-    // Next multiple of every_s strictly after t_s, counted from the start
-    // (by index, not by accumulating every_s).
-    const double start = next_checkpoint_s_ - static_cast<double>(checkpoint_index_) * every_s_;
-    while (next_checkpoint_s_ <= t_s) {
-      ++checkpoint_index_;
-      next_checkpoint_s_ = start + static_cast<double>(checkpoint_index_) * every_s_;
+    if (checkpoints_.size() < max_checkpoints) {
+      checkpoints_.push_back({t_s, error_rad});
+    } else {
+      ++dropped_checkpoints_;
     }
+    // Next multiple of every_s strictly after t_s, counted from the start
+    // (by index, not by accumulating every_s), found by one division: a
+    // loop over the skipped multiples spins for a tiny every_s (1e-300).
+    const double start = next_checkpoint_s_ - static_cast<double>(checkpoint_index_) * every_s_;
+    const double k = std::floor((t_s - start) / every_s_) + 1.0;
+    // Beyond 2^53 the index has no integer resolution left: no more checkpoints.
+    constexpr double max_index = 9007199254740992.0;
+    if (!(k <= max_index)) {
+      every_s_ = 0.0;
+      return;
+    }
+    checkpoint_index_ = static_cast<std::uint64_t>(k);
+    next_checkpoint_s_ = start + k * every_s_;
+    // Rounding can leave the product at or below t_s: the next time is then
+    // the next representable one, so the checkpoints still advance.
+    if (!(next_checkpoint_s_ > t_s)) next_checkpoint_s_ = std::nextafter(t_s, INFINITY);
   }
 }
 
 bool RestBiasEstimator::add(double t_s, const Vec3d& rate_rad_s) {
   if (!(t_s < rest_s_)) return false;
   ++count_;
+  last_t_s_ = t_s;
   sum_ = sum_ + rate_rad_s;
   for (int a = 0; a < 3; ++a) sum_sq_[a] += rate_rad_s[a] * rate_rad_s[a];
   return true;
@@ -41,6 +56,16 @@ double RestBiasEstimator::rms_deviation_rad_s() const {
   double var = 0.0;
   for (int a = 0; a < 3; ++a) var += sum_sq_[a] / n - m[a] * m[a];
   return var > 0.0 ? std::sqrt(var) : 0.0;
+}
+
+}  // namespace sora::sim_io
+
+namespace sora::sim_io {
+
+double RestBiasEstimator::rms_rate_rad_s() const {
+  if (count_ == 0) return 0.0;
+  const double ms = (sum_sq_[0] + sum_sq_[1] + sum_sq_[2]) / static_cast<double>(count_);
+  return std::sqrt(ms);
 }
 
 }  // namespace sora::sim_io

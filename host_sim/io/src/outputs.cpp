@@ -12,24 +12,6 @@ namespace {
 
 constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
 
-std::FILE* open_for_write(const std::string& path, std::string& why) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) why = path + ": cannot create: " + std::strerror(errno);
-  return f;
-}
-
-Status finish(std::FILE*& f, const std::string& path, std::string& why) {
-  if (f == nullptr) return Status::ok;
-  const bool bad = std::ferror(f) != 0;
-  const bool close_failed = std::fclose(f) != 0;
-  f = nullptr;
-  if (bad || close_failed) {
-    why = path + ": write failed";
-    return Status::unavailable;
-  }
-  return Status::ok;
-}
-
 std::string fmt(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
@@ -63,73 +45,65 @@ std::string xml_escape(const std::string& s) {
 
 // ---------------------------------------------------------------------------
 
-TrajectoryCsvWriter::~TrajectoryCsvWriter() {
-  if (f_ != nullptr) std::fclose(f_);
-}
-
 Status TrajectoryCsvWriter::open(const std::string& path,
                                  const std::array<bool, integrator_kinds>& active,
                                  std::string& why) {
-  path_ = path;
   active_ = active;
-  f_ = open_for_write(path, why);
-  if (f_ == nullptr) return Status::unavailable;
-  std::fputs("t_s", f_);
+  if (out_.open(path, why) != Status::ok) return Status::unavailable;
+  std::FILE* f = out_.file();
+  std::fputs("t_s", f);
   for (std::size_t i = 0; i < integrator_kinds; ++i) {
     if (!active_[i]) continue;
     const char* n = to_string(static_cast<IntegratorKind>(i));
-    std::fprintf(f_, ",%s_qw,%s_qx,%s_qy,%s_qz", n, n, n, n);
+    std::fprintf(f, ",%s_qw,%s_qx,%s_qy,%s_qz", n, n, n, n);
   }
-  std::fputc('\n', f_);
+  std::fputc('\n', f);
   return Status::ok;
 }
 
 void TrajectoryCsvWriter::write(const ReplayStep& step) {
-  if (f_ == nullptr || step.attitudes == nullptr) return;
-  std::fprintf(f_, "%.9f", step.t_s);
+  std::FILE* f = out_.file();
+  if (f == nullptr || step.attitudes == nullptr) return;
+  std::fprintf(f, "%.9f", step.t_s);
   for (std::size_t i = 0; i < integrator_kinds; ++i) {
     if (!active_[i]) continue;
     const Quatd& q = (*step.attitudes)[i];
-    std::fprintf(f_, ",%.10f,%.10f,%.10f,%.10f", q.w, q.x, q.y, q.z);
+    std::fprintf(f, ",%.10f,%.10f,%.10f,%.10f", q.w, q.x, q.y, q.z);
   }
-  std::fputc('\n', f_);
+  std::fputc('\n', f);
 }
 
 Status TrajectoryCsvWriter::close(std::string& why) {
-  return finish(f_, path_, why);
+  if (out_.file() == nullptr) return Status::ok;  // never opened
+  return out_.commit(why);
 }
 
-TumWriter::~TumWriter() {
-  if (f_ != nullptr) std::fclose(f_);
-}
-
-Status TumWriter::open(const std::string& path, IntegratorKind lane, double start_time_s,
-                       std::string& why) {
-  path_ = path;
+Status TumWriter::open(const std::string& path, IntegratorKind lane, std::string& why) {
   lane_ = lane;
-  start_time_s_ = start_time_s;
-  f_ = open_for_write(path, why);
-  if (f_ == nullptr) return Status::unavailable;
-  std::fprintf(f_, "# sora-sim %s integrator: timestamp tx ty tz qx qy qz qw\n", to_string(lane));
+  if (out_.open(path, why) != Status::ok) return Status::unavailable;
+  std::fprintf(out_.file(), "# sora-sim %s integrator: timestamp tx ty tz qx qy qz qw\n",
+               to_string(lane));
   return Status::ok;
 }
 
 void TumWriter::write(const ReplayStep& step) {
-  if (f_ == nullptr || step.attitudes == nullptr) return;
+  std::FILE* f = out_.file();
+  if (f == nullptr || step.attitudes == nullptr) return;
   const Quatd& q = (*step.attitudes)[static_cast<std::size_t>(lane_)];
-  std::fprintf(f_, "%.9f 0 0 0 %.10f %.10f %.10f %.10f\n", start_time_s_ + step.t_s, q.x, q.y, q.z,
-               q.w);
+  std::fprintf(f, "%.9f 0 0 0 %.10f %.10f %.10f %.10f\n", step.start_time_s + step.t_s, q.x, q.y,
+               q.z, q.w);
 }
 
 Status TumWriter::close(std::string& why) {
-  return finish(f_, path_, why);
+  if (out_.file() == nullptr) return Status::ok;  // never opened
+  return out_.commit(why);
 }
 
 Status write_text_file(const std::string& path, const std::string& text, std::string& why) {
-  std::FILE* f = open_for_write(path, why);
-  if (f == nullptr) return Status::unavailable;
-  std::fwrite(text.data(), 1, text.size(), f);
-  return finish(f, path, why);
+  OutputFile out;
+  if (out.open(path, why) != Status::ok) return Status::unavailable;
+  std::fwrite(text.data(), 1, text.size(), out.file());
+  return out.commit(why);
 }
 
 // ---------------------------------------------------------------------------
@@ -190,7 +164,12 @@ void panel(std::string& svg, double top, double height, const std::string& title
   svg += "<rect x=\"" + fmt("%.1f", left) + "\" y=\"" + fmt("%.1f", top) + "\" width=\"" +
          fmt("%.1f", width) + "\" height=\"" + fmt("%.1f", height) +
          "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (double v = y_min; v <= y_max + ystep * 0.5; v += ystep) {
+  // Ticks by integer index (a float counter stops advancing where ystep is
+  // below the resolution of v, t ~ 1e17), and at most max_ticks of them.
+  constexpr int max_ticks = 50;
+  for (int k = 0; k <= max_ticks; ++k) {
+    const double v = y_min + k * ystep;
+    if (!(v <= y_max + ystep * 0.5)) break;
     const double y = py(v);
     svg += "<line x1=\"" + fmt("%.1f", left) + "\" y1=\"" + fmt("%.1f", y) + "\" x2=\"" +
            fmt("%.1f", left + width) + "\" y2=\"" + fmt("%.1f", y) +
@@ -199,7 +178,10 @@ void panel(std::string& svg, double top, double height, const std::string& title
            fmt("%.4g", std::fabs(v) < ystep * 1e-9 ? 0.0 : v) + "</text>\n";
   }
   const double tstep = tick_step(t1 - t0, 10);
-  for (double v = std::ceil(t0 / tstep) * tstep; v <= t1 + tstep * 1e-9; v += tstep) {
+  const double tfirst = std::ceil(t0 / tstep) * tstep;
+  for (int k = 0; k <= max_ticks; ++k) {
+    const double v = tfirst + k * tstep;
+    if (!(v <= t1 + tstep * 1e-9)) break;
     const double x = px(v);
     svg += "<line x1=\"" + fmt("%.1f", x) + "\" y1=\"" + fmt("%.1f", top) + "\" x2=\"" +
            fmt("%.1f", x) + "\" y2=\"" + fmt("%.1f", top + height) +
@@ -342,6 +324,10 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
       "%" PRIu64,
       r.nominal_dt_s * 1e3, r.min_dt_s * 1e3, r.max_dt_s * 1e3, r.peak_rate_rad_s * rad_to_deg,
       r.rotation_rad * rad_to_deg, r.clipped_samples);
+  if (r.gap_steps != 0) {
+    line("  gaps held: %" PRIu64 " steps over %.6g s not integrated (attitude kept across them)",
+         r.gap_steps, r.gap_time_s);
+  }
   if (!(r.bias_rad_s == Vec3d{})) {
     line("  bias removed: [%.6g, %.6g, %.6g] rad/s", r.bias_rad_s.x, r.bias_rad_s.y,
          r.bias_rad_s.z);
@@ -371,6 +357,7 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
                     sora::to_string(l.first_failure));
       s += buf;
     }
+    if (l.vs_exact.nan_count() + l.vs_truth.nan_count() != 0) s += "  NON-FINITE";
     s += '\n';
   }
   if (truth) {
@@ -423,8 +410,9 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
 Status write_trace_csv(TraceSource& source, const std::string& path, std::uint64_t& rows,
                        std::string& why) {
   rows = 0;
-  std::FILE* f = open_for_write(path, why);
-  if (f == nullptr) return Status::unavailable;
+  OutputFile out;
+  if (out.open(path, why) != Status::ok) return Status::unavailable;
+  std::FILE* f = out.file();
   const bool truth = source.has_truth_columns();
   std::fputs(truth ? "t_s,gx,gy,gz,qw,qx,qy,qz\n" : "t_s,gx,gy,gz\n", f);
   TraceSample s;
@@ -433,8 +421,7 @@ Status write_trace_csv(TraceSource& source, const std::string& path, std::uint64
     if (r == ReadResult::end_of_trace) break;
     if (r == ReadResult::error) {
       why = source.error().to_string();
-      std::fclose(f);
-      return Status::invalid_argument;
+      return Status::invalid_argument;  // `out` removes the partial file
     }
     std::fprintf(f, "%.17g,%.17g,%.17g,%.17g", s.t_s, s.rate_rad_s.x, s.rate_rad_s.y,
                  s.rate_rad_s.z);
@@ -448,7 +435,7 @@ Status write_trace_csv(TraceSource& source, const std::string& path, std::uint64
     std::fputc('\n', f);
     ++rows;
   }
-  return finish(f, path, why);
+  return out.commit(why);
 }
 
 }  // namespace sora::sim_io

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
@@ -50,6 +52,20 @@ Quatd nlerp(const Quatd& a, const Quatd& b, double f) {
 
 }  // namespace
 
+const char* to_string(GapPolicy policy) {
+  return policy == GapPolicy::hold ? "hold" : "interpolate";
+}
+
+bool parse_gap_policy(const std::string& name, GapPolicy& out) {
+  for (const GapPolicy p : {GapPolicy::hold, GapPolicy::interpolate}) {
+    if (name == to_string(p)) {
+      out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
 const char* to_string(IntegratorKind kind) {
   switch (kind) {
     case IntegratorKind::fixed:
@@ -72,6 +88,13 @@ std::string QuantizerPath::description() const {
 
 // ---------------------------------------------------------------------------
 
+ReadResult ResampledSource::fail(const std::string& message) {
+  error_ = source_.where();
+  error_.message = message;
+  ended_ = true;
+  return ReadResult::error;
+}
+
 ReadResult ResampledSource::next(TraceSample& out) {
   if (ended_) return ReadResult::end_of_trace;
   if (!(odr_hz_ > 0.0) || !std::isfinite(odr_hz_)) {
@@ -83,6 +106,13 @@ ReadResult ResampledSource::next(TraceSample& out) {
     if (r == ReadResult::error) error_ = source_.error();
     return r;
   };
+  if (returned_ >= max_samples_) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "resampling to %.6g Hz: more than %llu samples (the cap on generated samples)",
+                  odr_hz_, static_cast<unsigned long long>(max_samples_));
+    return fail(buf);
+  }
   if (!started_) {
     started_ = true;
     ReadResult r = pull(a_);
@@ -96,11 +126,12 @@ ReadResult ResampledSource::next(TraceSample& out) {
     if (r == ReadResult::end_of_trace) {
       ended_ = true;  // a single sample: it is its own resampling
       out = a_;
+      ++returned_;
       return ReadResult::sample;
     }
   }
-  // By index from the first sample's time, never accumulated.
-  const double t = t0_ + static_cast<double>(n_) / odr_hz_;
+  // By index from the grid's start, never accumulated.
+  double t = t0_ + static_cast<double>(n_) / odr_hz_;
   while (t > b_.t_s) {
     a_ = b_;
     const ReadResult r = pull(b_);
@@ -110,12 +141,32 @@ ReadResult ResampledSource::next(TraceSample& out) {
       return r;
     }
   }
+  if (gaps_ == GapPolicy::hold && b_.after_gap && t > a_.t_s) {
+    // Nothing inside the gap: the sample after it as it is, and a new grid.
+    t0_ = b_.t_s;
+    n_ = 1;
+    out = b_;
+    last_t_s_ = b_.t_s;
+    ++returned_;
+    return ReadResult::sample;
+  }
+  if (returned_ != 0 && !(t > last_t_s_)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "resampling to %.6g Hz: time no longer advances at t = %.17g s (a step of "
+                  "%.3g s is below the resolution of a double there)",
+                  odr_hz_, t, 1.0 / odr_hz_);
+    return fail(buf);
+  }
   const double f = (t - a_.t_s) / (b_.t_s - a_.t_s);
   out.t_s = t;
   out.rate_rad_s = a_.rate_rad_s + f * (b_.rate_rad_s - a_.rate_rad_s);
   out.has_truth = a_.has_truth && b_.has_truth;
   out.truth = out.has_truth ? nlerp(a_.truth, b_.truth, f) : Quatd::identity();
+  out.after_gap = false;
+  last_t_s_ = t;
   ++n_;
+  ++returned_;
   return ReadResult::sample;
 }
 
@@ -159,17 +210,25 @@ Status estimate_rest_bias(TraceSource& source, GyroPath& gyro, double rest_s,
     GyroReading reading;
     const Status st = gyro.read(s, reading);
     if (st != Status::ok && st != Status::data_loss) {
-      error = {"", 0, 0, std::string("gyro path failed: ") + sora::to_string(st)};
+      error = source.where();
+      error.message = std::string("gyro path failed: ") + sora::to_string(st);
       return st;
     }
     const Vec3d rate{k * reading.counts[0], k * reading.counts[1], k * reading.counts[2]};
-    if (!out.add(s.t_s, rate)) break;
+    if (!out.add(s.t_s, rate)) break;  // the first sample after the period
   }
+  if (out.count() != 0 && out.last_t_s() < s.t_s) return Status::ok;
   if (out.count() == 0) {
     error = {"", 0, 0, "no sample in the rest period"};
     return Status::failed_precondition;
   }
-  return Status::ok;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "the rest period (%.6g s) is longer than the trace (%.6g s from the first "
+                "sample to the last)",
+                rest_s, out.last_t_s());
+  error = {"", 0, 0, buf};
+  return Status::failed_precondition;
 }
 
 namespace {
@@ -223,6 +282,60 @@ class ExactLane {
 
 }  // namespace
 
+Status check_bias(const Vec3d& bias_rad_s, double rad_s_per_lsb, bool fixed_lane,
+                  std::string& why) {
+  const double full_scale_rad_s = 32768.0 * rad_s_per_lsb;
+  // RateQ's range, less one LSB of it: 128 itself does not fit.
+  const double rate_q_max = 128.0 - 1.0 / (1 << 24);
+  for (int a = 0; a < 3; ++a) {
+    const double b = std::fabs(bias_rad_s[a]);
+    char buf[240];
+    if (!std::isfinite(b) || b > full_scale_rad_s) {
+      std::snprintf(buf, sizeof buf,
+                    "bias %.6g rad/s about %c is beyond the gyro's full scale (%.4g rad/s)",
+                    bias_rad_s[a], "xyz"[a], full_scale_rad_s);
+      why = buf;
+      return Status::invalid_argument;
+    }
+    if (fixed_lane && b + full_scale_rad_s > rate_q_max) {
+      std::snprintf(buf, sizeof buf,
+                    "bias %.6g rad/s about %c plus the full scale (%.4g rad/s) is beyond the "
+                    "fixed lane's rate range (+-128 rad/s, Q8.24): it would saturate",
+                    bias_rad_s[a], "xyz"[a], full_scale_rad_s);
+      why = buf;
+      return Status::invalid_argument;
+    }
+  }
+  return Status::ok;
+}
+
+std::vector<std::string> replay_failures(const ReplayReport& r) {
+  std::vector<std::string> out;
+  char buf[200];
+  for (const LaneReport& l : r.lanes) {
+    if (!l.active) continue;
+    const char* name = to_string(l.kind);
+    if (l.failed_updates != 0) {
+      std::snprintf(buf, sizeof buf, "%s: %llu updates failed (%s)", name,
+                    static_cast<unsigned long long>(l.failed_updates),
+                    sora::to_string(l.first_failure));
+      out.emplace_back(buf);
+    }
+    const Quatd& q = l.final_attitude;
+    const bool finite_q =
+        std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+    const std::uint64_t nans = l.vs_exact.nan_count() + l.vs_truth.nan_count();
+    if (nans != 0 || !finite_q) {
+      double from = r.t_end_s;
+      if (l.vs_exact.nan_count() != 0) from = l.vs_exact.first_nan_t_s();
+      if (l.vs_truth.nan_count() != 0) from = std::fmin(from, l.vs_truth.first_nan_t_s());
+      std::snprintf(buf, sizeof buf, "%s: non-finite attitude (NaN) from t = %.6g s", name, from);
+      out.emplace_back(buf);
+    }
+  }
+  return out;
+}
+
 Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
                   ReplayReport& report, const ReplayHooks& hooks) {
   report = ReplayReport{};
@@ -230,10 +343,17 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
   report.source = source.description();
   report.gyro = gyro.description();
   report.has_truth = source.has_truth_columns();
-  report.start_time_s = source.start_time_s();
   report.bias_rad_s = config.bias_rad_s;
   const bool has_bias = !(config.bias_rad_s == Vec3d{});
   const double lsb = gyro.rad_s_per_lsb();
+  if (std::string why; check_bias(config.bias_rad_s, lsb, config.run[0], why) != Status::ok) {
+    report.error = {"", 0, 0, why};
+    return Status::invalid_argument;
+  }
+  auto fail_at = [&](const std::string& message) {
+    report.error = source.where();
+    report.error.message = message;
+  };
 
   SoraIntegratorFixed fixed;
   SoraIntegrator<float> f32;
@@ -260,6 +380,7 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     if (!hooks.on_step) return;
     ReplayStep step;
     step.t_s = t_s;
+    step.start_time_s = report.start_time_s;
     step.attitudes = &attitudes;
     step.active = &active;
     step.exact = exact.orientation();
@@ -285,6 +406,8 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
         continue;
       }
       started = true;
+      // Only now known: a reader learns its first time from its first row.
+      report.start_time_s = source.start_time_s();
       report.started_from_truth = config.start_from_truth;
       const Quatd q0 = config.start_from_truth ? s.truth : Quatd::identity();
       fixed.reset_to(q0);
@@ -303,10 +426,15 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     } else {
       const double dt = s.t_s - pending.t_s;
       if (!(dt > 0.0) || !std::isfinite(dt)) {
-        report.error = {"", 0, 0, "samples not increasing in time"};
+        fail_at("samples not increasing in time");
         return Status::invalid_argument;
       }
-      if (report.steps == 0) {
+      const bool hold = s.after_gap && config.gap_policy == GapPolicy::hold;
+      if (hold) {
+        ++report.gap_steps;
+        report.gap_time_s += dt;
+      }
+      if (!hold && report.steps == 0) {
         report.nominal_dt_s = dt;
         report.min_dt_s = dt;
         const double k = lsb * dt;
@@ -320,8 +448,8 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
           return Status::failed_precondition;
         }
       }
-      if (dt < report.min_dt_s) report.min_dt_s = dt;
-      if (dt > report.max_dt_s) report.max_dt_s = dt;
+      if (!hold && dt < report.min_dt_s) report.min_dt_s = dt;
+      if (!hold && dt > report.max_dt_s) report.max_dt_s = dt;
       const bool raw_path = !has_bias && std::fabs(dt - report.nominal_dt_s) <=
                                              config.dt_tolerance * report.nominal_dt_s;
 
@@ -335,15 +463,17 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
           ++lane.failed_updates;
         }
       };
-      run_lane(0, fixed);
-      run_lane(1, f32);
-      run_lane(2, f64);
-      if (exact.update(pending_rate, dt) == Status::ok) {
-        report.rotation_rad += dt * host_norm(pending_rate);
+      if (!hold) {  // across a held gap every lane, and the exact one, keeps its attitude
+        run_lane(0, fixed);
+        run_lane(1, f32);
+        run_lane(2, f64);
+        if (exact.update(pending_rate, dt) == Status::ok) {
+          report.rotation_rad += dt * host_norm(pending_rate);
+        }
+        ++report.steps;
+        read_attitudes();
       }
-      ++report.steps;
       report.t_end_s = s.t_s;
-      read_attitudes();
 
       PlotPoint p;
       p.t_s = s.t_s;
@@ -378,7 +508,7 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     if (st == Status::data_loss) {
       ++report.clipped_samples;
     } else if (st != Status::ok) {
-      report.error = {"", 0, 0, std::string("gyro path failed: ") + sora::to_string(st)};
+      fail_at(std::string("gyro path failed: ") + sora::to_string(st));
       return st;
     }
     pending_rate = Vec3d{lsb * pending_reading.counts[0], lsb * pending_reading.counts[1],

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "sora/sim_io/trace_reader.hpp"
 
+#include <sys/stat.h>
+
 #include <charconv>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include <cerrno>
@@ -21,6 +25,14 @@ std::string lower(const std::string& s) {
     if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   }
   return out;
+}
+
+// A field as quoted in a message: at most 32 characters, so a 10 MB field
+// does not become a 10 MB message.
+std::string shown(const std::string& field) {
+  constexpr std::size_t max_chars = 32;
+  if (field.size() <= max_chars) return field;
+  return field.substr(0, max_chars) + "... (" + std::to_string(field.size()) + " characters)";
 }
 
 bool is_space(char c) {
@@ -156,7 +168,7 @@ bool parse_double(const std::string& field, double& value, std::string& why) {
   errno = 0;
   value = std::strtod(begin, &end);
   if (end == begin || *end != '\0') {
-    why = "not a number: '" + field + "'";
+    why = "not a number: '" + shown(field) + "'";
     return false;
   }
   return true;
@@ -213,6 +225,45 @@ bool parse_trace_format(const std::string& name, TraceFormat& out) {
   return false;
 }
 
+const char* to_string(RepeatedTimePolicy policy) {
+  switch (policy) {
+    case RepeatedTimePolicy::error:
+      return "error";
+    case RepeatedTimePolicy::keep_first:
+      return "first";
+    case RepeatedTimePolicy::keep_last:
+      return "last";
+    case RepeatedTimePolicy::average:
+      return "average";
+  }
+  return "unknown";
+}
+
+bool parse_repeated_time_policy(const std::string& name, RepeatedTimePolicy& out) {
+  for (const RepeatedTimePolicy p : {RepeatedTimePolicy::error, RepeatedTimePolicy::keep_first,
+                                     RepeatedTimePolicy::keep_last, RepeatedTimePolicy::average}) {
+    if (name == to_string(p)) {
+      out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+double TraceReader::time_unit_s() const {
+  switch (time_unit_) {
+    case TimeUnit::s:
+      return 1.0;
+    case TimeUnit::ms:
+      return 1e-3;
+    case TimeUnit::us:
+      return 1e-6;
+    case TimeUnit::ns:
+      return 1e-9;
+  }
+  return 1.0;
+}
+
 Status TraceReader::fail_header(std::uint32_t column, const std::string& message) {
   error_ = {path_, line_no_, column, message};
   failed_ = true;
@@ -225,29 +276,68 @@ ReadResult TraceReader::fail_row(std::uint32_t column, const std::string& messag
   return ReadResult::error;
 }
 
-Status TraceReader::open(const std::string& path, TraceFormat format, DuplicatePolicy duplicates) {
-  if (in_.is_open() || failed_) {
+Status TraceReader::open(const std::string& path, TraceFormat format, DuplicatePolicy duplicates,
+                         RepeatedTimePolicy repeated) {
+  if (in_ || failed_) {
     error_ = {path, 0, 0, "a TraceReader opens one trace only"};
     return Status::failed_precondition;
   }
   path_ = path;
-  duplicates_ = duplicates;
-  in_.open(path, std::ios::binary);
-  if (!in_) {
+  // What the path is, before opening it: a directory opens as an empty
+  // stream, and a pipe or device cannot be read twice (sora-sim reads a
+  // trace once to measure it, once to replay it).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a pipe (FIFO)"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                                              : "not a regular file";
+    error_ = {path_, 0, 0,
+              std::string("is ") + what +
+                  ", not a trace file (a trace is read from a regular file; save it to one first)"};
+    failed_ = true;
+    return Status::invalid_argument;
+  }
+  auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*file) {
     error_ = {path_, 0, 0, std::string("cannot open: ") + std::strerror(errno)};
     failed_ = true;
     return Status::unavailable;
   }
-  in_.seekg(0, std::ios::end);
-  const std::streamoff size = in_.tellg();
+  file->seekg(0, std::ios::end);
+  const std::streamoff size = file->tellg();
   file_bytes_ = size > 0 ? static_cast<std::uint64_t>(size) : 0;
-  in_.seekg(0, std::ios::beg);
+  file->seekg(0, std::ios::beg);
+  in_ = std::move(file);
+  return start(format, duplicates, repeated);
+}
 
+Status TraceReader::open_buffer(std::string text, const std::string& name, TraceFormat format,
+                                DuplicatePolicy duplicates, RepeatedTimePolicy repeated) {
+  if (in_ || failed_) {
+    error_ = {name, 0, 0, "a TraceReader opens one trace only"};
+    return Status::failed_precondition;
+  }
+  path_ = name;
+  file_bytes_ = text.size();
+  in_ = std::make_unique<std::istringstream>(std::move(text), std::ios::binary);
+  return start(format, duplicates, repeated);
+}
+
+Status TraceReader::start(TraceFormat format, DuplicatePolicy duplicates,
+                          RepeatedTimePolicy repeated) {
+  duplicates_ = duplicates;
+  repeated_ = repeated;
   line_no_ = 1;
-  if (!std::getline(in_, line_)) return fail_header(0, "empty file: no header line");
+  if (!std::getline(*in_, line_)) return fail_header(0, "empty file: no header line");
   bytes_read_ = line_.size() + 1;
   if (!line_.empty() && line_.back() == '\r') line_.pop_back();
   if (line_.compare(0, 3, "\xEF\xBB\xBF") == 0) line_.erase(0, 3);  // UTF-8 byte order mark
+  if (line_.find('\0') != std::string::npos) {
+    return fail_header(0, "NUL byte in the header (binary data, not a text trace)");
+  }
   if (is_blank(line_)) return fail_header(0, "empty header line");
 
   format_ = format;
@@ -279,7 +369,7 @@ Status TraceReader::parse_header(const std::string& line) {
     std::string unit;
     if (name.empty()) continue;  // unnamed extra column: ignored like any other
     if (match_base(name, layout.time_bases, unit)) {
-      if (time_col_ >= 0) return fail_header(column, "second time column '" + fields_[i] + "'");
+      if (time_col_ >= 0) return fail_header(column, "second time column '" + shown(fields_[i]) + "'");
       if (unit == "s") {
         time_unit_ = TimeUnit::s;
       } else if (unit == "ms") {
@@ -289,20 +379,21 @@ Status TraceReader::parse_header(const std::string& line) {
       } else if (unit == "ns") {
         time_unit_ = TimeUnit::ns;
       } else if (unit.empty()) {
-        return fail_header(column, "time column '" + fields_[i] +
+        return fail_header(column, "time column '" + shown(fields_[i]) +
                                        "' has no unit (name it e.g. t_s, t_ms, t_us or t_ns)");
       } else {
-        return fail_header(column, "time column '" + fields_[i] + "': unknown unit '" + unit +
+        return fail_header(column, "time column '" + shown(fields_[i]) + "': unknown unit '" + shown(unit) +
                                        "' (known: s, ms, us, ns)");
       }
       time_col_ = col;
+      time_header_ = fields_[i];
       continue;
     }
     bool matched = false;
     for (int a = 0; a < 3 && !matched; ++a) {
       if (!match_base(name, layout.rate_bases[a], unit)) continue;
       matched = true;
-      if (rate_col_[a] >= 0) return fail_header(column, "second rate column '" + fields_[i] + "'");
+      if (rate_col_[a] >= 0) return fail_header(column, "second rate column '" + shown(fields_[i]) + "'");
       double scale = 0.0;
       if (unit.empty() || unit == "rad_s" || unit == "rad/s" || unit == "rads" ||
           unit == "rad s^-1") {
@@ -310,7 +401,7 @@ Status TraceReader::parse_header(const std::string& line) {
       } else if (unit == "dps" || unit == "deg_s" || unit == "deg/s" || unit == "\xC2\xB0/s") {
         scale = deg_to_rad;
       } else {
-        return fail_header(column, "rate column '" + fields_[i] + "': unknown unit '" + unit +
+        return fail_header(column, "rate column '" + shown(fields_[i]) + "': unknown unit '" + shown(unit) +
                                        "' (known: rad/s, deg/s)");
       }
       rate_col_[a] = col;
@@ -320,7 +411,7 @@ Status TraceReader::parse_header(const std::string& line) {
     for (int j = 0; j < 4; ++j) {
       if (name != truth_names[j]) continue;
       if (truth_col_[j] >= 0)
-        return fail_header(column, "second truth column '" + fields_[i] + "'");
+        return fail_header(column, "second truth column '" + shown(fields_[i]) + "'");
       truth_col_[j] = col;
     }
   }
@@ -348,18 +439,10 @@ Status TraceReader::parse_header(const std::string& line) {
   return Status::ok;
 }
 
-ReadResult TraceReader::next(TraceSample& out) {
-  if (failed_) return ReadResult::error;
-  if (!in_.is_open()) return fail_row(0, "trace not opened");
+ReadResult TraceReader::read_row(TraceSample& row) {
   std::uint64_t blank_line = 0;
   while (true) {
-    if (!std::getline(in_, line_)) {
-      if (stats_.samples == 0 && stats_.duplicate_rows == 0) {
-        line_no_ = 2;  // where the first row should have been
-        return fail_row(0, "no data: the trace has a header and no rows");
-      }
-      return ReadResult::end_of_trace;
-    }
+    if (!std::getline(*in_, line_)) return ReadResult::end_of_trace;
     ++line_no_;
     bytes_read_ += line_.size() + 1;
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
@@ -369,20 +452,159 @@ ReadResult TraceReader::next(TraceSample& out) {
     }
     if (blank_line != 0) {
       line_no_ = blank_line;
-      return fail_row(0, "empty line inside the data");
+      return fail_row(1, "empty line inside the data");
+    }
+    const std::size_t nul = line_.find('\0');
+    if (nul != std::string::npos) {
+      std::uint32_t column = 1;
+      for (std::size_t i = 0; i < nul; ++i) column += line_[i] == ',' ? 1u : 0u;
+      return fail_row(column, "NUL byte in the field (binary data, not a text trace)");
     }
     ++stats_.data_rows;
     if (have_first_ && line_ == previous_line_) {
       if (duplicates_ == DuplicatePolicy::error) {
-        return fail_row(0, "duplicated row (same time and values as the previous row)");
+        return fail_row(1, "duplicated row (same time and values as the previous row)");
       }
       ++stats_.duplicate_rows;
       continue;
     }
-    const ReadResult r = parse_row(out);
+    const ReadResult r = parse_row(row);
     if (r == ReadResult::sample) previous_line_.swap(line_);
     return r;
   }
+}
+
+ReadResult TraceReader::next(TraceSample& out) {
+  if (failed_) return ReadResult::error;
+  if (!in_) return fail_row(0, "trace not opened");
+  const bool lookahead =
+      repeated_ == RepeatedTimePolicy::keep_last || repeated_ == RepeatedTimePolicy::average;
+  while (true) {
+    const ReadResult r = read_row(row_);
+    if (r == ReadResult::error) return r;
+    if (r == ReadResult::end_of_trace) {
+      if (have_pending_) {
+        have_pending_ = false;
+        emit(out);
+        return ReadResult::sample;
+      }
+      if (stats_.samples == 0) {
+        line_no_ = 2;  // where the first row should have been
+        return fail_row(0, "no data: the trace has a header and no rows");
+      }
+      return ReadResult::end_of_trace;
+    }
+    const auto time_column = static_cast<std::uint32_t>(time_col_ + 1);
+    if (stats_.samples != 0) {
+      const double dt = row_.t_s - previous_t_s_;
+      if (dt < 0.0) {
+        return fail_row(time_column, "time goes backwards: " + format_double(row_.t_s) +
+                                         " s since the start, after " +
+                                         format_double(previous_t_s_) + " s");
+      }
+      if (dt == 0.0) {
+        if (repeated_ == RepeatedTimePolicy::error) {
+          return fail_row(time_column,
+                          "time does not advance (same time as the previous row, different "
+                          "values); --repeated-time first|last|average keeps the first row, the "
+                          "last, or their mean");
+        }
+        ++stats_.repeated_times;
+        if (lookahead) merge(row_);
+        continue;  // keep_first: the row is dropped, counted
+      }
+    }
+    accept(row_);
+    if (!lookahead) {
+      pending_ = row_;
+      pending_line_ = line_no_;
+      emit(out);
+      return ReadResult::sample;
+    }
+    const bool had = have_pending_;
+    if (had) emit(out);  // the previous time is complete: no more rows for it
+    pending_ = row_;
+    pending_line_ = line_no_;
+    pending_rows_ = 1;
+    pending_truths_ = row_.has_truth ? 1 : 0;
+    rate_sum_ = row_.rate_rad_s;
+    truth_sum_ = row_.has_truth ? row_.truth : Quatd{0.0, 0.0, 0.0, 0.0};
+    have_pending_ = true;
+    if (!had) continue;
+    return ReadResult::sample;
+  }
+}
+
+// A row with a new time: spacing, gaps and order state (the values may still
+// change by merging, with keep_last / average).
+void TraceReader::accept(TraceSample& row) {
+  row.after_gap = false;
+  if (stats_.samples != 0) {
+    const double dt = row.t_s - previous_t_s_;
+    if (stats_.samples == 1 || dt < stats_.min_dt_s) stats_.min_dt_s = dt;
+    if (dt > stats_.max_dt_s) stats_.max_dt_s = dt;
+    stats_.spacing.add(dt);
+    if (gap_threshold_s_ > 0.0 && dt > gap_threshold_s_) {
+      row.after_gap = true;
+      ++stats_.gaps;
+      stats_.gap_time_s += dt;
+    }
+  }
+  previous_t_s_ = row.t_s;
+  ++stats_.samples;
+}
+
+// Another row at pending_'s time.
+void TraceReader::merge(const TraceSample& row) {
+  const bool after_gap = pending_.after_gap;
+  if (repeated_ == RepeatedTimePolicy::keep_last) {
+    pending_ = row;
+  } else {
+    ++pending_rows_;
+    rate_sum_ = rate_sum_ + row.rate_rad_s;
+    if (row.has_truth) {
+      // Signs aligned with the first truth of the time: q and -q are one
+      // attitude, and their plain sum would cancel.
+      const Quatd& ref = pending_truths_ != 0 ? truth_sum_ : row.truth;
+      const double sign = dot(ref, row.truth) < 0.0 ? -1.0 : 1.0;
+      truth_sum_ = {truth_sum_.w + sign * row.truth.w, truth_sum_.x + sign * row.truth.x,
+                    truth_sum_.y + sign * row.truth.y, truth_sum_.z + sign * row.truth.z};
+      ++pending_truths_;
+    }
+  }
+  pending_.after_gap = after_gap;
+  pending_line_ = line_no_;
+}
+
+// Returns pending_ (averaged where asked) as the next sample.
+void TraceReader::emit(TraceSample& out) {
+  if (repeated_ == RepeatedTimePolicy::average && pending_rows_ > 1) {
+    pending_.rate_rad_s = (1.0 / static_cast<double>(pending_rows_)) * rate_sum_;
+    pending_.has_truth = pending_truths_ != 0;
+    if (pending_.has_truth) {
+      const Quatd& q = truth_sum_;
+      const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+      pending_.truth = {q.w / n, q.x / n, q.y / n, q.z / n};
+    } else {
+      pending_.truth = Quatd::identity();
+    }
+  }
+  const TraceSample& s = pending_;
+  if (stats_.samples > 1 && s.rate_rad_s == previous_rate_) ++stats_.repeated_rates;
+  previous_rate_ = s.rate_rad_s;
+  for (int a = 0; a < 3; ++a) {
+    const double m = std::fabs(s.rate_rad_s[a]);
+    if (m > stats_.max_abs_rate_rad_s) stats_.max_abs_rate_rad_s = m;
+  }
+  if (truth_col_[0] >= 0) {
+    if (s.has_truth) {
+      ++stats_.truth_samples;
+    } else {
+      ++stats_.truth_gaps;
+    }
+  }
+  returned_line_ = pending_line_;
+  out = s;
 }
 
 ReadResult TraceReader::parse_row(TraceSample& out) {
@@ -407,15 +629,17 @@ ReadResult TraceReader::parse_row(TraceSample& out) {
       first_ns_ = ns;
       start_time_s_ = static_cast<double>(ns) * 1e-9;
     }
-    t_s = static_cast<double>(ns - first_ns_) / 1e9;  // one correctly rounded step
+    // ns - first_ns_ overflows int64 for stamps far apart (+-9.2e18): the
+    // magnitude, in wrapping unsigned arithmetic, is exact for any pair.
+    const bool back = ns < first_ns_;
+    const std::uint64_t mag = back ? static_cast<std::uint64_t>(first_ns_) - static_cast<std::uint64_t>(ns)
+                                   : static_cast<std::uint64_t>(ns) - static_cast<std::uint64_t>(first_ns_);
+    t_s = (back ? -1.0 : 1.0) * (static_cast<double>(mag) / 1e9);  // one correctly rounded step
   } else {
     double v = 0.0;
     if (!parse_double(fields_[tc], v, why)) return fail_row(column_of(time_col_), why);
     if (!std::isfinite(v)) return fail_row(column_of(time_col_), "time is not finite");
-    const double unit_s = time_unit_ == TimeUnit::s    ? 1.0
-                          : time_unit_ == TimeUnit::ms ? 1e-3
-                          : time_unit_ == TimeUnit::us ? 1e-6
-                                                       : 1e-9;
+    const double unit_s = time_unit_s();
     if (!have_first_) {
       first_time_native_ = v;
       start_time_s_ = v * unit_s;
@@ -426,14 +650,19 @@ ReadResult TraceReader::parse_row(TraceSample& out) {
       t_s = (v - first_time_native_) * unit_s;
     }
   }
+  if (!std::isfinite(t_s)) {
+    return fail_row(column_of(time_col_), "time since the first sample is not a finite number ('" +
+                                              shown(fields_[tc]) + "')");
+  }
 
   Vec3d rate{};
   for (int a = 0; a < 3; ++a) {
     double v = 0.0;
     const auto c = static_cast<std::size_t>(rate_col_[a]);
     if (!parse_double(fields_[c], v, why)) return fail_row(column_of(rate_col_[a]), why);
-    if (!std::isfinite(v)) {
-      return fail_row(column_of(rate_col_[a]), "rate is not a finite number: '" + fields_[c] + "'");
+    if (!std::isfinite(v) || !std::isfinite(v * rate_scale_[a])) {
+      return fail_row(column_of(rate_col_[a]),
+                      "rate is not a finite number: '" + shown(fields_[c]) + "'");
     }
     rate[a] = v * rate_scale_[a];
   }
@@ -472,36 +701,12 @@ ReadResult TraceReader::parse_row(TraceSample& out) {
     }
   }
 
-  if (have_first_) {
-    const double dt = t_s - previous_t_s_;
-    if (dt < 0.0) {
-      return fail_row(column_of(time_col_), "time goes backwards: " + format_double(t_s) +
-                                                " s since the start, after " +
-                                                format_double(previous_t_s_) + " s");
-    }
-    if (dt == 0.0) {
-      return fail_row(column_of(time_col_),
-                      "time does not advance (same time as the previous row, different values)");
-    }
-    if (stats_.samples == 1 || dt < stats_.min_dt_s) stats_.min_dt_s = dt;
-    if (dt > stats_.max_dt_s) stats_.max_dt_s = dt;
-    if (rate == previous_rate_) ++stats_.repeated_rates;
-  }
   have_first_ = true;
-  previous_t_s_ = t_s;
-  previous_rate_ = rate;
-  ++stats_.samples;
-  if (truth_col_[0] >= 0) {
-    if (has_truth) {
-      ++stats_.truth_samples;
-    } else {
-      ++stats_.truth_gaps;
-    }
-  }
   out.t_s = t_s;
   out.rate_rad_s = rate;
   out.has_truth = has_truth;
   out.truth = has_truth ? truth : Quatd::identity();
+  out.after_gap = false;
   return ReadResult::sample;
 }
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstddef>
 #include <vector>
 
 #include "sora/sim/accuracy.hpp"
@@ -63,9 +64,20 @@ class ErrorTrack {
   double final_t_s() const { return final_t_s_; }
   double max_t_s() const { return max_t_s_; }
   const std::vector<Checkpoint>& checkpoints() const { return checkpoints_; }
+  /// Errors that were NaN (a lane gone non-finite), and the time of the first.
+  std::uint64_t nan_count() const { return nan_count_; }
+  double first_nan_t_s() const { return first_nan_t_s_; }
+
+  /// Checkpoints kept at most (memory bound for a tiny every_s); later ones
+  /// are dropped and counted.
+  static constexpr std::size_t max_checkpoints = 100'000;
+  std::uint64_t dropped_checkpoints() const { return dropped_checkpoints_; }
 
  private:
   sim::ErrorStats stats_;
+  std::uint64_t nan_count_ = 0;
+  double first_nan_t_s_ = 0.0;
+  std::uint64_t dropped_checkpoints_ = 0;
   double final_t_s_ = 0.0;
   double max_t_s_ = 0.0;
   double every_s_;
@@ -89,10 +101,15 @@ class RestBiasEstimator {
   Vec3d bias_rad_s() const;
   /// RMS of |rate - mean| over the period (rad/s).
   double rms_deviation_rad_s() const;
+  /// RMS of |rate| over the period (rad/s): mean and deviation together.
+  double rms_rate_rad_s() const;
+  /// Time of the last sample added (s).
+  double last_t_s() const { return last_t_s_; }
 
  private:
   double rest_s_;
   std::uint64_t count_ = 0;
+  double last_t_s_ = 0.0;
   Vec3d sum_{};
   Vec3d sum_sq_{};
 };

@@ -3,13 +3,16 @@
 // plot, a one-screen text summary, and synthetic traces (sora-sim gen).
 //
 // Host only (stdio). Every writer returns ok, or unavailable when the file
-// cannot be created or written (message in `why`).
+// cannot be created or written (message in `why`). Files are written through
+// OutputFile (sora/sim_io/output_file.hpp): into place only when complete, so
+// a failed run leaves no partial file and an earlier result untouched.
 #pragma once
 
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "sora/sim_io/output_file.hpp"
 #include "sora/sim_io/replay.hpp"
 #include "sora/sim_io/trace.hpp"
 #include "sora/status.hpp"
@@ -24,41 +27,39 @@ class TrajectoryCsvWriter {
   TrajectoryCsvWriter() = default;
   TrajectoryCsvWriter(const TrajectoryCsvWriter&) = delete;
   TrajectoryCsvWriter& operator=(const TrajectoryCsvWriter&) = delete;
-  ~TrajectoryCsvWriter();
 
   [[nodiscard]] Status open(const std::string& path,
                             const std::array<bool, integrator_kinds>& active, std::string& why);
   void write(const ReplayStep& step);
-  /// Flushes and closes; unavailable if any write failed.
+  /// Flushes, closes and puts the file in place; unavailable if any write
+  /// failed (nothing is put in place then). Without close() (a failed run)
+  /// the file is never created.
   [[nodiscard]] Status close(std::string& why);
 
  private:
-  std::FILE* f_ = nullptr;
-  std::string path_;
+  OutputFile out_;
   std::array<bool, integrator_kinds> active_{};
 };
 
 /// Writes one lane's attitudes in the TUM RGB-D trajectory format: a comment
-/// line, then "t tx ty tz qx qy qz qw" per step, with t the absolute time
-/// (start_time_s + t_s, 9 decimals) and the position 0 0 0 (a gyro gives no
-/// position). Quaternion body -> reference, scalar last as TUM expects.
+/// line, then "t tx ty tz qx qy qz qw" per step, with t the absolute time as
+/// recorded (ReplayStep::start_time_s + t_s, 9 decimals) and the position
+/// 0 0 0 (a gyro gives no position). Quaternion body -> reference, scalar
+/// last as TUM expects.
 class TumWriter {
  public:
   TumWriter() = default;
   TumWriter(const TumWriter&) = delete;
   TumWriter& operator=(const TumWriter&) = delete;
-  ~TumWriter();
 
-  [[nodiscard]] Status open(const std::string& path, IntegratorKind lane, double start_time_s,
-                            std::string& why);
+  [[nodiscard]] Status open(const std::string& path, IntegratorKind lane, std::string& why);
   void write(const ReplayStep& step);
+  /// As TrajectoryCsvWriter::close.
   [[nodiscard]] Status close(std::string& why);
 
  private:
-  std::FILE* f_ = nullptr;
-  std::string path_;
+  OutputFile out_;
   IntegratorKind lane_ = IntegratorKind::fixed;
-  double start_time_s_ = 0.0;
 };
 
 /// A standalone SVG document (no scripts, no external references): error
@@ -77,7 +78,8 @@ std::string format_summary(const ReplayReport& report, const std::vector<std::st
 /// (rad/s; truth columns when the source has them; nan for a gap), at 17
 /// significant digits so that reading it back gives the same doubles.
 /// Returns ok; unavailable (write failure, `why`); invalid_argument for a
-/// source error (`why` holds it). `rows` is set to the rows written.
+/// source error (`why` holds it; no file is written). `rows` is set to the
+/// rows written.
 [[nodiscard]] Status write_trace_csv(TraceSource& source, const std::string& path,
                                      std::uint64_t& rows, std::string& why);
 

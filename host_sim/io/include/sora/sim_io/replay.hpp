@@ -28,6 +28,14 @@
 // Start: at the first sample, from the identity; or, with start_from_truth,
 // at the first sample that has truth, from that truth (earlier samples are
 // read, counted and not integrated).
+//
+// Gaps: a sample marked after_gap (the reader's gap threshold) ends a step
+// across a hole in the recording. GapPolicy::hold (default) does not
+// integrate it: every lane keeps its attitude across the gap, as
+// ConingIntegrator::mark_gap does, and the step is counted in
+// ReplayReport::gap_steps / gap_time_s, not in steps. GapPolicy::interpolate
+// integrates it like any step (the held rate over the whole gap, or, after
+// ResampledSource, the interpolated rates).
 #pragma once
 
 #include <array>
@@ -45,6 +53,12 @@
 namespace sora::sim_io {
 
 enum class IntegratorKind : std::uint8_t { fixed = 0, float32 = 1, float64 = 2 };
+
+/// What a replay does across a gap in the recording (see above).
+enum class GapPolicy : std::uint8_t { hold, interpolate };
+/// "hold", "interpolate".
+const char* to_string(GapPolicy policy);
+bool parse_gap_policy(const std::string& name, GapPolicy& out);
 inline constexpr std::size_t integrator_kinds = 3;
 
 /// "fixed", "float", "double".
@@ -101,26 +115,47 @@ class QuantizerPath final : public GyroPath {
 // Resampling to an output data rate
 // ---------------------------------------------------------------------------
 
-/// Resamples a source to t_n = n / odr_hz (n = 0, 1, ...; t since the
+/// Resamples a source to t_n = t_0 + n / odr_hz (n = 0, 1, ...; t since the
 /// source's first sample) by linear interpolation of the rate between the
 /// two bracketing samples; truth is interpolated (normalised linear blend,
 /// signs aligned) where both bracketing samples have it, and is a gap
 /// otherwise. Stops at the source's last sample. Errors pass through.
+///
+/// Across a gap (a source sample marked after_gap) with GapPolicy::hold,
+/// nothing is invented: no sample inside the gap, the sample after it is
+/// returned as it is (still marked after_gap) and the grid restarts there.
+/// With GapPolicy::interpolate the gap is filled like any step.
+///
+/// Bounded work: at most max_samples samples are returned; the next one is
+/// an error (where() names the source line), and so is a grid time that no
+/// longer advances (1 / odr_hz below the double's resolution at t).
 class ResampledSource final : public TraceSource {
  public:
+  /// Default sample cap: 10^8, a day at 1 kHz (about a minute of replay).
+  static constexpr std::uint64_t default_max_samples = 100'000'000;
+
   /// Precondition: odr_hz finite and > 0 (otherwise next() returns an error).
-  ResampledSource(TraceSource& source, double odr_hz) : source_(source), odr_hz_(odr_hz) {}
+  ResampledSource(TraceSource& source, double odr_hz, GapPolicy gaps = GapPolicy::hold,
+                  std::uint64_t max_samples = default_max_samples)
+      : source_(source), odr_hz_(odr_hz), gaps_(gaps), max_samples_(max_samples) {}
 
   ReadResult next(TraceSample& out) override;
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return source_.has_truth_columns(); }
   double start_time_s() const override { return source_.start_time_s(); }
   double progress() const override { return source_.progress(); }
+  TraceError where() const override { return source_.where(); }
   std::string description() const override;
 
  private:
+  ReadResult fail(const std::string& message);
+
   TraceSource& source_;
   double odr_hz_;
+  GapPolicy gaps_;
+  std::uint64_t max_samples_;
+  std::uint64_t returned_ = 0;
+  double last_t_s_ = 0.0;
   TraceError error_;
   bool started_ = false;
   bool ended_ = false;
@@ -173,6 +208,7 @@ struct ReplayConfig {
   double every_s = 0.0;  ///< error checkpoints every this many seconds (0: none)
   std::size_t plot_points = 2048;
   double dt_tolerance = 1e-6;  ///< relative: |dt - nominal| within this takes the raw path
+  GapPolicy gap_policy = GapPolicy::hold;  ///< steps ending at an after_gap sample
 };
 
 struct LaneReport {
@@ -195,6 +231,8 @@ struct ReplayReport {
   std::uint64_t samples = 0;               ///< samples read from the source
   std::uint64_t skipped_before_start = 0;  ///< read before the first truth (start_from_truth)
   std::uint64_t steps = 0;                 ///< samples integrated
+  std::uint64_t gap_steps = 0;             ///< steps across a gap not integrated (GapPolicy::hold)
+  double gap_time_s = 0.0;                 ///< their total length
   std::uint64_t clipped_samples = 0;
   double start_time_s = 0.0;  ///< absolute time of the source's first sample
   double t_start_s = 0.0;     ///< integration start (since the first sample)
@@ -217,6 +255,7 @@ struct ReplayReport {
 /// The attitudes after one step, for writers.
 struct ReplayStep {
   double t_s = 0.0;                                                ///< since the first sample
+  double start_time_s = 0.0;  ///< absolute time of the source's first sample (t_s = 0)
   const std::array<Quatd, integrator_kinds>* attitudes = nullptr;  ///< by IntegratorKind
   const std::array<bool, integrator_kinds>* active = nullptr;
   Quatd exact{};
@@ -234,18 +273,34 @@ struct ReplayHooks {
 };
 
 /// Runs the replay. Returns ok; invalid_argument when the source reported an
-/// error (report.error holds it) or two samples were not increasing in time;
-/// failed_precondition when nothing could be integrated (fewer than two
-/// samples from the start, or start_from_truth with no truth in the trace;
-/// report.error says which); or the gyro path's failure status.
+/// error (report.error holds it), two samples were not increasing in time,
+/// or the bias does not fit the fixed lane (check_bias); failed_precondition
+/// when nothing could be integrated (fewer than two samples from the start,
+/// or start_from_truth with no truth in the trace; report.error says which);
+/// or the gyro path's failure status (report.error names the source line).
 [[nodiscard]] Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
                                 ReplayReport& report, const ReplayHooks& hooks = {});
+
+/// Checks that a bias can be removed on every lane: each |bias component|
+/// at most the gyro's full scale (32768 LSB; a larger bias leaves nothing
+/// measurable), and, when the fixed lane runs, |bias| + full scale inside
+/// its Q8.24 rate range (+-128 rad/s), which would otherwise saturate
+/// silently. Returns ok, or invalid_argument with `why`.
+[[nodiscard]] Status check_bias(const Vec3d& bias_rad_s, double rad_s_per_lsb, bool fixed_lane,
+                                std::string& why);
+
+/// Every reason a finished replay's lanes cannot be trusted, one message
+/// each ("fixed: 3 updates failed (...)", "float: non-finite attitude (NaN)
+/// from t = 2.5 s"); empty when there is none. A lane whose attitude or
+/// error went NaN or infinite is a failure whatever the accuracy checks.
+std::vector<std::string> replay_failures(const ReplayReport& report);
 
 /// Mean rate over the first rest_s seconds of a source (rate'_k before bias,
 /// i.e. through the same gyro path, as firmware calibrating at rest would
 /// see it). Reads the source only as far as it needs. Returns ok;
 /// invalid_argument for a source error (error holds it); failed_precondition
-/// for no sample in the period.
+/// for no sample in the period, or a trace that ends before rest_s (the
+/// period is longer than the trace; the message gives both lengths).
 [[nodiscard]] Status estimate_rest_bias(TraceSource& source, GyroPath& gyro, double rest_s,
                                         RestBiasEstimator& out, TraceError& error);
 

@@ -27,6 +27,9 @@ struct TraceSample {
   Vec3d rate_rad_s{};  ///< body-frame angular rate (rad/s), finite
   bool has_truth = false;
   Quatd truth{};  ///< unit truth attitude at t_s; meaningful iff has_truth
+  /// The step from the previous sample is a gap in the recording: longer
+  /// than the reader's gap threshold (TraceReader::set_gap_threshold_s).
+  bool after_gap = false;
 };
 
 /// Where and why a trace could not be read. line and column are 1-based;
@@ -58,8 +61,13 @@ class TraceSource {
   /// True when the source carries truth columns (individual samples may still
   /// lack truth: has_truth == false marks a gap).
   virtual bool has_truth_columns() const = 0;
-  /// Absolute time (s) of the first sample, as recorded (t_s is relative to it).
+  /// Absolute time (s) of the first sample, as recorded (t_s is relative to
+  /// it). Known once the first sample has been read; 0 before.
   virtual double start_time_s() const { return 0.0; }
+  /// Where the stream is: the file and line of the last sample returned
+  /// (message empty), for errors found downstream of the reader (a gyro
+  /// path failure, a resampling limit). Empty for a generator.
+  virtual TraceError where() const { return {}; }
   /// Fraction of the input consumed, in [0, 1]; negative when unknown.
   virtual double progress() const { return -1.0; }
   /// Short description for summaries ("file.csv (csv)").
