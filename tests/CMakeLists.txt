@@ -135,6 +135,9 @@ sora_sanitized_twin(sora_sim_io _sim_io_sanitized_lib)
 sora_add_test(sim_io_tests
   SOURCES
     trace_reader_test.cpp
+    trace_limits_test.cpp
+    replay_limits_test.cpp
+    output_file_test.cpp
     replay_test.cpp
     broad_trace_test.cpp
     chip_path_test.cpp

@@ -48,26 +48,7 @@ Quatd axis_angle(const Vec3d& axis, double angle) {
   return {std::cos(angle / 2), s * axis.x, s * axis.y, s * axis.z};
 }
 
-// A source over a fixed list of samples.
-class ListSource final : public sora::sim_io::TraceSource {
- public:
-  explicit ListSource(std::vector<TraceSample> s, bool truth = true)
-      : s_(std::move(s)), truth_(truth) {}
-  ReadResult next(TraceSample& out) override {
-    if (i_ >= s_.size()) return ReadResult::end_of_trace;
-    out = s_[i_++];
-    return ReadResult::sample;
-  }
-  const sora::sim_io::TraceError& error() const override { return e_; }
-  bool has_truth_columns() const override { return truth_; }
-  std::string description() const override { return "list"; }
-
- private:
-  std::vector<TraceSample> s_;
-  bool truth_;
-  std::size_t i_ = 0;
-  sora::sim_io::TraceError e_;
-};
+using sora::sim_io::test::ListSource;
 
 // ---------------------------------------------------------------------------
 // Metrics

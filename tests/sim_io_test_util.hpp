@@ -4,8 +4,12 @@
 
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include "sora/sim_io/trace.hpp"
 
 namespace sora::sim_io::test {
 
@@ -38,5 +42,28 @@ inline std::string shared_traces_dir() {
 inline bool file_exists(const std::string& path) {
   return std::ifstream(path).good();
 }
+
+/// A source over a fixed list of samples, with an optional where() label
+/// ("list.csv", line = index + 2 as if the list were a file with a header).
+class ListSource final : public TraceSource {
+ public:
+  explicit ListSource(std::vector<TraceSample> s, bool truth = true)
+      : s_(std::move(s)), truth_(truth) {}
+  ReadResult next(TraceSample& out) override {
+    if (i_ >= s_.size()) return ReadResult::end_of_trace;
+    out = s_[i_++];
+    return ReadResult::sample;
+  }
+  const TraceError& error() const override { return e_; }
+  bool has_truth_columns() const override { return truth_; }
+  TraceError where() const override { return {"list.csv", i_ + 1, 0, ""}; }
+  std::string description() const override { return "list"; }
+
+ private:
+  std::vector<TraceSample> s_;
+  bool truth_;
+  std::size_t i_ = 0;
+  TraceError e_;
+};
 
 }  // namespace sora::sim_io::test

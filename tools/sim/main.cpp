@@ -629,8 +629,8 @@ int run_trace(Args a) {
                    "the time column '%s': %s; name the column's unit right (t_s, t_ms, t_us, "
                    "t_ns) or pass --confirm-time-unit if the recording really is this %s\n",
                    trace.c_str(), median, 1.0 / median, scan.time_column().c_str(),
-                   slow ? "are the times in ms or us under a header that says s?"
-                        : "are the times in s under a header that says ms, us or ns?",
+                   slow ? "are the times in a finer unit than the header says (ms under t_s)?"
+                        : "are the times in a coarser unit than the header says (s under t_ms)?",
                    slow ? "slow" : "fast");
       return exit_data;
     }
@@ -882,7 +882,7 @@ int run_gen(Args a) {
   if (motion.empty()) return usage_error("gen needs --motion constant|coning|random|varied");
   if (out.empty()) return usage_error("gen needs --out FILE");
   // Above half the sample rate the samples alias: the trace is not the cone.
-  if (!(std::fabs(coning_hz) <= 0.5 * rate_hz)) {
+  if (motion == "coning" && !(std::fabs(coning_hz) <= 0.5 * rate_hz)) {
     return usage_error("--coning-hz must be at most half --rate-hz (the samples would alias)");
   }
   if (!(duration_s * rate_hz <= max_gen_samples)) {

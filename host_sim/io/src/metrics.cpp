@@ -19,16 +19,11 @@ void ErrorTrack::add(double t_s, double error_rad) {
     // Next multiple of every_s strictly after t_s, counted from the start
     // (by index, not by accumulating every_s), found by one division: a
     // loop over the skipped multiples spins for a tiny every_s (1e-300).
-    const double start = next_checkpoint_s_ - static_cast<double>(checkpoint_index_) * every_s_;
-    const double k = std::floor((t_s - start) / every_s_) + 1.0;
-    // Beyond 2^53 the index has no integer resolution left: no more checkpoints.
+    const double k = std::floor((t_s - start_s_) / every_s_) + 1.0;
+    // Beyond 2^53 the index has no integer resolution left (every_s far
+    // below the step): every later comparison is a checkpoint.
     constexpr double max_index = 9007199254740992.0;
-    if (!(k <= max_index)) {
-      every_s_ = 0.0;
-      return;
-    }
-    checkpoint_index_ = static_cast<std::uint64_t>(k);
-    next_checkpoint_s_ = start + k * every_s_;
+    next_checkpoint_s_ = k <= max_index ? start_s_ + k * every_s_ : t_s;
     // Rounding can leave the product at or below t_s: the next time is then
     // the next representable one, so the checkpoints still advance.
     if (!(next_checkpoint_s_ > t_s)) next_checkpoint_s_ = std::nextafter(t_s, INFINITY);

@@ -590,7 +590,8 @@ void TraceReader::emit(TraceSample& out) {
     }
   }
   const TraceSample& s = pending_;
-  if (stats_.samples > 1 && s.rate_rad_s == previous_rate_) ++stats_.repeated_rates;
+  if (emitted_ != 0 && s.rate_rad_s == previous_rate_) ++stats_.repeated_rates;
+  ++emitted_;
   previous_rate_ = s.rate_rad_s;
   for (int a = 0; a < 3; ++a) {
     const double m = std::fabs(s.rate_rad_s[a]);

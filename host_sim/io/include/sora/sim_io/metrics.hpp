@@ -52,7 +52,8 @@ struct Checkpoint {
 class ErrorTrack {
  public:
   ErrorTrack() : ErrorTrack(0.0, 0.0) {}
-  ErrorTrack(double every_s, double start_s) : every_s_(every_s), next_checkpoint_s_(start_s) {}
+  ErrorTrack(double every_s, double start_s)
+      : every_s_(every_s), start_s_(start_s), next_checkpoint_s_(start_s) {}
 
   void add(double t_s, double error_rad);
 
@@ -81,8 +82,8 @@ class ErrorTrack {
   double final_t_s_ = 0.0;
   double max_t_s_ = 0.0;
   double every_s_;
+  double start_s_;
   double next_checkpoint_s_;
-  std::uint64_t checkpoint_index_ = 0;
   std::vector<Checkpoint> checkpoints_;
 };
 

@@ -192,7 +192,8 @@ class TraceReader final : public TraceSource {
   double start_time_s_ = 0.0;
   double previous_t_s_ = 0.0;
   Vec3d previous_rate_{};
-  std::uint64_t returned_line_ = 0;  // line of the last sample returned (where())
+  std::uint64_t returned_line_ = 0;
+  std::uint64_t emitted_ = 0;        // samples returned so far  // line of the last sample returned (where())
   // keep_last / average: the sample of the current time, returned once a
   // later time (or the end) shows it is complete.
   bool have_pending_ = false;
