@@ -153,3 +153,161 @@ endif()
 # (every 65536 samples, so the trace needs more than that).
 expect_run(0 "" gen --motion constant --duration 70 --out "${WORK_DIR}/long.csv")
 expect_run(0 "sora-sim: +[0-9.]+% +65536 samples" run --trace "${WORK_DIR}/long.csv" --progress)
+
+# ---------------------------------------------------------------------------
+# Nothing silent (issue 12, section 3): each block failed on the code before.
+# ---------------------------------------------------------------------------
+
+# Never destroy input: an output that is the trace (also through a symlink)
+# or another output is a usage error, and the trace is untouched.
+file(SHA256 "${WORK_DIR}/spin.csv" spin_hash)
+file(CREATE_LINK "${WORK_DIR}/spin.csv" "${WORK_DIR}/spin_link.csv" SYMBOLIC)
+expect_run(2 "--csv .*spin.csv is the same file as --trace .*destroy the input" run
+  --trace "${WORK_DIR}/spin.csv" --csv "${WORK_DIR}/spin.csv")
+expect_run(2 "--tum .*spin.csv is the same file as --trace" run
+  --trace "${WORK_DIR}/spin.csv" --tum "${WORK_DIR}/spin.csv")
+expect_run(2 "--svg .*spin_link.csv is the same file as --trace" run
+  --trace "${WORK_DIR}/spin.csv" --svg "${WORK_DIR}/spin_link.csv")
+expect_run(2 "--tum .*both.out is the same file as --csv" run
+  --trace "${WORK_DIR}/spin.csv" --csv "${WORK_DIR}/both.out" --tum "${WORK_DIR}/both.out")
+file(SHA256 "${WORK_DIR}/spin.csv" spin_hash_after)
+if(NOT spin_hash STREQUAL spin_hash_after)
+  message(FATAL_ERROR "a refused run changed the input trace")
+endif()
+
+# A failed run leaves no partial file and keeps the earlier result.
+expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" --csv "${WORK_DIR}/kept.csv"
+  --tum "${WORK_DIR}/kept.tum" --svg "${WORK_DIR}/kept.svg")
+file(SHA256 "${WORK_DIR}/kept.csv" kept_hash)
+file(READ "${WORK_DIR}/spin.csv" spin_text)
+file(WRITE "${WORK_DIR}/truncated.csv" "${spin_text}0.5,oops,0,0,1,0,0,0\n")
+expect_run(3 "truncated.csv:[0-9]+:2: not a number" run --trace "${WORK_DIR}/truncated.csv"
+  --format csv --confirm-time-unit --csv "${WORK_DIR}/kept.csv" --tum "${WORK_DIR}/fresh.tum")
+file(SHA256 "${WORK_DIR}/kept.csv" kept_hash_after)
+if(NOT kept_hash STREQUAL kept_hash_after OR EXISTS "${WORK_DIR}/fresh.tum")
+  message(FATAL_ERROR "a failed run changed an earlier output or left a partial one")
+endif()
+file(GLOB leftovers "${WORK_DIR}/*.sora-tmp-*")
+if(leftovers)
+  message(FATAL_ERROR "temporary files left behind: ${leftovers}")
+endif()
+
+# No hangs, bounded work: non-finite spans, tiny --every, absurd rates and
+# durations are errors, not loops or unbounded output.
+file(WRITE "${WORK_DIR}/huge_span.csv" "t_s,gx,gy,gz\n-1.7e308,0,0,0\n1.7e308,0,0,0\n")
+expect_run(3 "huge_span.csv:3:1: time since the first sample is not a finite number" run
+  --trace "${WORK_DIR}/huge_span.csv" --chip none --odr 100)
+expect_run(2 "--every 1e-300 s would list more than 100000 checkpoints" run
+  --trace "${WORK_DIR}/spin.csv" --every 1e-300)
+expect_run(2 "at most 10000000" gen --motion constant --duration 1e300 --out "${WORK_DIR}/x.csv")
+expect_run(2 "--rate-hz must be > 0 and at most 100000" gen --motion constant --rate-hz 1e300
+  --out "${WORK_DIR}/x.csv")
+expect_run(2 "--odr needs a rate > 0 and at most 100000 Hz" run --trace "${WORK_DIR}/spin.csv"
+  --chip none --odr 1e9)
+expect_run(2 "--half-angle-deg must be in 0..90" gen --motion coning --half-angle-deg 1e300
+  --out "${WORK_DIR}/x.csv")
+expect_run(2 "--rate-dps: each rate at most 20000" gen --motion constant --rate-dps 1e300,0,0
+  --out "${WORK_DIR}/x.csv")
+if(EXISTS "${WORK_DIR}/x.csv")
+  message(FATAL_ERROR "a refused gen wrote its output")
+endif()
+
+# Gaps are not invented motion: a 1-hour hole is held, counted and printed;
+# the recording's own spacing is in the summary.
+file(WRITE "${WORK_DIR}/gap.csv"
+  "t_s,gx,gy,gz\n0,0.1,0,0\n0.001,0.1,0,0\n0.002,0.1,0,0\n3600.002,0.1,0,0\n3600.003,0.1,0,0\n")
+expect_run(0 "" run --trace "${WORK_DIR}/gap.csv")
+if(NOT last_out MATCHES "recorded spacing: min 1 ms, median 1 ms, max 3.6e\\+06 ms; gaps \\(steps > 10 x median\\): 1, attitude held"
+   OR NOT last_out MATCHES "gaps held: 1 steps over 3600 s"
+   OR NOT last_out MATCHES "rotated 0.0 deg")
+  message(FATAL_ERROR "the 1-hour gap was not reported and held:\n${last_out}")
+endif()
+expect_run(0 "" run --trace "${WORK_DIR}/gap.csv" --chip none --gaps interpolate)
+if(NOT last_out MATCHES "interpolated \\(--gaps interpolate\\)")
+  message(FATAL_ERROR "--gaps interpolate not reported:\n${last_out}")
+endif()
+expect_run(2 "--gaps needs hold or interpolate" run --trace "${WORK_DIR}/gap.csv" --gaps fill)
+
+# Units: ms values under an s header are an error with a hint (unless
+# confirmed); deg/s under a rad/s header draws a warning with the clip count.
+file(WRITE "${WORK_DIR}/ms_as_s.csv" "t_s,gx,gy,gz\n0,0,0,0\n10,0,0,0\n20,0,0,0\n30,0,0,0\n")
+expect_run(3 "median spacing of the samples is 10 s .*'t_s'.*ms under t_s.*--confirm-time-unit" run
+  --trace "${WORK_DIR}/ms_as_s.csv" --chip none)
+expect_run(0 "" run --trace "${WORK_DIR}/ms_as_s.csv" --chip none --confirm-time-unit)
+file(WRITE "${WORK_DIR}/dps_as_rad.csv" "t_s,gx,gy,gz\n0,250,0,0\n0.001,250,0,0\n0.002,250,0,0\n")
+expect_run(0 "warning: the trace's peak rate, 250 rad/s .* x the gyro's full scale .*: 3 samples clipped; are the rates in deg/s under a rad/s header"
+  run --trace "${WORK_DIR}/dps_as_rad.csv" --chip none)
+
+# A NaN lane is a failure. The repro of the core's large-step bug: while it
+# lasts, a lane printing nan must exit 4; once fixed, no nan and exit 0.
+expect_run(0 "" gen --motion constant --rate-dps 250,30,0 --duration 300 --rate-hz 1
+  --out "${WORK_DIR}/slow_spin.csv")
+execute_process(COMMAND "${TOOL}" run --trace "${WORK_DIR}/slow_spin.csv" --chip none
+  --integrator all RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(out MATCHES "nan" AND NOT (code EQUAL 4 AND err MATCHES "non-finite attitude \\(NaN\\)"))
+  message(FATAL_ERROR "a NaN lane exited ${code}:\n${out}\n${err}")
+endif()
+if(NOT out MATCHES "nan" AND NOT code EQUAL 0)
+  message(FATAL_ERROR "slow spin without NaN exited ${code}:\n${out}\n${err}")
+endif()
+
+# TUM timestamps are absolute: a trace starting at 1.38 s writes 1.380.
+file(WRITE "${WORK_DIR}/late.csv" "t_s,gx,gy,gz\n1.38,0,0,0\n1.381,0,0,0\n1.382,0,0,0\n")
+expect_run(0 "" run --trace "${WORK_DIR}/late.csv" --chip none --tum "${WORK_DIR}/late.tum")
+file(STRINGS "${WORK_DIR}/late.tum" tum_lines)
+list(GET tum_lines 1 tum_first)
+if(NOT tum_first MATCHES "^1\\.380000000 ")
+  message(FATAL_ERROR "TUM time is not absolute: '${tum_first}'")
+endif()
+
+# --rest-bias longer than the trace is an error.
+expect_run(3 "--rest-bias: .*the rest period \\(500 s\\) is longer than the trace" run
+  --trace "${WORK_DIR}/spin.csv" --rest-bias 500)
+
+# Malformed input says where and what.
+file(WRITE "${WORK_DIR}/blank.csv" "t_s,gx,gy,gz\n0,0,0,0\n\n0.001,0,0,0\n")
+expect_run(3 "blank.csv:3:1: empty line inside the data" run --trace "${WORK_DIR}/blank.csv")
+execute_process(COMMAND printf "t_s,gx,gy,gz\\n0,0,0,0\\n0.001,0\\0000,0,0\\n"
+  OUTPUT_FILE "${WORK_DIR}/nul.csv")
+expect_run(3 "nul.csv:3:2: NUL byte" run --trace "${WORK_DIR}/nul.csv")
+string(REPEAT "7" 1000000 long_field)
+file(WRITE "${WORK_DIR}/long_field.csv" "t_s,gx,gy,gz\n0,0,0,0\n0.001,${long_field}x,0,0\n")
+execute_process(COMMAND "${TOOL}" run --trace "${WORK_DIR}/long_field.csv"
+  RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(LENGTH "${err}" err_length)
+if(NOT code EQUAL 3 OR err_length GREATER 300 OR NOT err MATCHES "1000001 characters")
+  message(FATAL_ERROR "a 1 MB field: exit ${code}, ${err_length} characters of message")
+endif()
+expect_run(3 "is a directory" run --trace "${WORK_DIR}")
+execute_process(COMMAND mkfifo "${WORK_DIR}/fifo" RESULT_VARIABLE fifo_code)
+if(fifo_code EQUAL 0)
+  expect_run(3 "is a pipe \\(FIFO\\)" run --trace "${WORK_DIR}/fifo")
+endif()
+
+# Standard output that cannot be written is exit 1, not 0.
+execute_process(COMMAND "${TOOL}" run --trace "${WORK_DIR}/spin.csv" OUTPUT_FILE /dev/full
+  RESULT_VARIABLE code ERROR_VARIABLE err)
+if(NOT code EQUAL 1 OR NOT err MATCHES "cannot write to standard output")
+  message(FATAL_ERROR "> /dev/full: exit ${code}, '${err}'")
+endif()
+
+# Values that used to saturate silently.
+expect_run(2 "--seed needs a number" run --trace "${WORK_DIR}/spin.csv"
+  --seed 99999999999999999999999)
+expect_run(2 "--seed needs an unsigned 64-bit integer" gen --motion constant
+  --seed 99999999999999999999999 --out "${WORK_DIR}/x.csv")
+expect_run(2 "--bias: bias 200 rad/s about x is beyond the gyro's full scale" run
+  --trace "${WORK_DIR}/spin.csv" --bias 200,0,0)
+
+# A repeated time with different values: an error naming the option, and
+# the option's choices.
+file(WRITE "${WORK_DIR}/repeated.csv" "t_s,gx,gy,gz,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.001,0,0,0,1,0,0,0\n0.001,0.1,0,0,1,0,0,0\n0.002,0,0,0,1,0,0,0\n")
+expect_run(3 "repeated.csv:4:1: time does not advance .*--repeated-time first\\|last\\|average" run
+  --trace "${WORK_DIR}/repeated.csv" --chip none)
+foreach(policy first last average)
+  expect_run(0 "" run --trace "${WORK_DIR}/repeated.csv" --chip none --repeated-time ${policy})
+  if(NOT last_out MATCHES "repeated times: 1 rows merged \\(--repeated-time ${policy}\\)")
+    message(FATAL_ERROR "--repeated-time ${policy} not reported:\n${last_out}")
+  endif()
+endforeach()
+expect_run(2 "--repeated-time needs" run --trace "${WORK_DIR}/repeated.csv" --repeated-time mean)
