@@ -135,6 +135,14 @@ TEST(ResampledSourceLimits, SampleCapIsAnErrorWithItsLocation) {
   EXPECT_NE(rs.error().message.find("more than 10 samples"), std::string::npos)
       << rs.error().to_string();
   EXPECT_EQ(rs.error().file, "list.csv");
+  // A stream of exactly the cap ends normally: 0, 1 ms, ..., 9 ms.
+  ListSource exact({at(0.0, {}), at(0.009, {})}, false);
+  ResampledSource capped(exact, 1000.0, GapPolicy::hold, 10);
+  std::uint64_t n = 0;
+  ReadResult res;
+  while ((res = capped.next(x)) == ReadResult::sample) ++n;
+  EXPECT_EQ(res, ReadResult::end_of_trace) << capped.error().to_string();
+  EXPECT_EQ(n, 10u);
 }
 
 TEST(ResampledSourceLimits, TimeThatNoLongerAdvancesIsAnError) {

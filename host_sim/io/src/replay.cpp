@@ -106,13 +106,16 @@ ReadResult ResampledSource::next(TraceSample& out) {
     if (r == ReadResult::error) error_ = source_.error();
     return r;
   };
-  if (returned_ >= max_samples_) {
+  // Checked where a sample is about to be returned, so that a stream of
+  // exactly max_samples still ends normally.
+  auto over_cap = [&] { return returned_ >= max_samples_; };
+  auto fail_cap = [&] {
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "resampling to %.6g Hz: more than %llu samples (the cap on generated samples)",
                   odr_hz_, static_cast<unsigned long long>(max_samples_));
     return fail(buf);
-  }
+  };
   if (!started_) {
     started_ = true;
     ReadResult r = pull(a_);
@@ -125,6 +128,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
     if (r == ReadResult::error) return r;
     if (r == ReadResult::end_of_trace) {
       ended_ = true;  // a single sample: it is its own resampling
+      if (over_cap()) return fail_cap();
       out = a_;
       ++returned_;
       return ReadResult::sample;
@@ -143,6 +147,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
   }
   if (gaps_ == GapPolicy::hold && b_.after_gap && t > a_.t_s) {
     // Nothing inside the gap: the sample after it as it is, and a new grid.
+    if (over_cap()) return fail_cap();
     t0_ = b_.t_s;
     n_ = 1;
     out = b_;
@@ -158,6 +163,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
                   odr_hz_, t, 1.0 / odr_hz_);
     return fail(buf);
   }
+  if (over_cap()) return fail_cap();
   const double f = (t - a_.t_s) / (b_.t_s - a_.t_s);
   out.t_s = t;
   out.rate_rad_s = a_.rate_rad_s + f * (b_.rate_rad_s - a_.rate_rad_s);
