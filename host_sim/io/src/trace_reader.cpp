@@ -479,8 +479,13 @@ ReadResult TraceReader::next(TraceSample& out) {
   if (!in_) return fail_row(0, "trace not opened");
   const bool lookahead =
       repeated_ == RepeatedTimePolicy::keep_last || repeated_ == RepeatedTimePolicy::average;
+  // With the default policy a row is parsed straight into `out` (no copy:
+  // the reader is the bottleneck of a replay from a file); the others parse
+  // into row, since a row they drop or merge must not reach `out`.
+  const bool direct = repeated_ == RepeatedTimePolicy::error;
+  TraceSample& row = direct ? out : row_;
   while (true) {
-    const ReadResult r = read_row(row_);
+    const ReadResult r = read_row(row);
     if (r == ReadResult::error) return r;
     if (r == ReadResult::end_of_trace) {
       if (have_pending_) {
@@ -496,9 +501,9 @@ ReadResult TraceReader::next(TraceSample& out) {
     }
     const auto time_column = static_cast<std::uint32_t>(time_col_ + 1);
     if (stats_.samples != 0) {
-      const double dt = row_.t_s - previous_t_s_;
+      const double dt = row.t_s - previous_t_s_;
       if (dt < 0.0) {
-        return fail_row(time_column, "time goes backwards: " + format_double(row_.t_s) +
+        return fail_row(time_column, "time goes backwards: " + format_double(row.t_s) +
                                          " s since the start, after " +
                                          format_double(previous_t_s_) + " s");
       }
@@ -510,25 +515,24 @@ ReadResult TraceReader::next(TraceSample& out) {
                           "last, or their mean");
         }
         ++stats_.repeated_times;
-        if (lookahead) merge(row_);
+        if (lookahead) merge(row);
         continue;  // keep_first: the row is dropped, counted
       }
     }
-    accept(row_);
+    accept(row);
     if (!lookahead) {
-      pending_ = row_;
-      pending_line_ = line_no_;
-      emit(out);
+      if (!direct) out = row;
+      count_returned(out, line_no_);
       return ReadResult::sample;
     }
     const bool had = have_pending_;
     if (had) emit(out);  // the previous time is complete: no more rows for it
-    pending_ = row_;
+    pending_ = row;
     pending_line_ = line_no_;
     pending_rows_ = 1;
-    pending_truths_ = row_.has_truth ? 1 : 0;
-    rate_sum_ = row_.rate_rad_s;
-    truth_sum_ = row_.has_truth ? row_.truth : Quatd{0.0, 0.0, 0.0, 0.0};
+    pending_truths_ = row.has_truth ? 1 : 0;
+    rate_sum_ = row.rate_rad_s;
+    truth_sum_ = row.has_truth ? row.truth : Quatd{0.0, 0.0, 0.0, 0.0};
     have_pending_ = true;
     if (!had) continue;
     return ReadResult::sample;
@@ -578,6 +582,12 @@ void TraceReader::merge(const TraceSample& row) {
 
 // Returns pending_ (averaged where asked) as the next sample.
 void TraceReader::emit(TraceSample& out) {
+  average_pending();
+  out = pending_;
+  count_returned(out, pending_line_);
+}
+
+void TraceReader::average_pending() {
   if (repeated_ == RepeatedTimePolicy::average && pending_rows_ > 1) {
     pending_.rate_rad_s = (1.0 / static_cast<double>(pending_rows_)) * rate_sum_;
     pending_.has_truth = pending_truths_ != 0;
@@ -589,7 +599,10 @@ void TraceReader::emit(TraceSample& out) {
       pending_.truth = Quatd::identity();
     }
   }
-  const TraceSample& s = pending_;
+}
+
+// Stats of a sample about to be returned from `line`.
+void TraceReader::count_returned(const TraceSample& s, std::uint64_t line) {
   if (emitted_ != 0 && s.rate_rad_s == previous_rate_) ++stats_.repeated_rates;
   ++emitted_;
   previous_rate_ = s.rate_rad_s;
@@ -604,8 +617,7 @@ void TraceReader::emit(TraceSample& out) {
       ++stats_.truth_gaps;
     }
   }
-  returned_line_ = pending_line_;
-  out = s;
+  returned_line_ = line;
 }
 
 ReadResult TraceReader::parse_row(TraceSample& out) {

@@ -158,6 +158,8 @@ class TraceReader final : public TraceSource {
   void accept(TraceSample& row);
   void merge(const TraceSample& row);
   void emit(TraceSample& out);
+  void average_pending();
+  void count_returned(const TraceSample& s, std::uint64_t line);
 
   std::string path_;
   std::unique_ptr<std::istream> in_;
