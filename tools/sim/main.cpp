@@ -744,8 +744,8 @@ int run_trace(Args a) {
     std::fprintf(stderr, "sora-sim: %s\n", e.to_string().c_str());
     return exit_data;  // the writers go out of scope uncommitted: no partial files
   }
-  // The SVG first: if it cannot be written, the other outputs are not put in
-  // place either (all or nothing).
+  // The SVG file is created before any output is put in place: if it cannot
+  // be, none is.
   OutputFile svg;
   if (!svg_out.empty()) {
     const std::string text = render_svg(report, "sora-sim: " + trace);
