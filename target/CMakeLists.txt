@@ -87,6 +87,28 @@ foreach(_img IN ITEMS empty fixed full)
     target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su)
   endforeach()
 endforeach()
+# The pipeline images (issue 13): a minimal GyroPipeline firmware on the fixed
+# and on the float integrator (flash), and one poll per driver (stack). The
+# port's sources are compiled into each image, at its -O and with its call
+# graph output, so the stack report follows poll() into the drivers and bus.
+if(TARGET sora_port)
+  get_target_property(_port_sources sora_port SOURCES)
+  get_target_property(_port_dir sora_port SOURCE_DIR)
+  list(TRANSFORM _port_sources PREPEND "${_port_dir}/")
+  foreach(_img IN ITEMS pipeline_fixed pipeline_float pipeline_drivers)
+    foreach(_opt IN ITEMS O2 Os)
+      set(_name sora_linkcheck_${_img}_${_opt})
+      if(_opt STREQUAL "Os")
+        set(_core sora_core_os)
+      else()
+        set(_core sora::core)
+      endif()
+      sora_target_image(${_name} SOURCES linkcheck/lc_${_img}.cpp ${_port_sources} LIBS ${_core})
+      target_include_directories(${_name} PRIVATE linkcheck ${_port_dir}/include)
+      target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su -fno-exceptions -fno-rtti)
+    endforeach()
+  endforeach()
+endif()
 
 # Instruction-count benchmark (run by tests/target/target_step.sh bench and
 # tools/target_bench/sora_target_bench.py). Links newlib-nano's libm for the

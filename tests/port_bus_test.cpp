@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The port seam: span, SPI/I2C framing per chip family, bank selection and
 // the C platform structs.
+#include <climits>
+
 #include <gtest/gtest.h>
 
 #include "port_c_platform.h"
@@ -223,11 +225,41 @@ TEST(PortCPlatform, CStructsDriveTheTransports) {
   CDelay d(c_loopback_delay(&lb));
   d.delay_us(250);
   EXPECT_EQ(lb.delay_us_total, 250u);
-  EXPECT_EQ(from_c_status(static_cast<sora_port_status>(6)), Status::unavailable);
+  EXPECT_EQ(from_c_status(6), Status::unavailable);
   sora_port_spi none{nullptr, nullptr};
   CSpiDevice missing(none);
   SpiRegisterBus mbus(missing);
   EXPECT_EQ(mbus.read(0x22, out), Status::unavailable);
+}
+
+// Regression (issue 12 §4): a C HAL returning a code outside the enum's
+// values used to reach C++ as an out-of-range enum (undefined behaviour,
+// reported by the sanitized twin's -fsanitize=enum). Every unknown int must
+// read as unavailable, on both transports, and leave the output untouched.
+TEST(PortCPlatform, UnknownCStatusCodesAreUnavailable) {
+  const int codes[] = {2, 6, 7, 8, 255, 256, -1, INT_MAX, INT_MIN};
+  for (const int code : codes) {
+    c_loopback lb{};
+    lb.use_code = 1;
+    lb.code = code;
+    CSpiDevice spi(c_loopback_spi(&lb));
+    SpiRegisterBus sbus(spi);
+    CI2cDevice i2c(c_loopback_i2c(&lb));
+    I2cRegisterBus ibus(i2c, 0x6A);
+    std::uint8_t out[2] = {0x5A, 0xA5};
+    EXPECT_EQ(sbus.read(0x22, out), Status::unavailable) << code;
+    EXPECT_EQ(ibus.read(0x22, out), Status::unavailable) << code;
+    EXPECT_EQ(ibus.write_u8(0x22, 1), Status::unavailable) << code;
+    EXPECT_EQ(out[0], 0x5A);
+    EXPECT_EQ(out[1], 0xA5);
+    EXPECT_EQ(lb.calls, 3);
+  }
+  // The known codes map one to one.
+  EXPECT_EQ(from_c_status(SORA_PORT_OK), Status::ok);
+  EXPECT_EQ(from_c_status(SORA_PORT_INVALID_ARGUMENT), Status::invalid_argument);
+  EXPECT_EQ(from_c_status(SORA_PORT_UNAVAILABLE), Status::unavailable);
+  EXPECT_EQ(from_c_status(SORA_PORT_DEADLINE_EXCEEDED), Status::deadline_exceeded);
+  EXPECT_EQ(from_c_status(SORA_PORT_DATA_LOSS), Status::data_loss);
 }
 
 }  // namespace

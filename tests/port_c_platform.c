@@ -11,6 +11,7 @@ static sora_port_status loopback_transfer(void* context, const uint8_t* tx, uint
   struct c_loopback* lb = (struct c_loopback*)context;
   size_t i;
   lb->calls++;
+  if (lb->use_code) return lb->code;
   if (lb->fail) return SORA_PORT_UNAVAILABLE;
   for (i = 0; i < len; ++i) rx[i] = (uint8_t)(tx[i] ^ 0xFFu); /* every byte inverted */
   lb->last_len = len;
@@ -24,6 +25,7 @@ static sora_port_status loopback_write_read(void* context, uint8_t address_7bit,
   lb->calls++;
   lb->last_address = address_7bit;
   lb->last_len = tx_len;
+  if (lb->use_code) return lb->code;
   if (lb->fail) return SORA_PORT_UNAVAILABLE;
   for (i = 0; i < rx_len; ++i) rx[i] = (uint8_t)(tx[0] + i); /* register number + offset */
   return SORA_PORT_OK;

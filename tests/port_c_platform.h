@@ -15,6 +15,10 @@ struct c_loopback {
   uint8_t last_address;
   size_t last_len;
   uint32_t delay_us_total;
+  /* When use_code is set, the transfer functions return `code` as is, any
+   * int a careless HAL might produce (sora must map it, never trust it). */
+  int use_code;
+  int code;
 };
 
 sora_port_spi c_loopback_spi(struct c_loopback* lb);

@@ -35,7 +35,7 @@ Status Bmi088Gyro::configure(const Bmi088GyroConfig& config) {
   s = detail::write_checked(bus_, r(Bmi088GyroReg::fifo_config_1),
                             bmi088_gyro::fifo_config_1_stream_xyz);
   if (s != Status::ok) return s;
-  scale_ = {sensitivity_lsb_per_dps(config.range), odr_period_ns(config.bandwidth)};
+  scale_ = make_gyro_scale(sensitivity(config.range), odr_period_ns(config.bandwidth));
   configured_ = true;
   return Status::ok;
 }
@@ -71,7 +71,7 @@ Status Bmi088Gyro::read_available(Span<GyroSample> out, ReadResult& result) {
   while (written < want) {
     std::size_t n = want - written;
     if (n > chunk_frames) n = chunk_frames;
-    std::uint8_t buf[chunk_frames * bmi088_gyro::fifo_frame_bytes] = {};
+    std::uint8_t buf[chunk_frames * bmi088_gyro::fifo_frame_bytes];  // filled by the read
     s = bus_.read(r(Bmi088GyroReg::fifo_data), ByteSpan(buf, n * bmi088_gyro::fifo_frame_bytes));
     if (s != Status::ok) {
       result.lost = static_cast<std::uint32_t>(n);

@@ -74,7 +74,7 @@ Status Icm42688::configure(const Icm42688Config& config) {
   s = bus.read_u8(r(Icm42688Reg::int_status), status);
   if (s != Status::ok) return s;
   fifo_ = config.use_fifo;
-  scale_ = {sensitivity_lsb_per_dps(config.full_scale), odr_period_ns(config.odr)};
+  scale_ = make_gyro_scale(sensitivity(config.full_scale), odr_period_ns(config.odr));
   configured_ = true;
   return Status::ok;
 }
@@ -138,7 +138,7 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   while (packets > 0 && written < out.size() && !empty) {
     std::size_t n = packets < chunk_packets ? packets : chunk_packets;
     if (n > out.size() - written) n = out.size() - written;
-    std::uint8_t buf[chunk_packets * icm42688::fifo_packet_bytes] = {};
+    std::uint8_t buf[chunk_packets * icm42688::fifo_packet_bytes];  // filled by the read
     s = bus.read(r(Icm42688Reg::fifo_data), ByteSpan(buf, n * icm42688::fifo_packet_bytes));
     if (s != Status::ok) {
       result.lost += static_cast<std::uint32_t>(n);

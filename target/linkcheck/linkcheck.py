@@ -11,7 +11,12 @@ linked with -nostdlib (libgcc only):
   * no .data/.bss in the core (libsora_core.a, libsora_core_os.a, and no sora::
     object in RAM in any image): state lives in the caller's objects;
   * on Cortex-M0/M0+, the fixed-point path (lc_fixed) adds <= 4096 bytes of
-    flash to the empty image at -Os.
+    flash to the empty image at -Os;
+  * the fixed-point pipeline firmware (lc_pipeline_fixed: ICM-42688-P ->
+    GyroPipeline -> SoraIntegratorFixed) contains no soft-double routine
+    (issue 13: it used to carry ~8 KB of libgcc's double arithmetic);
+  * memcpy/memset are provided by the startup code: the report lists which
+    entry points' images still call them.
 Reports text/data/bss per image, the core's share (image minus lc_empty), and
 the worst-case stack of every lc_* entry point from GCC's -fcallgraph-info=su
 call graph (own frames along the deepest path; libgcc helpers are not in the
@@ -37,7 +42,11 @@ FIXED_BUDGET_BYTES = 4096
 # check still fails if the size grows past it. Remove an entry once the code
 # meets the budget.
 WAIVERS = {}
-IMAGES = ["empty", "fixed", "full"]
+IMAGES = ["empty", "fixed", "full", "pipeline_fixed", "pipeline_float", "pipeline_drivers"]
+# libgcc's soft double (AAPCS names and the generic ones): none may be linked
+# into the fixed-point pipeline image.
+SOFT_DOUBLE = re.compile(r"^(__aeabi_d\w+|__aeabi_[ui]?l?2d|__aeabi_f2d|__aeabi_d2\w+|"
+                         r"__\w+df[23]|__\w+dfsi|__\w+sidf|__\w+didf|__\w+dfdi|__extendsfdf2|__truncdfsf2)$")
 OPTS = ["O2", "Os"]
 
 
@@ -88,9 +97,30 @@ def parse_ci(path):
     return nodes, edges
 
 
+# The port's virtual hooks, in call order: a register bus's do_read/do_write
+# (SpiRegisterBus, I2cRegisterBus) calls a platform device's hook. GCC's
+# graph shows a virtual call as __indirect_call; it is resolved to the
+# deepest hook of the next layer defined in the image.
+BUS_HOOK = re.compile(r"RegisterBus\d*do_(read|write)E")
+DEVICE_HOOK = re.compile(r"\d(do_transfer|do_write_read|do_delay_us)E")
+
+
 def worst_stack(nodes, edges, root):
     """(bytes along the deepest path, external callees reached, problems)."""
     externals, problems, memo = set(), [], {}
+    bus_hooks = [t for t in nodes if BUS_HOOK.search(t) and nodes[t][1] is not None]
+    device_hooks = [t for t in nodes if DEVICE_HOOK.search(t) and nodes[t][1] is not None]
+
+    def resolve(n):
+        for c in edges.get(n, ()):
+            if c != "__indirect_call":
+                yield c
+            elif DEVICE_HOOK.search(n):
+                continue
+            elif BUS_HOOK.search(n):
+                yield from device_hooks
+            else:
+                yield from bus_hooks + device_hooks
 
     def visit(n, path):
         if n in path:
@@ -104,7 +134,7 @@ def worst_stack(nodes, edges, root):
             return 0
         if kind != "static":
             problems.append("dynamic stack in " + label)
-        best = max((visit(c, path | {n}) for c in edges.get(n, ())), default=0)
+        best = max((visit(c, path | {n}) for c in resolve(n)), default=0)
         memo[n] = own + best
         return memo[n]
 
@@ -125,16 +155,22 @@ def main():
         print(line)
 
     # 1. Forbidden symbols and sections in every image.
-    sizes = {}
+    sizes, soft_double, mem_calls = {}, {}, {}
     for img in IMAGES:
         for opt in OPTS:
             elf = os.path.join(tdir, f"sora_linkcheck_{img}_{opt}.elf")
             if not os.path.exists(elf):
                 failures.append(f"missing image {elf}")
                 continue
-            for name, typ in symbols(a.prefix, elf):
+            syms = symbols(a.prefix, elf)
+            for name, typ in syms:
                 if FORBIDDEN.match(name):
                     failures.append(f"{os.path.basename(elf)}: forbidden symbol {name} ({typ})")
+            soft_double[(img, opt)] = sorted({n for n, t in syms if SOFT_DOUBLE.match(n) and t in "Tt"})
+            mem_calls[(img, opt)] = sorted({n for n, t in syms if n in ("memcpy", "memset") and t in "Tt"})
+            if img == "pipeline_fixed" and soft_double[(img, opt)]:
+                failures.append(f"{os.path.basename(elf)}: soft double linked: "
+                                + ", ".join(soft_double[(img, opt)]))
             for sec in section_sizes(a.prefix, elf).get(elf, {}):
                 if FORBIDDEN_SECTIONS.match(sec):
                     failures.append(f"{os.path.basename(elf)}: unwind/exception section {sec}")
@@ -155,15 +191,18 @@ def main():
     # 3. Sizes and the flash budget.
     out(f"## {a.core}: image sizes (bytes; core = image minus lc_empty at the same -O)")
     out()
-    out("| image | opt | text | data | bss | core text |")
-    out("|---|---|---:|---:|---:|---:|")
+    out("| image | opt | text | data | bss | core text | soft double | memcpy/memset linked |")
+    out("|---|---|---:|---:|---:|---:|---|---|")
     for img in IMAGES:
         for opt in OPTS:
             if (img, opt) not in sizes:
                 continue
             t, d, b = sizes[(img, opt)]
             core_text = t - sizes[("empty", opt)][0] if ("empty", opt) in sizes else t
-            out(f"| lc_{img} | -{opt} | {t} | {d} | {b} | {core_text} |")
+            sd = soft_double.get((img, opt), [])
+            mc = mem_calls.get((img, opt), [])
+            out(f"| lc_{img} | -{opt} | {t} | {d} | {b} | {core_text} | "
+                f"{len(sd)} routines | {', '.join(mc) if mc else '-'} |")
             print(f"core={a.core} image=lc_{img} opt={opt} text={t} data={d} bss={b} core_text={core_text}")
     if a.core in ("cortex-m0", "cortex-m0plus") and ("fixed", "Os") in sizes:
         fixed = sizes[("fixed", "Os")][0] - sizes[("empty", "Os")][0]
@@ -186,14 +225,24 @@ def main():
     out("| entry point | -O2 | -Os | libgcc helpers called (frames not included) |")
     out("|---|---:|---:|---|")
     stacks = {}
-    for img in ("fixed", "full"):
+    for img in ("fixed", "full", "pipeline_fixed", "pipeline_float", "pipeline_drivers"):
         for opt in OPTS:
             cis = glob.glob(os.path.join(tdir, "CMakeFiles", f"sora_linkcheck_{img}_{opt}.dir", "**", "*.ci"),
                             recursive=True)
             if not cis:
                 failures.append(f"no -fcallgraph-info output for lc_{img} -{opt}")
                 continue
-            nodes, edges = parse_ci(cis[0])
+            # The pipeline images compile the port's sources too: one graph
+            # from all their units (a function defined in one unit and
+            # called from another is the same node by its title).
+            nodes, edges = {}, {}
+            for ci in sorted(cis):
+                n, e = parse_ci(ci)
+                for title, node in n.items():
+                    if node[1] is not None or title not in nodes:
+                        nodes[title] = node
+                for src, dst in e.items():
+                    edges.setdefault(src, set()).update(dst)
             for title, (label, _, _) in nodes.items():
                 if re.match(r"^(.*:)?lc_\w+$", title):
                     root = title.split(":")[-1]

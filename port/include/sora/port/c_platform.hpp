@@ -3,28 +3,33 @@
 // C firmware's transfer/delay functions drive the C++ drivers unchanged.
 #pragma once
 
+#include <type_traits>
+
 #include "sora/port/bus.hpp"
 #include "sora/port/sora_port.h"
 
 namespace sora::port {
 
+static_assert(std::is_same_v<sora_port_status, int>, "C codes are read as a plain int");
 static_assert(SORA_PORT_OK == static_cast<int>(Status::ok));
 static_assert(SORA_PORT_INVALID_ARGUMENT == static_cast<int>(Status::invalid_argument));
 static_assert(SORA_PORT_UNAVAILABLE == static_cast<int>(Status::unavailable));
 static_assert(SORA_PORT_DEADLINE_EXCEEDED == static_cast<int>(Status::deadline_exceeded));
 static_assert(SORA_PORT_DATA_LOSS == static_cast<int>(Status::data_loss));
 
-/// A C status as a sora::Status; codes a platform may not return (or a
-/// missing function) become unavailable, so nothing unknown reads as ok.
-constexpr Status from_c_status(sora_port_status s) {
-  switch (s) {
+/// A C status code as a sora::Status. The code is taken as the int the C
+/// function returned; codes a platform may not return (out_of_range,
+/// failed_precondition, anything unknown, negative ones) and a missing
+/// function become unavailable, so nothing unknown reads as ok.
+constexpr Status from_c_status(sora_port_status code) {
+  switch (code) {
     case SORA_PORT_OK: return Status::ok;
     case SORA_PORT_INVALID_ARGUMENT: return Status::invalid_argument;
     case SORA_PORT_UNAVAILABLE: return Status::unavailable;
     case SORA_PORT_DEADLINE_EXCEEDED: return Status::deadline_exceeded;
     case SORA_PORT_DATA_LOSS: return Status::data_loss;
+    default: return Status::unavailable;
   }
-  return Status::unavailable;
 }
 
 class CSpiDevice final : public SpiDevice {

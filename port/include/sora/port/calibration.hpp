@@ -84,6 +84,17 @@ class BiasRemover {
     residual_q8_ = {};
     return Status::ok;
   }
+  /// Sets the bias directly in 1/256 LSB (the pipeline forms it in integer
+  /// arithmetic). Returns ok, or invalid_argument (unchanged) for an axis
+  /// beyond +-max_bias_q8.
+  [[nodiscard]] constexpr Status set_bias_q8(const Vec3<std::int32_t>& bias_q8) {
+    for (int i = 0; i < 3; ++i) {
+      if (bias_q8[i] > max_bias_q8 || bias_q8[i] < -max_bias_q8) return Status::invalid_argument;
+    }
+    bias_q8_ = bias_q8;
+    residual_q8_ = {};
+    return Status::ok;
+  }
   constexpr const Vec3<std::int32_t>& bias_q8() const { return bias_q8_; }
 
   /// raw - bias, rounded with the carried residual, saturated to int16 (a

@@ -47,12 +47,29 @@ struct ReadResult {
   std::size_t available = 0;
 };
 
+/// A datasheet sensitivity as an exact ratio of integers: lsb / dps LSB per
+/// (deg/s), e.g. {164, 10} for 16.4 LSB/(deg/s), {1000000, 4375} for
+/// 4.375 mdps/LSB. The pipeline forms its scales from it in integer
+/// arithmetic (sora/port/int_scale.hpp).
+struct Sensitivity {
+  std::uint32_t lsb = 0;
+  std::uint32_t dps = 0;
+  constexpr bool valid() const { return lsb > 0 && dps > 0; }
+  /// lsb / dps in double (correctly rounded), 0 when invalid.
+  constexpr double lsb_per_dps() const {
+    return valid() ? static_cast<double>(lsb) / static_cast<double>(dps) : 0.0;
+  }
+};
+
 /// The scale of the active configuration.
 struct GyroScale {
-  /// Datasheet sensitivity in LSB per (deg/s) at the configured full scale.
+  /// Datasheet sensitivity in LSB per (deg/s) at the configured full scale
+  /// (sensitivity.lsb_per_dps(), for host code that wants a double).
   double lsb_per_dps = 0.0;
   /// Output data period in ns (0 when not configured).
   std::uint32_t odr_dt_ns = 0;
+  /// The same sensitivity, exact (what the pipeline uses).
+  Sensitivity sensitivity{};
 
   /// rad/s per LSB: (pi / 180) / lsb_per_dps, 0 when unconfigured.
   constexpr double rad_s_per_lsb() const {
@@ -64,6 +81,11 @@ struct GyroScale {
     return rad_s_per_lsb() * static_cast<double>(odr_dt_ns) * 1e-9;
   }
 };
+
+/// The GyroScale of a sensitivity and an output data period.
+constexpr GyroScale make_gyro_scale(Sensitivity s, std::uint32_t odr_dt_ns) {
+  return {s.lsb_per_dps(), odr_dt_ns, s};
+}
 
 /// A contiguous field inside an 8-bit register: `width` bits from `shift`.
 struct Field {

@@ -10,14 +10,23 @@
 // (sora::SoraIntegrator<float/double>, sora::SoraIntegratorFixed): the
 // per-sample path is the integrators' raw fast path, integer calibration,
 // no float conversion of counts in the pipeline.
+//
+// No double arithmetic for the fixed and float integrators (issue 13): the
+// scale k = (rad/s per LSB) * dt and the bias are formed in integers from the
+// driver's exact sensitivity ratio (sora/port/int_scale.hpp), so an image on
+// a core without a double FPU does not link libgcc's soft double, and a dt
+// change on the timed poll costs a few integer multiplies.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
+#include "sora/fixed/fixed_scale.hpp"
 #include "sora/port/calibration.hpp"
 #include "sora/port/gyro.hpp"
+#include "sora/port/int_scale.hpp"
 #include "sora/port/span.hpp"
 #include "sora/status.hpp"
 #include "sora/vec3.hpp"
@@ -25,28 +34,41 @@
 namespace sora::port {
 namespace detail {
 
-template <typename I, typename = void>
-struct has_make_raw_scale : std::false_type {};
-template <typename I>
-struct has_make_raw_scale<I, std::void_t<decltype(I::make_raw_scale(0.0))>> : std::true_type {};
-template <typename I, typename = void>
-struct has_raw_scale_type : std::false_type {};
-template <typename I>
-struct has_raw_scale_type<I, std::void_t<typename I::RawScale>> : std::true_type {};
-
-/// The integrator's raw-scale argument for k in rad per LSB, in order of
-/// preference: Integrator::make_raw_scale(k) when it has one (the most
-/// precise form it accepts); Integrator::RawScale::from_double(k) (the
-/// fixed integrator's FixedScale); else a cast to Integrator::Scalar.
+/// How the pipeline hands k to an integrator, by its RawScale type.
+enum class ScaleForm { fixed, split_float, other };
 template <typename Integrator>
-constexpr auto make_raw_scale(double k) {
-  if constexpr (has_make_raw_scale<Integrator>::value) {
-    return Integrator::make_raw_scale(k);
-  } else if constexpr (has_raw_scale_type<Integrator>::value) {
-    return Integrator::RawScale::from_double(k);
+constexpr ScaleForm scale_form() {
+  using R = typename Integrator::RawScale;
+  if constexpr (std::is_same_v<R, FixedScale>) {
+    return ScaleForm::fixed;
+  } else if constexpr (std::is_same_v<decltype(R::hi), float>) {
+    return ScaleForm::split_float;
   } else {
-    return static_cast<typename Integrator::Scalar>(k);
+    return ScaleForm::other;
   }
+}
+
+/// 2^e as a float for e in [-126, 127] (built from its bits, no arithmetic).
+constexpr float pow2f(int e) {
+  return __builtin_bit_cast(float, static_cast<std::uint32_t>(e + 127) << 23);
+}
+
+/// k = m 2^-s (a FixedScale) as the float integrator's RawScale {hi, lo}
+/// with hi + lo == k exactly: hi takes the top `hi_bits` bits of the
+/// mantissa (so hi * counts stays exact, the integrator's contract) and lo
+/// the remaining 31 - hi_bits (< 2^24: exact in a float). Float and integer
+/// operations only. {0, 0} (which the integrator refuses) for an invalid k
+/// or one whose powers of two leave the normal float range.
+template <typename RawScale>
+constexpr RawScale split_float(FixedScale k, int hi_bits) {
+  const int lo_bits = 31 - hi_bits;
+  if (!k.valid() || k.shift - lo_bits > 126 || k.shift - lo_bits < -127 || k.shift > 126) {
+    return {0.0f, 0.0f};
+  }
+  const std::uint32_t hi_m = k.mantissa >> lo_bits;
+  const std::uint32_t lo_m = k.mantissa & ((std::uint32_t{1} << lo_bits) - 1u);
+  return {static_cast<float>(hi_m) * pow2f(lo_bits - k.shift),
+          static_cast<float>(lo_m) * pow2f(-k.shift)};
 }
 
 constexpr bool is_clipped(const Vec3<std::int16_t>& v) {
@@ -64,6 +86,11 @@ struct PipelineCounters {
   std::uint32_t skipped = 0;     ///< read but not applied (invalid word, integrator refused)
   std::uint32_t lost = 0;        ///< dropped by the chip (FIFO overflow, failed FIFO burst)
   std::uint32_t clipped = 0;     ///< integrated, but an axis sat at a rail (saturated sensor)
+  /// Integrated with the ODR dt although poll(timestamp_ns) was called,
+  /// because the timestamp gave no usable dt: it did not advance, or the
+  /// interval per sample was below 1 ns or above 2^32 - 1 ns (4.3 s, a gap
+  /// rather than a sample period). Also counted in `integrated`.
+  std::uint32_t odr_dt_fallback = 0;
 };
 
 template <typename Driver, typename Integrator, std::size_t BatchSize = 16>
@@ -79,21 +106,61 @@ class GyroPipeline {
 
   GyroPipeline(Driver& driver, Integrator& integrator) : driver_(driver), integrator_(integrator) {}
 
+  /// A measured dt within dt / same_dt_tolerance_den (0.4 %) of the dt in
+  /// use counts as the same dt, and keeps the integrator's scale. A caller's
+  /// timestamps carry jitter (interrupt latency over the few samples of one
+  /// poll) that would otherwise change the scale on every poll, and a new
+  /// scale restarts the coning integrators' sample history (their
+  /// set_raw_scale keeps only the newest sample), which would leave the
+  /// higher-order rule unused. The price is a scale error of at most 0.4 %
+  /// while the real dt stays inside the band, against the 1-5 % ODR
+  /// tolerance the timed poll corrects; a dt that moves further is applied.
+  static constexpr std::uint32_t same_dt_tolerance_den = 256;
+
   /// Takes the driver's active scale and the calibration. Returns ok;
-  /// failed_precondition (driver not configured); invalid_argument (mounting
-  /// not a signed permutation, bias NaN/Inf or beyond +-32768 LSB, or the
-  /// integrator refused the scale). Float/double arithmetic: start-up only.
+  /// failed_precondition (driver not configured, or its scale invalid);
+  /// invalid_argument (mounting not a signed permutation, bias NaN/Inf or
+  /// beyond +-32768 LSB, or the integrator refused the scale). Integer
+  /// arithmetic only: the rad/s per LSB per ns scale is formed here once,
+  /// from the driver's exact sensitivity ratio.
   [[nodiscard]] Status start(const GyroCalibration& calibration = {}) {
     started_ = false;
     if (!driver_.configured()) return Status::failed_precondition;
     if (!is_valid(calibration.mounting)) return Status::invalid_argument;
-    scale_ = driver_.scale();
-    if (!(scale_.rad_s_per_lsb() > 0.0) || scale_.odr_dt_ns == 0) return Status::failed_precondition;
-    Status s = bias_.set_bias(calibration.bias_rad_s, scale_.rad_s_per_lsb());
+    const GyroScale scale = driver_.scale();
+    if (!scale.sensitivity.valid() || scale.odr_dt_ns == 0) return Status::failed_precondition;
+    // rad per LSB per ns = (pi / 180) / 1e9 * dps / lsb.
+    const WideScale per_ns =
+        int_scale::mul_div(int_scale::rad_per_deg_ns, scale.sensitivity.dps, scale.sensitivity.lsb);
+    // 1/256 LSB per rad/s = (180 / pi) * 256 * lsb / dps.
+    WideScale q8_per_rad_s =
+        int_scale::mul_div(int_scale::deg_per_rad, scale.sensitivity.lsb, scale.sensitivity.dps);
+    q8_per_rad_s.shift -= 8;
+    Vec3<std::int32_t> bias_q8{};
+    for (int i = 0; i < 3; ++i) {
+      std::int64_t b = 0;
+      if (!int_scale::float_times_rounded(__builtin_bit_cast(std::uint32_t, calibration.bias_rad_s[i]),
+                                          q8_per_rad_s, b) ||
+          b > INT32_MAX || b < -INT32_MAX) {
+        return Status::invalid_argument;  // NaN/Inf, or far beyond the range set_bias_q8 checks
+      }
+      bias_q8[i] = static_cast<std::int32_t>(b);
+    }
+    BiasRemover bias;
+    Status s = bias.set_bias_q8(bias_q8);
     if (s != Status::ok) return s;
+    const WideScale old_per_ns = per_ns_;
+    const GyroScale old_scale = scale_;
+    per_ns_ = per_ns;
+    scale_ = scale;
+    s = set_dt(scale.odr_dt_ns);
+    if (s != Status::ok) {  // nothing changed
+      per_ns_ = old_per_ns;
+      scale_ = old_scale;
+      return s;
+    }
+    bias_ = bias;
     mounting_ = calibration.mounting;
-    s = set_dt(scale_.odr_dt_ns);
-    if (s != Status::ok) return s;
     have_timestamp_ = false;
     started_ = true;
     return Status::ok;
@@ -110,9 +177,13 @@ class GyroPipeline {
   /// As poll(), with the caller's timestamp (ns, monotonic) of "now": the
   /// time since the previous call that read samples is spread evenly over
   /// the samples the chip held, dt = (now - then) / n (n: FIFO count when
-  /// the drain began, 1 for a register sample). The first call, and a call
-  /// whose timestamp does not advance, use the ODR dt; the latter also
-  /// returns invalid_argument (after integrating, so no sample is dropped).
+  /// the drain began, 1 for a register sample). The first call uses the ODR
+  /// dt. A call whose timestamp gives no usable dt integrates its samples
+  /// at the ODR dt, counts them in counters().odr_dt_fallback, and returns
+  /// (unless the driver reported worse) invalid_argument for a timestamp
+  /// that did not advance, out_of_range for an interval per sample below
+  /// 1 ns or above 2^32 - 1 ns. A dt within same_dt_tolerance_den of the
+  /// one in use keeps the scale (see there).
   [[nodiscard]] Status poll(std::uint64_t timestamp_ns) { return run(true, timestamp_ns); }
 
   const PipelineCounters& counters() const { return counters_; }
@@ -121,56 +192,59 @@ class GyroPipeline {
  private:
   Status run(bool timed, std::uint64_t now_ns) {
     if (!started_) return Status::failed_precondition;
-    GyroSample batch[BatchSize] = {};
     Status result = Status::ok;
     std::uint32_t poll_dt_ns = 0;  // caller-clock dt for this poll, 0: keep the ODR dt
+    Status dt_status = Status::ok;
     bool first_read = true;
     for (int r = 0; r < max_reads_per_poll; ++r) {
       ReadResult got{};
-      const Status s = driver_.read_available(Span<GyroSample>(batch), got);
+      const Status s = driver_.read_available(Span<GyroSample>(batch_), got);
       counters_.lost += got.lost;
       counters_.skipped += got.invalid;
       if (s != Status::ok) result = s;
       if (timed && got.samples > 0) {
         if (first_read) {
           first_read = false;
-          if (!caller_dt(now_ns, got.available > got.samples ? got.available : got.samples,
-                         poll_dt_ns) &&
-              result == Status::ok) {
-            result = Status::invalid_argument;
-          }
+          dt_status = caller_dt(now_ns, got.available > got.samples ? got.available : got.samples,
+                                poll_dt_ns);
         }
         if (poll_dt_ns > 0) {
-          for (std::size_t i = 0; i < got.samples; ++i) batch[i].dt_ns = poll_dt_ns;
+          for (std::size_t i = 0; i < got.samples; ++i) batch_[i].dt_ns = poll_dt_ns;
+        } else if (dt_status != Status::ok) {
+          counters_.odr_dt_fallback += static_cast<std::uint32_t>(got.samples);
         }
       }
-      integrate(batch, got.samples);
+      integrate(batch_, got.samples);
       if ((s != Status::ok && s != Status::data_loss) || !got.more) break;
     }
-    return result;
+    return result == Status::ok ? dt_status : result;
   }
 
   // The caller-clock dt for a poll whose first read found n samples waiting:
   // the time since the previous poll that read samples, over n. dt_ns = 0
-  // (use the ODR) on the first such poll; false for a timestamp that did
-  // not advance.
-  bool caller_dt(std::uint64_t now_ns, std::size_t n, std::uint32_t& dt_ns) {
+  // (use the ODR) on the first such poll (ok) and when the timestamp gives
+  // no usable dt: invalid_argument when it did not advance, out_of_range
+  // when the interval per sample is 0 ns or does not fit 32 bits. Either
+  // way the timestamp becomes the start of the next interval, unless it
+  // went backwards.
+  Status caller_dt(std::uint64_t now_ns, std::size_t n, std::uint32_t& dt_ns) {
     dt_ns = 0;
     const bool had = have_timestamp_;
     const std::uint64_t then = last_timestamp_ns_;
     if (!had || now_ns > then) last_timestamp_ns_ = now_ns;
     have_timestamp_ = true;
-    if (!had) return true;
-    if (now_ns <= then) return false;
+    if (!had) return Status::ok;
+    if (now_ns <= then) return Status::invalid_argument;
     const std::uint64_t dt = (now_ns - then) / n;
-    if (dt > 0 && dt <= UINT32_MAX) dt_ns = static_cast<std::uint32_t>(dt);
-    return true;
+    if (dt == 0 || dt > UINT32_MAX) return Status::out_of_range;
+    dt_ns = static_cast<std::uint32_t>(dt);
+    return Status::ok;
   }
 
   void integrate(const GyroSample* batch, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
       const GyroSample& g = batch[i];
-      if (g.dt_ns != dt_ns_ && set_dt(g.dt_ns) != Status::ok) {
+      if (!same_dt(g.dt_ns) && set_dt(g.dt_ns) != Status::ok) {
         ++counters_.skipped;
         continue;
       }
@@ -187,17 +261,46 @@ class GyroPipeline {
     }
   }
 
+  // |dt_ns - dt in use| <= dt in use / same_dt_tolerance_den, in integers
+  // (no overflow: both are 32-bit, the product is formed in 64 bits).
+  bool same_dt(std::uint32_t dt_ns) const {
+    const std::uint32_t diff = dt_ns > dt_ns_ ? dt_ns - dt_ns_ : dt_ns_ - dt_ns;
+    return std::uint64_t{diff} * same_dt_tolerance_den <= dt_ns_;
+  }
+
   Status set_dt(std::uint32_t dt_ns) {
     if (dt_ns == 0) return Status::invalid_argument;
-    const double k = scale_.rad_s_per_lsb() * static_cast<double>(dt_ns) * 1e-9;
-    const Status s = integrator_.set_raw_scale(detail::make_raw_scale<Integrator>(k));
+    const Status s = integrator_.set_raw_scale(raw_scale_for(dt_ns));
     if (s == Status::ok) dt_ns_ = dt_ns;
     return s;
   }
 
+  // k for dt_ns in the integrator's raw-scale form: a FixedScale for the
+  // fixed integrators and a float {hi, lo} split of it, both from the
+  // integer per-ns scale; other integrators (double) get their own
+  // make_raw_scale of k formed in their own arithmetic.
+  auto raw_scale_for(std::uint32_t dt_ns) const {
+    constexpr ScaleForm form = detail::scale_form<Integrator>();
+    if constexpr (form == ScaleForm::fixed) {
+      return int_scale::times(per_ns_, dt_ns);
+    } else if constexpr (form == ScaleForm::split_float) {
+      return detail::split_float<typename Integrator::RawScale>(
+          int_scale::times(per_ns_, dt_ns), std::numeric_limits<float>::digits - 15);
+    } else {
+      return Integrator::make_raw_scale(scale_.rad_s_per_lsb() * static_cast<double>(dt_ns) * 1e-9);
+    }
+  }
+
+  using ScaleForm = detail::ScaleForm;
+
   Driver& driver_;
   Integrator& integrator_;
+  // Samples of one driver read, a member rather than a local: it is written
+  // by the driver before it is read, so a local would only cost stack and a
+  // zero-fill per poll (GyroSample's members have default initialisers).
+  GyroSample batch_[BatchSize];
   GyroScale scale_{};
+  WideScale per_ns_{};  // rad per LSB per ns
   BiasRemover bias_{};
   MountingMatrix mounting_{};
   PipelineCounters counters_{};

@@ -18,14 +18,20 @@ extern "C" {
 #endif
 
 /* Status codes a platform function returns. The values equal those of
- * sora::Status (sora/status.hpp); c_platform.hpp checks that at compile time. */
-typedef enum sora_port_status {
+ * sora::Status (sora/status.hpp); c_platform.hpp checks that at compile time.
+ *
+ * sora_port_status is a plain int, not the enum type: a C function may return
+ * any int, and in C++ an enum object holding a value outside its enumerators'
+ * range is undefined behaviour. sora maps every code it does not know to
+ * unavailable (c_platform.hpp), so a stray value can never read as success. */
+enum sora_port_status_code {
   SORA_PORT_OK = 0,
   SORA_PORT_INVALID_ARGUMENT = 1,
   SORA_PORT_UNAVAILABLE = 3,       /* bus error, NACK, peripheral busy */
   SORA_PORT_DEADLINE_EXCEEDED = 4, /* the transfer timed out */
   SORA_PORT_DATA_LOSS = 5          /* fewer bytes moved than asked (cut short) */
-} sora_port_status;
+};
+typedef int sora_port_status;
 
 /* Full-duplex SPI: assert this device's chip select, clock len bytes out of
  * tx while clocking len bytes into rx, release chip select. tx and rx never

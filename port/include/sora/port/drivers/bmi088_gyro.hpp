@@ -78,16 +78,18 @@ struct Bmi088GyroConfig {
 };
 
 /// Sensitivity, LSB/(deg/s) (§1 Table 1 / §5.5.4): 32768 / range.
-constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange range) {
-  switch (range) {
-    case Bmi088GyroRange::dps2000: return 16.384;
-    case Bmi088GyroRange::dps1000: return 32.768;
-    case Bmi088GyroRange::dps500: return 65.536;
-    case Bmi088GyroRange::dps250: return 131.072;
-    case Bmi088GyroRange::dps125: return 262.144;
+constexpr Sensitivity sensitivity(Bmi088GyroRange fs) {
+  switch (fs) {
+    case Bmi088GyroRange::dps2000: return {16384, 1000};
+    case Bmi088GyroRange::dps1000: return {32768, 1000};
+    case Bmi088GyroRange::dps500: return {65536, 1000};
+    case Bmi088GyroRange::dps250: return {131072, 1000};
+    case Bmi088GyroRange::dps125: return {262144, 1000};
   }
-  return 0.0;
+  return {};
 }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange fs) { return sensitivity(fs).lsb_per_dps(); }
 constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
   switch (bw) {
     case Bmi088GyroBandwidth::odr2000_bw532:
@@ -102,7 +104,7 @@ constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
   return 0;
 }
 constexpr bool is_valid(const Bmi088GyroConfig& c) {
-  return sensitivity_lsb_per_dps(c.range) > 0.0 && odr_period_ns(c.bandwidth) > 0;
+  return sensitivity(c.range).valid() && odr_period_ns(c.bandwidth) > 0;
 }
 
 class Bmi088Gyro {

@@ -82,19 +82,21 @@ struct Icm42688Config {
 };
 
 /// Sensitivity scale factor, LSB/(deg/s) (Table 1, gyroscope specifications).
-constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) {
+constexpr Sensitivity sensitivity(Icm42688FullScale fs) {
   switch (fs) {
-    case Icm42688FullScale::dps2000: return 16.4;
-    case Icm42688FullScale::dps1000: return 32.8;
-    case Icm42688FullScale::dps500: return 65.5;
-    case Icm42688FullScale::dps250: return 131.0;
-    case Icm42688FullScale::dps125: return 262.0;
-    case Icm42688FullScale::dps62_5: return 524.3;
-    case Icm42688FullScale::dps31_25: return 1048.6;
-    case Icm42688FullScale::dps15_625: return 2097.2;
+    case Icm42688FullScale::dps2000: return {164, 10};
+    case Icm42688FullScale::dps1000: return {328, 10};
+    case Icm42688FullScale::dps500: return {655, 10};
+    case Icm42688FullScale::dps250: return {131, 1};
+    case Icm42688FullScale::dps125: return {262, 1};
+    case Icm42688FullScale::dps62_5: return {5243, 10};
+    case Icm42688FullScale::dps31_25: return {10486, 10};
+    case Icm42688FullScale::dps15_625: return {20972, 10};
   }
-  return 0.0;
+  return {};
 }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) { return sensitivity(fs).lsb_per_dps(); }
 /// Output data period in ns, 0 for a code that is not an ODR.
 constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) {
   switch (odr) {
@@ -115,7 +117,7 @@ constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) {
 }
 /// True for a config the chip accepts; usable in static_assert.
 constexpr bool is_valid(const Icm42688Config& c) {
-  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && odr_period_ns(c.odr) > 0;
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
 }
 
 class Icm42688 {

@@ -52,14 +52,16 @@ struct L3gd20hConfig {
 };
 
 /// Sensitivity, mdps/digit (§2.1 Table 3, So), as LSB/(deg/s).
-constexpr double sensitivity_lsb_per_dps(L3gd20hFullScale fs) {
+constexpr Sensitivity sensitivity(L3gd20hFullScale fs) {
   switch (fs) {
-    case L3gd20hFullScale::dps245: return 1000.0 / 8.75;
-    case L3gd20hFullScale::dps500: return 1000.0 / 17.50;
-    case L3gd20hFullScale::dps2000: return 1000.0 / 70.0;
+    case L3gd20hFullScale::dps245: return {100000, 875};
+    case L3gd20hFullScale::dps500: return {10000, 175};
+    case L3gd20hFullScale::dps2000: return {1000, 70};
   }
-  return 0.0;
+  return {};
 }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(L3gd20hFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
 constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) {
   switch (odr) {
     case L3gd20hOdr::hz100: return period_ns_from_mhz(100000);
@@ -70,7 +72,7 @@ constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) {
   return 0;
 }
 constexpr bool is_valid(const L3gd20hConfig& c) {
-  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && odr_period_ns(c.odr) > 0 &&
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0 &&
          l3gd20h::bw.fits(c.bandwidth);
 }
 

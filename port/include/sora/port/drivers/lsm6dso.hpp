@@ -66,17 +66,20 @@ struct Lsm6dsoConfig {
   bool use_fifo = true;  ///< continuous mode, gyro batched at the ODR
 };
 
-/// Angular rate sensitivity, mdps/LSB (§4.1, Table 2 G_So), as LSB/(deg/s).
-constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) {
+/// Angular rate sensitivity (§4.1, Table 2 G_So, in mdps/LSB), as the exact
+/// ratio 1000 / (mdps/LSB) LSB/(deg/s).
+constexpr Sensitivity sensitivity(Lsm6dsoFullScale fs) {
   switch (fs) {
-    case Lsm6dsoFullScale::dps125: return 1000.0 / 4.375;
-    case Lsm6dsoFullScale::dps250: return 1000.0 / 8.75;
-    case Lsm6dsoFullScale::dps500: return 1000.0 / 17.50;
-    case Lsm6dsoFullScale::dps1000: return 1000.0 / 35.0;
-    case Lsm6dsoFullScale::dps2000: return 1000.0 / 70.0;
+    case Lsm6dsoFullScale::dps125: return {1000000, 4375};
+    case Lsm6dsoFullScale::dps250: return {100000, 875};
+    case Lsm6dsoFullScale::dps500: return {10000, 175};
+    case Lsm6dsoFullScale::dps1000: return {1000, 35};
+    case Lsm6dsoFullScale::dps2000: return {1000, 70};
   }
-  return 0.0;
+  return {};
 }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
 /// Nominal output data period, ns (§9.13 rates; the real ODR has a
 /// tolerance, so pass timestamps to the pipeline where they matter).
 constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) {
@@ -95,7 +98,7 @@ constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) {
   return 0;
 }
 constexpr bool is_valid(const Lsm6dsoConfig& c) {
-  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && odr_period_ns(c.odr) > 0;
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
 }
 /// CTRL2_G value of a config.
 constexpr std::uint8_t ctrl2_g_value(const Lsm6dsoConfig& c) {

@@ -63,15 +63,17 @@ struct Mpu6xxxConfig {
 };
 
 /// Sensitivity scale factor, LSB/(deg/s) (PS-MPU-6000A §6.1; PS-MPU-6500A §3.1).
-constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) {
+constexpr Sensitivity sensitivity(Mpu6xxxFullScale fs) {
   switch (fs) {
-    case Mpu6xxxFullScale::dps250: return 131.0;
-    case Mpu6xxxFullScale::dps500: return 65.5;
-    case Mpu6xxxFullScale::dps1000: return 32.8;
-    case Mpu6xxxFullScale::dps2000: return 16.4;
+    case Mpu6xxxFullScale::dps250: return {131, 1};
+    case Mpu6xxxFullScale::dps500: return {655, 10};
+    case Mpu6xxxFullScale::dps1000: return {328, 10};
+    case Mpu6xxxFullScale::dps2000: return {164, 10};
   }
-  return 0.0;
+  return {};
 }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
 /// Sample period in ns for a config on a part (0 when invalid). With the
 /// DLPF off (DLPF_CFG 0 or 7) the gyro runs at 8 kHz; the MPU-6050 still
 /// divides that by 1 + SMPLRT_DIV (RM-MPU-6000A reg 25), the MPU-6500 does
@@ -85,7 +87,7 @@ constexpr std::uint32_t sample_period_ns(const Mpu6xxxConfig& c,
   return (dlpf_off ? 125000u : 1000000u) * (1u + c.smplrt_div);
 }
 constexpr bool is_valid(const Mpu6xxxConfig& c) {
-  return sensitivity_lsb_per_dps(c.full_scale) > 0.0 && sample_period_ns(c) > 0;
+  return sensitivity(c.full_scale).valid() && sample_period_ns(c) > 0;
 }
 
 class Mpu6xxx {
