@@ -4,17 +4,24 @@
 // from the physics (rate * time about a fixed axis) and the datasheet
 // sensitivity, not from the pipeline's own arithmetic.
 #include <cmath>
+#include <cstring>
 #include <deque>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 #include "port_mocks.hpp"
+#include "sora/coning_integrator.hpp"
+#include "sora/fixed/coning_integrator_fixed.hpp"
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
 #include "sora/port/calibration.hpp"
 #include "sora/port/drivers/bmi088_gyro.hpp"
 #include "sora/port/drivers/icm42688.hpp"
+#include "sora/port/drivers/l3gd20h.hpp"
+#include "sora/port/drivers/lsm6dso.hpp"
 #include "sora/port/drivers/mpu6xxx.hpp"
+#include "sora/port/int_scale.hpp"
 #include "sora/port/pipeline.hpp"
 
 namespace sora::port {
@@ -165,6 +172,188 @@ TYPED_TEST(PipelineTest, CallerTimestampsOverAMultiReadDrain) {
   ASSERT_EQ(pipe.poll(std::uint64_t{5000000} + 80000000), Status::ok);  // 40 over 80 ms
   EXPECT_EQ(pipe.counters().integrated, 41u);
   EXPECT_NEAR(angle_about(att.orientation(), 0), 164 * lsb * (1e-3 + 40 * 2e-3), angle_tol<I>());
+}
+
+// Regression (issue 12 §4): an interval per sample above 2^32 - 1 ns (a
+// gap of 5 s here) or below 1 ns used to fall back to the ODR dt silently,
+// returning ok. Now: integrated at the ODR, counted, and reported.
+TYPED_TEST(PipelineTest, UnusableCallerIntervalIsReportedAndCounted) {
+  using I = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  const double lsb = (kPi / 180.0) / 16.4;
+  const std::uint64_t t0 = 1000000000;
+  rig.push({0, 0, 164});
+  ASSERT_EQ(pipe.poll(t0), Status::ok);  // first call: the ODR, by design (not a fallback)
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 0u);
+  rig.push({0, 0, 164});
+  EXPECT_EQ(pipe.poll(t0 + 5000000000ull), Status::out_of_range);  // 5 s for one sample
+  EXPECT_EQ(pipe.counters().integrated, 2u);
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 1u);
+  for (int i = 0; i < 4; ++i) rig.push({0, 0, 164});
+  EXPECT_EQ(pipe.poll(t0 + 5000000003ull), Status::out_of_range);  // 3 ns for 4 samples
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 5u);
+  rig.push({0, 0, 164});
+  EXPECT_EQ(pipe.poll(t0 + 5000000003ull), Status::invalid_argument);  // did not advance
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 6u);
+  EXPECT_EQ(pipe.counters().integrated, 7u);
+  EXPECT_EQ(pipe.counters().skipped, 0u);
+  // All seven at the ODR dt: 164 LSB * 7 ms.
+  EXPECT_NEAR(angle_about(att.orientation(), 2), 164 * lsb * 7e-3, angle_tol<I>());
+  // A usable interval afterwards is used again, and is no fallback: 2 ms.
+  rig.push({0, 0, 164});
+  EXPECT_EQ(pipe.poll(t0 + 5002000003ull), Status::ok);
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 6u);
+  EXPECT_NEAR(angle_about(att.orientation(), 2), 164 * lsb * 9e-3, angle_tol<I>());
+}
+
+// The integer-formed scales against an independent double computation: k =
+// (pi / 180) * (dps / lsb) * dt for every driver sensitivity, at dt from
+// 1 ns to 2^32 - 1 ns. FixedScale keeps 31 bits, rounded to nearest: half
+// an LSB of a mantissa >= 2^30 is 2^-31 relative. The WideScale steps
+// truncate at 2^-63 each, and the double reference carries a few 2^-53:
+// both are covered by the 2^-40 added to the bound.
+constexpr double kIntScaleRelTol = 0x1p-31 + 0x1p-40;
+
+TEST(IntScale, RawScaleEqualsTheDoubleFormedOneWithinHalfAnLsb) {
+  const Sensitivity sens[] = {
+      sensitivity(Icm42688FullScale::dps2000), sensitivity(Icm42688FullScale::dps62_5),
+      sensitivity(Icm42688FullScale::dps15_625), sensitivity(Bmi088GyroRange::dps125),
+      sensitivity(Lsm6dsoFullScale::dps125), sensitivity(Lsm6dsoFullScale::dps2000),
+      sensitivity(L3gd20hFullScale::dps245), sensitivity(Mpu6xxxFullScale::dps500)};
+  const std::uint32_t dts[] = {1, 3, 31250, 125000, 999999, 1000000, 1000001, 2500000,
+                               80000000, 1000000000, std::numeric_limits<std::uint32_t>::max()};
+  for (const Sensitivity& se : sens) {
+    const WideScale per_ns = int_scale::mul_div(int_scale::rad_per_deg_ns, se.dps, se.lsb);
+    ASSERT_TRUE(per_ns.valid());
+    for (const std::uint32_t dt : dts) {
+      const double want = (kPi / 180.0) * (static_cast<double>(se.dps) / se.lsb) * dt * 1e-9;
+      const FixedScale got = int_scale::times(per_ns, dt);
+      ASSERT_TRUE(got.valid()) << se.lsb << "/" << se.dps << " dt " << dt;
+      EXPECT_NEAR(got.to_double(), want, want * kIntScaleRelTol) << se.lsb << "/" << se.dps << " dt " << dt;
+      // So it is the double-formed FixedScale, or its neighbour at a near-tie.
+      const FixedScale ref = FixedScale::from_double(want);
+      EXPECT_EQ(got.shift, ref.shift);
+      EXPECT_LE(got.mantissa > ref.mantissa ? got.mantissa - ref.mantissa : ref.mantissa - got.mantissa, 1u);
+    }
+  }
+  EXPECT_FALSE(int_scale::times(int_scale::mul_div(int_scale::rad_per_deg_ns, 10, 164), 0).valid());
+  EXPECT_FALSE(int_scale::mul_div(int_scale::rad_per_deg_ns, 0, 164).valid());
+}
+
+// The float integrator's {hi, lo} split of the integer scale is exact (hi +
+// lo == the FixedScale) and hi keeps at most digits - 15 = 9 significant
+// bits, the integrator's condition for hi * counts to be exact.
+TEST(IntScale, FloatSplitIsExactAndHiIsShort) {
+  const WideScale per_ns = int_scale::mul_div(int_scale::rad_per_deg_ns, 10, 164);
+  for (const std::uint32_t dt : {1000000u, 1234567u, 125000u, 4000000000u}) {
+    const FixedScale k = int_scale::times(per_ns, dt);
+    const auto split = detail::split_float<SoraIntegrator<float>::RawScale>(k, 9);
+    EXPECT_EQ(static_cast<double>(split.hi) + static_cast<double>(split.lo), k.to_double());
+    int e = 0;
+    const double m = std::frexp(static_cast<double>(split.hi), &e) * 512.0;  // 9 bits
+    EXPECT_EQ(m, std::floor(m)) << dt;
+    EXPECT_GE(split.lo, 0.0f);
+    EXPECT_LT(static_cast<double>(split.lo), std::ldexp(1.0, e - 9));
+  }
+  EXPECT_EQ(detail::split_float<SoraIntegrator<float>::RawScale>(FixedScale{}, 9).hi, 0.0f);
+}
+
+// Bias from float rad/s to 1/256 LSB in integers, against the double
+// formula rounded to nearest (values placed away from ties: the double
+// reference is exact to ~1e-12 LSB, the integer path to 2^-60 relative).
+TEST(IntScale, BiasInQuarterLsbMatchesTheDoubleFormula) {
+  const Sensitivity se = sensitivity(Icm42688FullScale::dps2000);
+  WideScale q8 = int_scale::mul_div(int_scale::deg_per_rad, se.lsb, se.dps);
+  q8.shift -= 8;
+  const float biases[] = {0.0f, -0.0f, 0.0021f, -0.0007f, 1e-9f, -1.5f, 37.0f, 1e-30f, 3e-41f};
+  for (const float b : biases) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &b, sizeof bits);
+    std::int64_t got = 0;
+    ASSERT_TRUE(int_scale::float_times_rounded(bits, q8, got)) << b;
+    const double exact = static_cast<double>(b) / ((kPi / 180.0) / 16.4) * 256.0;
+    ASSERT_GT(std::fabs(exact - std::floor(exact) - 0.5), 1e-6) << "a near-tie: pick another value";
+    EXPECT_EQ(got, std::llround(exact)) << b;
+  }
+  for (const float bad : {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+                          3e38f}) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &bad, sizeof bits);
+    std::int64_t got = 7;
+    EXPECT_FALSE(int_scale::float_times_rounded(bits, q8, got));
+    EXPECT_EQ(got, 7);
+  }
+}
+
+// Regression (issue 17): on the timed poll every poll measured a slightly
+// different dt, and each new scale restarted the coning integrators'
+// history (set_raw_scale keeps only the newest sample), so with one sample
+// per poll the higher-order rule never saw a second sample. Jitter within
+// same_dt_tolerance_den now keeps the scale and the history.
+template <typename I>
+class ConingPipelineTest : public ::testing::Test {};
+// A raw scale as a comparable value (FixedScale has no operator==).
+double scale_value(float k) { return static_cast<double>(k); }
+double scale_value(FixedScale k) { return k.to_double(); }
+using ConingIntegrators = ::testing::Types<ConingIntegrator<float, 3>, ConingIntegratorFixed<3>>;
+TYPED_TEST_SUITE(ConingPipelineTest, ConingIntegrators);
+
+TYPED_TEST(ConingPipelineTest, TimestampJitterKeepsTheScaleAndHistory) {
+  using I = TypeParam;
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  I att;
+  GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  const auto odr_scale = att.raw_scale();
+  const double lsb = (kPi / 180.0) / 16.4;
+  // Poll-to-poll changes of at most 3.6 us on 1 ms: 0.36 %, inside 1/256.
+  const std::int64_t jitter_ns[] = {0, 1500, -1500, 700, -300, 1800, -1800, 0};
+  std::uint64_t t = 1000000000;
+  rig.push({0, 0, 164});
+  ASSERT_EQ(pipe.poll(t), Status::ok);  // the first poll: the ODR
+  const std::uint64_t first = t;
+  std::uint64_t now = t;
+  for (int i = 0; i < 40; ++i) {
+    t += 1000000;
+    now = static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + jitter_ns[(i + 1) % 8]);
+    rig.push({0, 0, 164});
+    ASSERT_EQ(pipe.poll(now), Status::ok);
+    // The old code set a new scale on every poll (and so restarted the
+    // history before each sample).
+    EXPECT_EQ(scale_value(att.raw_scale()), scale_value(odr_scale)) << "poll " << i;
+    EXPECT_EQ(att.history_size(), 2) << "poll " << i;  // Order 3: two samples kept
+  }
+  EXPECT_EQ(pipe.counters().integrated, 41u);
+  EXPECT_EQ(pipe.counters().odr_dt_fallback, 0u);
+  // 41 samples, 40 intervals between them (a coning integrator integrates
+  // from its first sample on): rate * the caller's elapsed time, within the
+  // documented band (1/256 of it), plus the integrators' own rounding.
+  const double want = 164 * lsb * static_cast<double>(now - first) * 1e-9;
+  constexpr double band = 1.0 / GyroPipeline<Icm42688, I>::same_dt_tolerance_den;
+  EXPECT_NEAR(angle_about(att.orientation(), 2), want, want * band + 1e-6);
+}
+
+// A dt that moves past the band is applied (the chip's clock really is
+// off): 4 samples per 5 ms poll is 1.25 ms each, 25 % slow.
+TEST(Pipeline, DtBeyondTheJitterBandIsApplied) {
+  IcmFifoRig rig;
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  SoraIntegratorFixed att;
+  GyroPipeline<Icm42688, SoraIntegratorFixed, 16> pipe(rig.driver, att);
+  ASSERT_EQ(pipe.start(), Status::ok);
+  const double lsb = (kPi / 180.0) / 16.4;
+  for (int i = 0; i < 4; ++i) rig.push({0, 0, 164});
+  ASSERT_EQ(pipe.poll(std::uint64_t{0}), Status::ok);  // ODR: 4 ms
+  for (int p = 1; p <= 10; ++p) {
+    for (int i = 0; i < 4; ++i) rig.push({0, 0, 164});
+    ASSERT_EQ(pipe.poll(std::uint64_t{5000000} * static_cast<std::uint64_t>(p)), Status::ok);
+  }
+  EXPECT_NEAR(angle_about(att.orientation(), 2), 164 * lsb * (4e-3 + 10 * 5e-3), 2e-6);
 }
 
 TEST(Pipeline, OverflowInvalidPacketsAndClippingAreCounted) {
