@@ -88,24 +88,32 @@ foreach(_img IN ITEMS empty fixed full)
   endforeach()
 endforeach()
 # The pipeline images (issue 13): a minimal GyroPipeline firmware on the fixed
-# and on the float integrator (flash), and one poll per driver (stack). The
-# port's sources are compiled into each image, at its -O and with its call
-# graph output, so the stack report follows poll() into the drivers and bus.
+# and on the float integrator (flash, -O2 and -Os), and one poll per driver
+# (stack, -Os). The -Os images link an -Os build of the port compiled with
+# GCC's call-graph output, so the stack report follows poll() into the
+# drivers and the bus.
 if(TARGET sora_port)
   get_target_property(_port_sources sora_port SOURCES)
   get_target_property(_port_dir sora_port SOURCE_DIR)
   list(TRANSFORM _port_sources PREPEND "${_port_dir}/")
+  add_library(sora_port_os STATIC ${_port_sources})
+  target_include_directories(sora_port_os PUBLIC ${_port_dir}/include)
+  target_compile_options(sora_port_os PRIVATE -Os -fno-exceptions -fno-rtti -fcallgraph-info=su)
+  target_link_libraries(sora_port_os PUBLIC sora_core_os PRIVATE sora_warnings)
   foreach(_img IN ITEMS pipeline_fixed pipeline_float pipeline_drivers)
     foreach(_opt IN ITEMS O2 Os)
+      if(_img STREQUAL "pipeline_drivers" AND _opt STREQUAL "O2")
+        continue()
+      endif()
       set(_name sora_linkcheck_${_img}_${_opt})
       if(_opt STREQUAL "Os")
-        set(_core sora_core_os)
+        set(_libs sora_port_os sora_core_os)
       else()
-        set(_core sora::core)
+        set(_libs sora::port sora::core)
       endif()
-      sora_target_image(${_name} SOURCES linkcheck/lc_${_img}.cpp ${_port_sources} LIBS ${_core})
-      target_include_directories(${_name} PRIVATE linkcheck ${_port_dir}/include)
-      target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su -fno-exceptions -fno-rtti)
+      sora_target_image(${_name} SOURCES linkcheck/lc_${_img}.cpp LIBS ${_libs})
+      target_include_directories(${_name} PRIVATE linkcheck)
+      target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su)
     endforeach()
   endforeach()
 endif()

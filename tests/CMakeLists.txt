@@ -183,6 +183,13 @@ endforeach()
 # Cross builds, QEMU target tests, link check and benchmark (tests/target).
 add_subdirectory(target)
 
+# sora-linux-gyro's argument handling (no hardware needed).
+if(TARGET sora_linux_gyro)
+  add_test(NAME port_linux_gyro_cli
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:sora_linux_gyro>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/port_linux_gyro_cli_test.cmake)
+endif()
+
 # sora::port: bus seam, drivers and pipeline, against scripted mocks and
 # register-file fakes (no chip models from the simulator). One C99 file
 # proves sora_port.h is usable from C.

@@ -582,7 +582,7 @@ TEST_P(Icm42688EndToEnd, ConstantRateThroughTheFifo) {
   E2e e(GetParam());
   e.held.set({30.0 * kRadPerDeg, -1000.25 * kRadPerDeg, 0.1 * kRadPerDeg});
   e.bring_up();  // default: +-2000 dps, 1 kHz, FIFO on
-  EXPECT_DOUBLE_EQ(e.driver.scale().lsb_per_dps, 16.4);
+  EXPECT_DOUBLE_EQ(e.driver.scale().lsb_per_dps(), 16.4);
   EXPECT_EQ(e.driver.scale().odr_dt_ns, 1000000u);
   e.clock.advance_ns(20 * kMs);
   port::GyroSample out[64] = {};

@@ -85,7 +85,7 @@ TEST_P(Scripted, Icm42688ProbeResetConfigureSampleAndFifo) {
   constexpr Icm42688Config cfg{Icm42688FullScale::dps1000, Icm42688Odr::hz2000, true};
   static_assert(is_valid(cfg));
   ASSERT_EQ(d.configure(cfg), Status::ok);
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 32.8);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 32.8);
   EXPECT_EQ(d.scale().odr_dt_ns, 500000u);
   bool ready = false;
   ASSERT_EQ(d.data_ready(ready), Status::ok);
@@ -288,7 +288,7 @@ TEST_P(Scripted, Lsm6dsoProbeResetConfigureSampleAndFifo) {
   constexpr Lsm6dsoConfig cfg{Lsm6dsoFullScale::dps500, Lsm6dsoOdr::hz208, true};
   static_assert(is_valid(cfg));
   ASSERT_EQ(d.configure(cfg), Status::ok);
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 17.5);  // 17.50 mdps/LSB
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 1000.0 / 17.5);  // 17.50 mdps/LSB
   bool ready = false;
   ASSERT_EQ(d.data_ready(ready), Status::ok);
   EXPECT_TRUE(ready);
@@ -324,7 +324,7 @@ TEST_P(Faked, Lsm6dsoOverflowResetTimeoutAnd125Dps) {
   Lsm6dso d(b.bus(), delay);
   ASSERT_EQ(d.configure({Lsm6dsoFullScale::dps125, Lsm6dsoOdr::hz6660, true}), Status::ok);
   EXPECT_EQ(f.regs[0x11], 0xA2) << "ODR 6.66 kHz (1010), FS_125";
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 4.375);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 1000.0 / 4.375);
   f.regs[0x3A] = 0x00;
   f.regs[0x3B] = 0x40;  // FIFO_OVR_IA alone: completely filled, nothing lost yet
   GyroSample none[1] = {};
@@ -369,7 +369,7 @@ TEST_P(Scripted, Bmi088GyroProbeResetConfigureSample) {
   ASSERT_EQ(d.reset(), Status::ok);
   EXPECT_GE(r->delay.total_us, 30000u) << "30 ms start-up after soft reset";
   ASSERT_EQ(d.configure({Bmi088GyroRange::dps500, Bmi088GyroBandwidth::odr400_bw47}), Status::ok);
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 65.536);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 65.536);
   EXPECT_EQ(d.scale().odr_dt_ns, 2500000u);
   GyroSample out[4] = {};
   ReadResult res{};
@@ -448,7 +448,7 @@ TEST_P(Scripted, Mpu6500ProbeResetConfigureSample) {
   constexpr Mpu6xxxConfig cfg{Mpu6xxxFullScale::dps250, 3, 4};
   static_assert(is_valid(cfg) && sample_period_ns(cfg) == 5000000);  // 1 kHz / 5
   ASSERT_EQ(d.configure(cfg), Status::ok);
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 131.0);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 131.0);
   GyroSample out[1] = {};
   ReadResult res{};
   ASSERT_EQ(d.read_available(Span<GyroSample>(out), res), Status::ok);
@@ -502,7 +502,7 @@ TEST_P(Scripted, L3gd20hProbeResetConfigureSampleWithStAutoIncrement) {
   EXPECT_EQ(d.probe().status, Status::ok);
   ASSERT_EQ(d.reset(), Status::ok);
   ASSERT_EQ(d.configure({L3gd20hFullScale::dps500, L3gd20hOdr::hz400, 2}), Status::ok);
-  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps, 1000.0 / 17.5);
+  EXPECT_DOUBLE_EQ(d.scale().lsb_per_dps(), 1000.0 / 17.5);
   EXPECT_EQ(d.scale().odr_dt_ns, 2500000u);
   GyroSample out[1] = {};
   ReadResult res{};
@@ -686,10 +686,41 @@ TEST(PortScale, SensitivitiesSpanTheirFullScaleAndConvertToRadPerSecond) {
     EXPECT_GE(reach_dps, c.full_scale_dps * 0.998) << c.lsb_per_dps;
     EXPECT_LE(reach_dps, c.full_scale_dps * 1.2) << c.lsb_per_dps;
   }
-  const GyroScale s{16.4, 1000000};
+  const GyroScale s{{164, 10}, 1000000};
   EXPECT_NEAR(s.rad_s_per_lsb(), kDegToRad / 16.4, 1e-18);
   EXPECT_NEAR(s.rad_per_lsb_per_sample(), kDegToRad / 16.4 * 1e-3, 1e-21);
   EXPECT_EQ(GyroScale{}.rad_s_per_lsb(), 0.0);
+}
+
+// The exact sensitivity ratios the pipeline computes with, against the
+// datasheet figures as printed (LSB/(deg/s), or 1000 / (mdps/LSB)):
+// ICM-42688-P Table 1, BMI088 Table 1, LSM6DSO Table 2 G_So, L3GD20H
+// Table 3 So, MPU-6000/6500 product specifications.
+TEST(Drivers, SensitivityRatiosAreTheDatasheetValues) {
+  struct Row { Sensitivity s; double datasheet; };
+  const Row rows[] = {
+      {sensitivity(Icm42688FullScale::dps2000), 16.4}, {sensitivity(Icm42688FullScale::dps1000), 32.8},
+      {sensitivity(Icm42688FullScale::dps500), 65.5}, {sensitivity(Icm42688FullScale::dps250), 131.0},
+      {sensitivity(Icm42688FullScale::dps125), 262.0}, {sensitivity(Icm42688FullScale::dps62_5), 524.3},
+      {sensitivity(Icm42688FullScale::dps31_25), 1048.6}, {sensitivity(Icm42688FullScale::dps15_625), 2097.2},
+      {sensitivity(Bmi088GyroRange::dps2000), 16.384}, {sensitivity(Bmi088GyroRange::dps1000), 32.768},
+      {sensitivity(Bmi088GyroRange::dps500), 65.536}, {sensitivity(Bmi088GyroRange::dps250), 131.072},
+      {sensitivity(Bmi088GyroRange::dps125), 262.144},
+      {sensitivity(Lsm6dsoFullScale::dps125), 1000 / 4.375}, {sensitivity(Lsm6dsoFullScale::dps250), 1000 / 8.75},
+      {sensitivity(Lsm6dsoFullScale::dps500), 1000 / 17.5}, {sensitivity(Lsm6dsoFullScale::dps1000), 1000 / 35.0},
+      {sensitivity(Lsm6dsoFullScale::dps2000), 1000 / 70.0},
+      {sensitivity(L3gd20hFullScale::dps245), 1000 / 8.75}, {sensitivity(L3gd20hFullScale::dps500), 1000 / 17.5},
+      {sensitivity(L3gd20hFullScale::dps2000), 1000 / 70.0},
+      {sensitivity(Mpu6xxxFullScale::dps250), 131.0}, {sensitivity(Mpu6xxxFullScale::dps500), 65.5},
+      {sensitivity(Mpu6xxxFullScale::dps1000), 32.8}, {sensitivity(Mpu6xxxFullScale::dps2000), 16.4},
+  };
+  for (const Row& r : rows) {
+    EXPECT_TRUE(r.s.valid());
+    // Both sides are the correctly rounded double of the same rational.
+    EXPECT_EQ(r.s.lsb_per_dps(), r.datasheet) << r.s.lsb << "/" << r.s.dps;
+  }
+  EXPECT_FALSE(Sensitivity{}.valid());
+  EXPECT_EQ(Sensitivity{}.lsb_per_dps(), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Port, Scripted, ::testing::Values(Transport::spi, Transport::i2c),

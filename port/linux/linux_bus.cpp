@@ -32,11 +32,15 @@ Spidev::~Spidev() {
 Status Spidev::open(const char* path, std::uint8_t mode, std::uint32_t speed_hz) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = ::open(path, O_RDWR | O_CLOEXEC);
-  if (fd_ < 0) return Status::unavailable;
+  if (fd_ < 0) {
+    last_errno_ = errno;
+    return Status::unavailable;
+  }
   std::uint8_t bits = 8;
   std::uint8_t m = mode;
   if (::ioctl(fd_, SPI_IOC_WR_MODE, &m) < 0 || ::ioctl(fd_, SPI_IOC_WR_BITS_PER_WORD, &bits) < 0 ||
       ::ioctl(fd_, SPI_IOC_WR_MAX_SPEED_HZ, &speed_hz) < 0) {
+    last_errno_ = errno;
     ::close(fd_);
     fd_ = -1;
     return Status::unavailable;
@@ -54,7 +58,10 @@ Status Spidev::do_transfer(ConstByteSpan tx, ByteSpan rx) {
   t.speed_hz = speed_hz_;
   t.bits_per_word = 8;
   const int n = ::ioctl(fd_, SPI_IOC_MESSAGE(1), &t);
-  if (n < 0) return from_errno(errno);
+  if (n < 0) {
+    last_errno_ = errno;
+    return from_errno(last_errno_);
+  }
   return static_cast<std::size_t>(n) == tx.size() ? Status::ok : Status::data_loss;
 }
 
@@ -65,7 +72,11 @@ I2cDev::~I2cDev() {
 Status I2cDev::open(const char* path) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = ::open(path, O_RDWR | O_CLOEXEC);
-  return fd_ < 0 ? Status::unavailable : Status::ok;
+  if (fd_ < 0) {
+    last_errno_ = errno;
+    return Status::unavailable;
+  }
+  return Status::ok;
 }
 
 Status I2cDev::do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) {
@@ -83,7 +94,10 @@ Status I2cDev::do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSp
   xfer.msgs = msgs;
   xfer.nmsgs = rx.empty() ? 1u : 2u;
   const int n = ::ioctl(fd_, I2C_RDWR, &xfer);
-  if (n < 0) return from_errno(errno);
+  if (n < 0) {
+    last_errno_ = errno;
+    return from_errno(last_errno_);
+  }
   return static_cast<unsigned>(n) == xfer.nmsgs ? Status::ok : Status::data_loss;
 }
 

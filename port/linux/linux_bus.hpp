@@ -20,11 +20,14 @@ class Spidev final : public SpiDevice {
   /// Opens the device and sets mode (0..3), 8 bits per word and the clock.
   /// Returns ok, or unavailable (cannot open or configure; see errno).
   [[nodiscard]] Status open(const char* path, std::uint8_t mode, std::uint32_t speed_hz);
+  /// errno of the last failed open or transfer (0: none failed yet).
+  int last_errno() const { return last_errno_; }
 
  private:
   Status do_transfer(ConstByteSpan tx, ByteSpan rx) override;
   int fd_ = -1;
   std::uint32_t speed_hz_ = 0;
+  int last_errno_ = 0;
 };
 
 /// /dev/i2c-N: an I2C controller; each transfer is one I2C_RDWR with a
@@ -36,11 +39,15 @@ class I2cDev final : public I2cDevice {
   I2cDev(const I2cDev&) = delete;
   I2cDev& operator=(const I2cDev&) = delete;
 
+  /// Opens the controller. Returns ok, or unavailable (see last_errno()).
   [[nodiscard]] Status open(const char* path);
+  /// errno of the last failed open or transfer (0: none failed yet).
+  int last_errno() const { return last_errno_; }
 
  private:
   Status do_write_read(std::uint8_t address_7bit, ConstByteSpan tx, ByteSpan rx) override;
   int fd_ = -1;
+  int last_errno_ = 0;
 };
 
 /// nanosleep-based delay.

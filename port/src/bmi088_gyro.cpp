@@ -35,7 +35,7 @@ Status Bmi088Gyro::configure(const Bmi088GyroConfig& config) {
   s = detail::write_checked(bus_, r(Bmi088GyroReg::fifo_config_1),
                             bmi088_gyro::fifo_config_1_stream_xyz);
   if (s != Status::ok) return s;
-  scale_ = make_gyro_scale(sensitivity(config.range), odr_period_ns(config.bandwidth));
+  scale_ = {sensitivity(config.range), odr_period_ns(config.bandwidth)};
   configured_ = true;
   return Status::ok;
 }

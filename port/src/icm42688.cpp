@@ -74,7 +74,7 @@ Status Icm42688::configure(const Icm42688Config& config) {
   s = bus.read_u8(r(Icm42688Reg::int_status), status);
   if (s != Status::ok) return s;
   fifo_ = config.use_fifo;
-  scale_ = make_gyro_scale(sensitivity(config.full_scale), odr_period_ns(config.odr));
+  scale_ = {sensitivity(config.full_scale), odr_period_ns(config.odr)};
   configured_ = true;
   return Status::ok;
 }

@@ -35,7 +35,7 @@ Status L3gd20h::configure(const L3gd20hConfig& config) {
   s = detail::write_checked(bus_, r(L3gd20hReg::ctrl1), ctrl1);
   if (s != Status::ok) return s;
   ctrl1_ = ctrl1;
-  scale_ = make_gyro_scale(sensitivity(config.full_scale), odr_period_ns(config.odr));
+  scale_ = {sensitivity(config.full_scale), odr_period_ns(config.odr)};
   configured_ = true;
   return Status::ok;
 }

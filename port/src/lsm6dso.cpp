@@ -42,7 +42,7 @@ Status Lsm6dso::configure(const Lsm6dsoConfig& config) {
   }
   fifo_ = config.use_fifo;
   ctrl2_g_ = ctrl2_g_value(config);
-  scale_ = make_gyro_scale(sensitivity(config.full_scale), odr_period_ns(config.odr));
+  scale_ = {sensitivity(config.full_scale), odr_period_ns(config.odr)};
   configured_ = true;
   return Status::ok;
 }

@@ -40,7 +40,7 @@ Status Mpu6xxx::configure(const Mpu6xxxConfig& config) {
   if (s != Status::ok) return s;
   s = detail::write_checked(bus_, r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy);
   if (s != Status::ok) return s;
-  scale_ = make_gyro_scale(sensitivity(config.full_scale), sample_period_ns(config, variant_));
+  scale_ = {sensitivity(config.full_scale), sample_period_ns(config, variant_)};
   configured_ = true;
   return Status::ok;
 }

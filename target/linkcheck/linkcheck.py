@@ -43,6 +43,7 @@ FIXED_BUDGET_BYTES = 4096
 # meets the budget.
 WAIVERS = {}
 IMAGES = ["empty", "fixed", "full", "pipeline_fixed", "pipeline_float", "pipeline_drivers"]
+ONLY_OS = {"pipeline_drivers"}  # the per-driver stack image is built at -Os only
 # libgcc's soft double (AAPCS names and the generic ones): none may be linked
 # into the fixed-point pipeline image.
 SOFT_DOUBLE = re.compile(r"^(__aeabi_d\w+|__aeabi_[ui]?l?2d|__aeabi_f2d|__aeabi_d2\w+|"
@@ -158,6 +159,8 @@ def main():
     sizes, soft_double, mem_calls = {}, {}, {}
     for img in IMAGES:
         for opt in OPTS:
+            if img in ONLY_OS and opt != "Os":
+                continue
             elf = os.path.join(tdir, f"sora_linkcheck_{img}_{opt}.elf")
             if not os.path.exists(elf):
                 failures.append(f"missing image {elf}")
@@ -218,6 +221,13 @@ def main():
                             + (f", waiver {waiver}" if waiver is not None else ""))
         out(f"fixed-point path at -Os: {fixed} bytes of flash (budget {FIXED_BUDGET_BYTES}): {verdict}")
 
+    for img in ("pipeline_fixed", "pipeline_float"):
+        for opt in OPTS:
+            if (img, opt) in sizes and ("empty", opt) in sizes:
+                print(f"core={a.core} pipeline={img} opt={opt} "
+                      f"flash_above_empty={sizes[(img, opt)][0] - sizes[('empty', opt)][0]} "
+                      f"soft_double_routines={len(soft_double.get((img, opt), []))}")
+
     # 4. Worst-case stack of the entry points.
     out()
     out(f"## {a.core}: worst-case stack of the entry points (bytes, own frames on the deepest path)")
@@ -227,14 +237,21 @@ def main():
     stacks = {}
     for img in ("fixed", "full", "pipeline_fixed", "pipeline_float", "pipeline_drivers"):
         for opt in OPTS:
+            if img.startswith("pipeline") and opt != "Os":
+                continue
             cis = glob.glob(os.path.join(tdir, "CMakeFiles", f"sora_linkcheck_{img}_{opt}.dir", "**", "*.ci"),
                             recursive=True)
             if not cis:
                 failures.append(f"no -fcallgraph-info output for lc_{img} -{opt}")
                 continue
-            # The pipeline images compile the port's sources too: one graph
-            # from all their units (a function defined in one unit and
-            # called from another is the same node by its title).
+            if img.startswith("pipeline"):
+                if opt != "Os":
+                    continue  # only the -Os images link a port built with call graphs
+                # One graph from the image's unit and the -Os port's units (a
+                # function defined in one and called from another is one node
+                # by its title).
+                cis += glob.glob(os.path.join(tdir, "CMakeFiles", "sora_port_os.dir", "**", "*.ci"),
+                                 recursive=True)
             nodes, edges = {}, {}
             for ci in sorted(cis):
                 n, e = parse_ci(ci)

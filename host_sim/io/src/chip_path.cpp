@@ -261,7 +261,7 @@ class ChipPathImpl final : public ChipGyroPath {
     char buf[160];
     std::snprintf(buf, sizeof buf, "mocked %s over %s, driver sora::port, %g LSB/(deg/s) at %g Hz%s",
                   to_string(config_.chip), to_string(config_.bus),
-                  driver_.scale().lsb_per_dps, odr_hz(),
+                  driver_.scale().lsb_per_dps(), odr_hz(),
                   reads_fifo() ? ", FIFO" : "");
     return buf;
   }

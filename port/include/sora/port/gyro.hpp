@@ -63,17 +63,18 @@ struct Sensitivity {
 
 /// The scale of the active configuration.
 struct GyroScale {
-  /// Datasheet sensitivity in LSB per (deg/s) at the configured full scale
-  /// (sensitivity.lsb_per_dps(), for host code that wants a double).
-  double lsb_per_dps = 0.0;
+  /// Datasheet sensitivity at the configured full scale, exact (invalid
+  /// when not configured).
+  Sensitivity sensitivity{};
   /// Output data period in ns (0 when not configured).
   std::uint32_t odr_dt_ns = 0;
-  /// The same sensitivity, exact (what the pipeline uses).
-  Sensitivity sensitivity{};
 
+  /// LSB per (deg/s) as a double, 0 when unconfigured (host code; the
+  /// pipeline uses the exact ratio).
+  constexpr double lsb_per_dps() const { return sensitivity.lsb_per_dps(); }
   /// rad/s per LSB: (pi / 180) / lsb_per_dps, 0 when unconfigured.
   constexpr double rad_s_per_lsb() const {
-    return lsb_per_dps > 0.0 ? 0.017453292519943295769 / lsb_per_dps : 0.0;
+    return sensitivity.valid() ? 0.017453292519943295769 / lsb_per_dps() : 0.0;
   }
   /// Rotation per LSB over one sample period, k = rad_s_per_lsb * dt: the
   /// integrators' raw fast-path scale (set_raw_scale).
@@ -81,11 +82,6 @@ struct GyroScale {
     return rad_s_per_lsb() * static_cast<double>(odr_dt_ns) * 1e-9;
   }
 };
-
-/// The GyroScale of a sensitivity and an output data period.
-constexpr GyroScale make_gyro_scale(Sensitivity s, std::uint32_t odr_dt_ns) {
-  return {s.lsb_per_dps(), odr_dt_ns, s};
-}
 
 /// A contiguous field inside an 8-bit register: `width` bits from `shift`.
 struct Field {

@@ -51,18 +51,17 @@ constexpr U128 mul_64x32(std::uint64_t a, std::uint32_t b) {
 /// x / d, truncated (d > 0), by 32-bit limbs: each step divides a value
 /// below d * 2^32, which fits 64 bits.
 constexpr U128 div_u32(U128 x, std::uint32_t d) {
-  const std::uint32_t limbs[4] = {static_cast<std::uint32_t>(x.hi >> 32),
-                                  static_cast<std::uint32_t>(x.hi),
-                                  static_cast<std::uint32_t>(x.lo >> 32),
-                                  static_cast<std::uint32_t>(x.lo)};
-  std::uint64_t q[4] = {0, 0, 0, 0};
+  U128 q{};
   std::uint64_t rem = 0;
   for (int i = 0; i < 4; ++i) {
-    const std::uint64_t cur = (rem << 32) | limbs[i];
-    q[i] = cur / d;
+    const std::uint64_t half = i < 2 ? x.hi : x.lo;
+    const std::uint64_t limb = (i % 2 == 0 ? half >> 32 : half) & 0xFFFFFFFFull;
+    const std::uint64_t cur = (rem << 32) | limb;
+    std::uint64_t& dst = i < 2 ? q.hi : q.lo;
+    dst = (dst << 32) | (cur / d);
     rem = cur % d;
   }
-  return {(q[0] << 32) | q[1], (q[2] << 32) | q[3]};
+  return q;
 }
 
 constexpr int bit_length(U128 x) {
@@ -177,6 +176,16 @@ constexpr bool float_times_rounded(std::uint32_t float_bits, WideScale c, std::i
   const auto v = static_cast<std::int64_t>(mag);
   out = (float_bits >> 31) != 0 ? -v : v;
   return true;
+}
+
+/// A WideScale as a double (for double integrators on the host; rounds the
+/// mantissa to 53 bits). 0 for an invalid scale.
+constexpr double to_double(WideScale w) {
+  if (!w.valid()) return 0.0;
+  double v = static_cast<double>(w.mantissa);
+  for (std::int32_t i = 0; i < w.shift; ++i) v *= 0.5;
+  for (std::int32_t i = 0; i > w.shift; --i) v *= 2.0;
+  return v;
 }
 
 }  // namespace int_scale

@@ -127,7 +127,7 @@ class GyroPipeline {
     started_ = false;
     if (!driver_.configured()) return Status::failed_precondition;
     if (!is_valid(calibration.mounting)) return Status::invalid_argument;
-    const GyroScale scale = driver_.scale();
+    const GyroScale scale = driver_.scale();  // a copy: the driver's may change
     if (!scale.sensitivity.valid() || scale.odr_dt_ns == 0) return Status::failed_precondition;
     // rad per LSB per ns = (pi / 180) / 1e9 * dps / lsb.
     const WideScale per_ns =
@@ -149,16 +149,12 @@ class GyroPipeline {
     BiasRemover bias;
     Status s = bias.set_bias_q8(bias_q8);
     if (s != Status::ok) return s;
-    const WideScale old_per_ns = per_ns_;
-    const GyroScale old_scale = scale_;
+    // The integrator refuses a scale without changing: nothing has changed
+    // here either until it accepts.
+    s = integrator_.set_raw_scale(raw_scale_for(per_ns, scale.odr_dt_ns));
+    if (s != Status::ok) return s;
+    dt_ns_ = scale.odr_dt_ns;
     per_ns_ = per_ns;
-    scale_ = scale;
-    s = set_dt(scale.odr_dt_ns);
-    if (s != Status::ok) {  // nothing changed
-      per_ns_ = old_per_ns;
-      scale_ = old_scale;
-      return s;
-    }
     bias_ = bias;
     mounting_ = calibration.mounting;
     have_timestamp_ = false;
@@ -270,7 +266,7 @@ class GyroPipeline {
 
   Status set_dt(std::uint32_t dt_ns) {
     if (dt_ns == 0) return Status::invalid_argument;
-    const Status s = integrator_.set_raw_scale(raw_scale_for(dt_ns));
+    const Status s = integrator_.set_raw_scale(raw_scale_for(per_ns_, dt_ns));
     if (s == Status::ok) dt_ns_ = dt_ns;
     return s;
   }
@@ -279,15 +275,16 @@ class GyroPipeline {
   // fixed integrators and a float {hi, lo} split of it, both from the
   // integer per-ns scale; other integrators (double) get their own
   // make_raw_scale of k formed in their own arithmetic.
-  auto raw_scale_for(std::uint32_t dt_ns) const {
+  static auto raw_scale_for(const WideScale& per_ns, std::uint32_t dt_ns) {
     constexpr ScaleForm form = detail::scale_form<Integrator>();
     if constexpr (form == ScaleForm::fixed) {
-      return int_scale::times(per_ns_, dt_ns);
+      return int_scale::times(per_ns, dt_ns);
     } else if constexpr (form == ScaleForm::split_float) {
       return detail::split_float<typename Integrator::RawScale>(
-          int_scale::times(per_ns_, dt_ns), std::numeric_limits<float>::digits - 15);
+          int_scale::times(per_ns, dt_ns), std::numeric_limits<float>::digits - 15);
     } else {
-      return Integrator::make_raw_scale(scale_.rad_s_per_lsb() * static_cast<double>(dt_ns) * 1e-9);
+      // Double integrators: k in double from the same exact ratio.
+      return Integrator::make_raw_scale(int_scale::to_double(per_ns) * static_cast<double>(dt_ns));
     }
   }
 
@@ -299,7 +296,6 @@ class GyroPipeline {
   // by the driver before it is read, so a local would only cost stack and a
   // zero-fill per poll (GyroSample's members have default initialisers).
   GyroSample batch_[BatchSize];
-  GyroScale scale_{};
   WideScale per_ns_{};  // rad per LSB per ns
   BiasRemover bias_{};
   MountingMatrix mounting_{};
