@@ -270,7 +270,9 @@ def main():
         o2 = stacks[root].get("O2", (None, []))
         os_ = stacks[root].get("Os", (None, []))
         ext = sorted(set(o2[1]) | set(os_[1]))
-        out(f"| {root} | {o2[0]} | {os_[0]} | {', '.join(ext) if ext else '-'} |")
+        def cell(v):
+            return "-" if v is None else str(v)
+        out(f"| {root} | {cell(o2[0])} | {cell(os_[0])} | {', '.join(ext) if ext else '-'} |")
         print(f"core={a.core} root={root} stack_O2={o2[0]} stack_Os={os_[0]}")
 
     out()
