@@ -165,7 +165,12 @@ def render(res, cores, linkcheck):
         o.append("From `target/linkcheck/linkcheck.py` (CTest `target.<core>.linkcheck`): minimal `-nostdlib` "
                  "images (libgcc only). `lc_fixed` is SoraIntegratorFixed (raw and rate paths, with the sine "
                  "table, isqrt and everything they call); `lc_full` adds the float integrator, atan2, isqrt, the float and "
-                 "fixed-point conversions (log/exp map, matrix, Euler). The static stack is the deepest path of own frames in GCC's "
+                 "fixed-point conversions (log/exp map, matrix, Euler). `lc_pipeline_fixed` / `lc_pipeline_float` are "
+                 "the smallest pipeline firmware (ICM-42688-P over SPI -> GyroPipeline -> the fixed or float "
+                 "integrator; soft double must stay at 0 routines in the fixed one) and `lc_pipeline_drivers` "
+                 "one pipeline per driver for the stack of `poll()` (-Os only, the port built with call "
+                 "graphs; virtual bus calls resolved to the deepest implementation, the platform's transfer "
+                 "function not included). The static stack is the deepest path of own frames in GCC's "
                  "`-fcallgraph-info=su` graph, libgcc helpers excluded.\n")
         for c in cores:
             if c in linkcheck:
