@@ -2,6 +2,7 @@
 // The port seam: span, SPI/I2C framing per chip family, bank selection and
 // the C platform structs.
 #include <climits>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -236,6 +237,11 @@ TEST(PortCPlatform, CStructsDriveTheTransports) {
 // values used to reach C++ as an out-of-range enum (undefined behaviour,
 // reported by the sanitized twin's -fsanitize=enum). Every unknown int must
 // read as unavailable, on both transports, and leave the output untouched.
+// The C type itself must be an integer: with the enum type, an unknown code
+// was already undefined behaviour on the C++ side before any mapping (GCC's
+// UBSan does not see that load; Clang's -fsanitize=enum does).
+static_assert(std::is_integral_v<sora_port_status>, "C status codes are read as a plain int");
+
 TEST(PortCPlatform, UnknownCStatusCodesAreUnavailable) {
   const int codes[] = {2, 6, 7, 8, 255, 256, -1, INT_MAX, INT_MIN};
   for (const int code : codes) {
