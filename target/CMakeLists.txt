@@ -87,6 +87,36 @@ foreach(_img IN ITEMS empty fixed full)
     target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su)
   endforeach()
 endforeach()
+# The pipeline images (issue 13): a minimal GyroPipeline firmware on the fixed
+# and on the float integrator (flash, -O2 and -Os), and one poll per driver
+# (stack, -Os). The -Os images link an -Os build of the port compiled with
+# GCC's call-graph output, so the stack report follows poll() into the
+# drivers and the bus.
+if(TARGET sora_port)
+  get_target_property(_port_sources sora_port SOURCES)
+  get_target_property(_port_dir sora_port SOURCE_DIR)
+  list(TRANSFORM _port_sources PREPEND "${_port_dir}/")
+  add_library(sora_port_os STATIC ${_port_sources})
+  target_include_directories(sora_port_os PUBLIC ${_port_dir}/include)
+  target_compile_options(sora_port_os PRIVATE -Os -fno-exceptions -fno-rtti -fcallgraph-info=su)
+  target_link_libraries(sora_port_os PUBLIC sora_core_os PRIVATE sora_warnings)
+  foreach(_img IN ITEMS pipeline_fixed pipeline_float pipeline_drivers)
+    foreach(_opt IN ITEMS O2 Os)
+      if(_img STREQUAL "pipeline_drivers" AND _opt STREQUAL "O2")
+        continue()
+      endif()
+      set(_name sora_linkcheck_${_img}_${_opt})
+      if(_opt STREQUAL "Os")
+        set(_libs sora_port_os sora_core_os)
+      else()
+        set(_libs sora::port sora::core)
+      endif()
+      sora_target_image(${_name} SOURCES linkcheck/lc_${_img}.cpp LIBS ${_libs})
+      target_include_directories(${_name} PRIVATE linkcheck)
+      target_compile_options(${_name} PRIVATE -${_opt} -fcallgraph-info=su)
+    endforeach()
+  endforeach()
+endif()
 
 # Instruction-count benchmark (run by tests/target/target_step.sh bench and
 # tools/target_bench/sora_target_bench.py). Links newlib-nano's libm for the

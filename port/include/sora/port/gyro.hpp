@@ -47,16 +47,34 @@ struct ReadResult {
   std::size_t available = 0;
 };
 
+/// A datasheet sensitivity as an exact ratio of integers: lsb / dps LSB per
+/// (deg/s), e.g. {164, 10} for 16.4 LSB/(deg/s), {1000000, 4375} for
+/// 4.375 mdps/LSB. The pipeline forms its scales from it in integer
+/// arithmetic (sora/port/int_scale.hpp).
+struct Sensitivity {
+  std::uint32_t lsb = 0;
+  std::uint32_t dps = 0;
+  constexpr bool valid() const { return lsb > 0 && dps > 0; }
+  /// lsb / dps in double (correctly rounded), 0 when invalid.
+  constexpr double lsb_per_dps() const {
+    return valid() ? static_cast<double>(lsb) / static_cast<double>(dps) : 0.0;
+  }
+};
+
 /// The scale of the active configuration.
 struct GyroScale {
-  /// Datasheet sensitivity in LSB per (deg/s) at the configured full scale.
-  double lsb_per_dps = 0.0;
+  /// Datasheet sensitivity at the configured full scale, exact (invalid
+  /// when not configured).
+  Sensitivity sensitivity{};
   /// Output data period in ns (0 when not configured).
   std::uint32_t odr_dt_ns = 0;
 
+  /// LSB per (deg/s) as a double, 0 when unconfigured (host code; the
+  /// pipeline uses the exact ratio).
+  constexpr double lsb_per_dps() const { return sensitivity.lsb_per_dps(); }
   /// rad/s per LSB: (pi / 180) / lsb_per_dps, 0 when unconfigured.
   constexpr double rad_s_per_lsb() const {
-    return lsb_per_dps > 0.0 ? 0.017453292519943295769 / lsb_per_dps : 0.0;
+    return sensitivity.valid() ? 0.017453292519943295769 / lsb_per_dps() : 0.0;
   }
   /// Rotation per LSB over one sample period, k = rad_s_per_lsb * dt: the
   /// integrators' raw fast-path scale (set_raw_scale).
