@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The floating-point SORA integrator.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sora/coning_integrator.hpp"
 #include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
 #include "test_support.hpp"
@@ -254,6 +257,120 @@ TYPED_TEST(IntegratorTest, AnAttitudeReadBackContinuesBitForBit) {
     ASSERT_EQ(b.update(w, T(1e-3)), Status::ok);
     ASSERT_EQ(b.orientation(), a.orientation()) << k;
   }
+}
+
+// Issue 12, item 1: large per-sample angles. The general path used to fold
+// the norm correction into q (x) (n - a, s phi), which scales it by
+// cos(|phi|/2): for |phi| in (pi, 3 pi) mod 4 pi the norm error grew every
+// step (100 x update({4, 0.3, 0}, 1) gave |q| = 0.0044 in float; double
+// reached NaN within 400 steps), while update() returned ok.
+
+// Per-sample angles of the sweep: a geometric grid from the series edge up to
+// max_step_angle_rad, plus the angles on both sides of pi, 2 pi and 3 pi
+// (cos(|phi|/2) changes sign at pi and 3 pi and is -1 at 2 pi).
+template <typename T>
+std::vector<T> large_step_angles() {
+  std::vector<T> out;
+  const T max_angle = max_step_angle_rad<T> * (T(1) - T(8) * std::numeric_limits<T>::epsilon());
+  for (T a = T(0.3); a < max_angle; a *= T(1.3)) out.push_back(a);
+  out.push_back(max_angle);
+  for (int k = 1; k <= 3; ++k) {
+    const T at = static_cast<T>(k * M_PI);
+    for (T a : {at, std::nextafter(at, T(0)), std::nextafter(at, T(10)), at * T(1.001), at * T(0.999)}) {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+// The attitude after `steps` constant rotations phi (body or reference
+// frame), composed in long double with libm's exp map: independent of the
+// core's half-angle series, sincos and renormalisation.
+template <typename T>
+Quat<double> long_double_composition(const Vec3<T>& phi, int steps, Frame frame) {
+  using L = long double;
+  const Vec3<L> p = vec3_cast<L>(phi);
+  const L theta = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+  const L s = std::sin(theta / 2) / theta;
+  const Quat<L> e{std::cos(theta / 2), s * p.x, s * p.y, s * p.z};
+  Quat<L> q = Quat<L>::identity();
+  for (int k = 0; k < steps; ++k) q = frame == Frame::body ? q * e : e * q;
+  return quat_cast<double>(q);
+}
+
+// Steps of the sweep per angle (the issue's figure: 10^4).
+#ifdef SORA_SANITIZED_BUILD
+constexpr int kLargeStepCount = 2'000;  // sanitizers are ~20x slower
+#else
+constexpr int kLargeStepCount = 10'000;
+#endif
+// The attitude is compared once the accumulated bound (kPerStepEps eps
+// (1 + theta) per step, as for one large step above: theta's own rounding
+// moves the angle by ~theta eps) reaches this, so that the comparison is not
+// vacuous for float at thousands of radians per step.
+constexpr double kLargeStepCompareRad = 1e-2;
+
+// Runs `step` (one sample of angle theta about a fixed axis) kLargeStepCount
+// times for every angle of the sweep; checks |q|^2 after every step and the
+// attitude against long_double_composition. `samples_before_first_step`: 1
+// for the coning integrator, whose first sample only starts its history.
+template <typename T, typename Make, typename Step>
+void sweep_large_steps(Make make, Step step, Frame frame, int samples_before_first_step) {
+  const Vec3<T> axis = vec3_cast<T>((1.0 / std::hypot(4.0, 0.3)) * Vec3<double>{4.0, 0.3, 0.0});
+  for (T theta : large_step_angles<T>()) {
+    const Vec3<T> phi = theta * axis;
+    auto integ = make();
+    const double per_step_rad = kPerStepEps * eps_of<T>() * (1.0 + static_cast<double>(theta));
+    const int compare_at = std::max(1, std::min(kLargeStepCount,
+                                                static_cast<int>(kLargeStepCompareRad / per_step_rad)));
+    double worst_norm = 0;
+    for (int k = 1; k <= kLargeStepCount; ++k) {
+      ASSERT_EQ(step(integ, phi), Status::ok) << theta;
+      const double n2 = static_cast<double>(squared_norm(quat_cast<double>(integ.orientation())));
+      worst_norm = std::max(worst_norm, std::fabs(n2 - 1.0));
+      if (k == compare_at) {
+        const int integrated = k - samples_before_first_step;
+        const Quat<double> truth = long_double_composition(phi, integrated, frame);
+        EXPECT_LE(reference_angle_between(quat_cast<double>(integ.orientation()), truth),
+                  per_step_rad * integrated)
+            << "theta " << theta << " after " << integrated << " steps";
+      }
+    }
+    EXPECT_LE(worst_norm, kNormUlps * eps_of<T>()) << "theta " << theta;
+  }
+}
+
+TYPED_TEST(IntegratorTest, LargeStepsKeepTheNormForEveryAngle) {
+  using T = TypeParam;
+  for (Frame frame : {Frame::body, Frame::reference}) {
+    sweep_large_steps<T>(
+        [] { return SoraIntegrator<T>(); },
+        [frame](SoraIntegrator<T>& integ, const Vec3<T>& phi) {
+          // phi as a rate held for 1 s, through update()'s checks, as in the issue.
+          return frame == Frame::body ? integ.update(phi, T(1)) : integ.update_reference(phi, T(1));
+        },
+        frame, 0);
+  }
+}
+
+TYPED_TEST(IntegratorTest, LargeStepsKeepTheNormInTheConingIntegrator) {
+  using T = TypeParam;
+  // A constant rate: the order-4 rule's rotation vector is the sample's own.
+  sweep_large_steps<T>([] { return ConingIntegrator<T, 4>(); },
+                       [](ConingIntegrator<T, 4>& integ, const Vec3<T>& phi) { return integ.update(phi, T(1)); },
+                       Frame::body, 1);
+}
+
+TEST(IntegratorTest, TheIssueReproKeepsAUnitAttitude) {
+  // Issue 12's repro verbatim: 100 x update({4, 0.3, 0}, 1) gave |q| = 0.0044.
+  SoraIntegrator<float> f;
+  SoraIntegrator<double> d;
+  for (int k = 0; k < 400; ++k) {
+    ASSERT_EQ(f.update({4.0f, 0.3f, 0.0f}, 1.0f), Status::ok);
+    ASSERT_EQ(d.update({4.0, 0.3, 0.0}, 1.0), Status::ok);
+  }
+  EXPECT_LE(std::fabs(static_cast<double>(squared_norm(f.orientation())) - 1.0), kNormUlps * eps_of<float>());
+  EXPECT_LE(std::fabs(squared_norm(d.orientation()) - 1.0), kNormUlps * eps_of<double>());
 }
 
 TEST(IntegratorTest, FloatTracksDoubleOnVariedMotion) {

@@ -18,14 +18,21 @@
 // after 10^6 float samples in the product form).
 //
 // Renormalisation: each step also multiplies q by 1 + (1 - |q|^2)/2, one
-// Newton step towards 1/|q| from 1, folded into the scalar part of the
-// increment: q <- q + q (x) ((1 - |q|^2)/2 - a, s phi) (step_with). The state
-// a step starts from is off unit by O(eps); the Newton step leaves O(eps^2),
-// so after each step |q| is off unit by that step's own rounding, a few
-// ulps, indefinitely. Folding saves a rounding of every component per step
-// as well as the operations: measured by tools/accuracy, float32 on the
-// varied run 6.2e-5 -> 4.4e-5 rad, after 1000 constant-rate turns
-// 1.1e-4 -> 1.0e-5 rad (docs/accuracy.md).
+// Newton step towards 1/|q| from 1. On the series path it is folded into the
+// scalar part of the increment: q <- q + q (x) ((1 - |q|^2)/2 - a, s phi)
+// (step_with). The state a step starts from is off unit by O(eps); the
+// Newton step leaves O(eps^2), so after each step |q| is off unit by that
+// step's own rounding, a few ulps, indefinitely. Folding saves a rounding of
+// every component per step as well as the operations: measured by
+// tools/accuracy, float32 on the varied run 6.2e-5 -> 4.4e-5 rad, after 1000
+// constant-rate turns 1.1e-4 -> 1.0e-5 rad (docs/accuracy.md).
+// Folded, the correction n is multiplied by cos(|phi|/2): |q (x) (c + n, s
+// phi)|^2 = |q|^2 (1 + 2 c n + ..), so a norm error e becomes e (1 - c).
+// That contracts for the series' c > 0.98, but not near |phi| = pi, and for
+// c < 0 (|phi| in (pi, 3 pi) mod 4 pi) it grows every step until q is 0 or
+// NaN. The general path therefore steps first and renormalises the result
+// separately (step_then_renormalise), as the fixed integrator does after a
+// table step.
 //
 // Per-sample checks: update() tests dt > 0 and |phi|^2 against the series
 // limit (two compares cover every validation: a NaN or Inf input fails the
@@ -232,8 +239,21 @@ class SoraIntegrator {
     constexpr T max_sq = max_step_angle_rad<T> * max_step_angle_rad<T>;
     if (!(theta_sq <= max_sq)) return Status::out_of_range;
     const HalfAngle<T> h = half_angle(theta_sq);
-    step_with(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
+    step_then_renormalise(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
     return Status::ok;
+  }
+
+  // The general path's step: q1 = q + q (x) (-a, s phi), then the Newton
+  // step q1 (1 + n1), n1 = (1 - |q1|^2)/2, unscaled by cos(|phi|/2) (see the
+  // file comment). |q1|^2 is off unit by the state's few ulps plus this
+  // step's roundings, so the Newton step leaves O(eps^2) plus the final
+  // rounding of q1 + n1 q1: a few ulps after every step, for any angle.
+  constexpr void step_then_renormalise(T a, T s, const Vec3<T>& phi, Frame frame) {
+    const Quat<T> q = q_;
+    const Quat<T> d{-a, s * phi.x, s * phi.y, s * phi.z};
+    const Quat<T> q1 = q + (frame == Frame::body ? q * d : d * q);
+    const T n1 = T(0.5) - T(0.5) * squared_norm(q1);
+    q_ = q1 + n1 * q1;
   }
 
   constexpr Status step(const Vec3<T>& rate_rad_s, T dt_s, Frame frame) {
