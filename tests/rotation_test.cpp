@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Conversions between rotation vector, axis-angle, quaternion and matrix.
 #include <cmath>
+#include <limits>
+#include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sora/euler.hpp"
+#include "sora/integrator.hpp"
 #include "sora/rotation.hpp"
 #include "test_support.hpp"
 
@@ -163,6 +168,136 @@ TEST(RotationTest, HugeFiniteAnglesStillGiveRotations) {
   }
   const Quat<float> qf = quat_from_rotation_vector(Vec3<float>{1e20f, 3e20f, -1e20f});
   EXPECT_NEAR(squared_norm(qf), 1.0f, kFloatRoundTrip);
+}
+
+// Issue 12, item 2: conversions of finite non-zero inputs whose squared norm
+// under- or overflows. Before the power-of-two rescaling: normalized()
+// returned the identity for (0, 1e-200, 0, 0) and |q| = 0.954 for (x, x, x,
+// x), x = 0x1.59843e8c86a09p-537 (float: 0.80 for (3e-23, 0, 0, 0));
+// matrix_from_quat gave NaN for double |q| ~ 1e-155..1e-162 (float
+// 1e-20..1e-23); quat_from_axis_angle with axis (1e-200, 0, 0) gave the
+// identity; rotation_vector_from_axis_angle({{0.5, 0, 0}, 1e308}) gave
+// (inf, NaN, NaN).
+
+// A unit quaternion component after normalisation: the rounding of |q|^2
+// (2 ulps), of sqrt and of the reciprocal (1 each), and of the product.
+constexpr double kUnitComponentUlps = 4.0;
+// The matrix entries: kUnitComponentUlps on each of the two factors of a
+// product plus the roundings of 2/|q|^2 and of the sums, well inside 16.
+constexpr double kMatrixUlps = 16.0;
+
+template <typename T>
+class RotationRangeTest : public ::testing::Test {};
+using RotationRangeTypes = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(RotationRangeTest, RotationRangeTypes);
+
+// q / |q| computed in long double (range to 2^16383: nothing under- or
+// overflows for float or double inputs), from the T components as they are.
+template <typename T>
+Quat<long double> long_double_unit(const Quat<T>& q) {
+  const Quat<long double> l = quat_cast<long double>(q);
+  const long double n = std::sqrt(l.w * l.w + l.x * l.x + l.y * l.y + l.z * l.z);
+  return {l.w / n, l.x / n, l.y / n, l.z / n};
+}
+
+// Powers of two spanning T's whole exponent range, subnormals included.
+template <typename T>
+std::vector<T> all_binades() {
+  std::vector<T> out;
+  for (int e = std::numeric_limits<T>::min_exponent - std::numeric_limits<T>::digits;
+       e < std::numeric_limits<T>::max_exponent; e += 3) {
+    out.push_back(std::ldexp(T(1), e));
+  }
+  return out;
+}
+
+TYPED_TEST(RotationRangeTest, NormalizedAndMatrixHoldAtEveryMagnitude) {
+  using T = TypeParam;
+  const double eps = eps_of<T>();
+  const Quat<T> directions[] = {{T(0), T(1), T(0), T(0)},
+                                {T(0.5), T(0.5), T(0.5), T(0.5)},
+                                quat_cast<T>(quat_from_rotation_vector(Vec3<double>{0.3, -1.1, 2.0}))};
+  for (const Quat<T>& u : directions) {
+    for (T scale : all_binades<T>()) {
+      const Quat<T> q = scale * u;  // exact, except where components go subnormal
+      if (q == Quat<T>{T(0), T(0), T(0), T(0)}) continue;  // every component flushed
+      const Quat<long double> ref = long_double_unit(q);
+      const Quat<T> n = normalized(q);
+      const double got[4] = {double(n.w), double(n.x), double(n.y), double(n.z)};
+      const long double want[4] = {ref.w, ref.x, ref.y, ref.z};
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(got[i], static_cast<double>(want[i]), kUnitComponentUlps * eps) << scale << " " << i;
+      }
+      // The matrix of q is the matrix of its direction, entry by entry from
+      // the long double unit quaternion (R = (w^2 - v.v) I + 2 v v^T + 2 w [v]x).
+      const Mat3<T> r = matrix_from_quat(q);
+      const long double v[3] = {ref.x, ref.y, ref.z};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+          long double e = 2 * v[i] * v[j];
+          if (i == j) e += ref.w * ref.w - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+          const int k = 3 - i - j;  // the third index when i != j
+          if (i != j) e += 2 * ref.w * v[k] * ((j - i + 3) % 3 == 1 ? -1 : 1);
+          EXPECT_NEAR(double(r(i, j)), static_cast<double>(e), kMatrixUlps * eps)
+              << scale << " (" << i << "," << j << ")";
+        }
+      }
+    }
+  }
+}
+
+TYPED_TEST(RotationRangeTest, TheIssuesExamples) {
+  using T = TypeParam;
+  using L = std::numeric_limits<T>;
+  const double eps = eps_of<T>();
+  // 180 degrees about x, at a magnitude whose |q|^2 underflows to 0.
+  const T tiny = std::is_same_v<T, float> ? T(1e-30) : T(1e-200);
+  const Quat<T> about_x{T(0), tiny, T(0), T(0)};
+  EXPECT_EQ(normalized(about_x), (Quat<T>{T(0), T(1), T(0), T(0)}));
+  EXPECT_NEAR(double(rotation_vector_from_quat(about_x).x), M_PI, 4 * eps);
+  EXPECT_EQ(SoraIntegrator<T>(about_x).orientation(), (Quat<T>{T(0), T(1), T(0), T(0)}));
+  SoraIntegrator<T> integ;
+  integ.reset(about_x);
+  EXPECT_EQ(integ.orientation(), (Quat<T>{T(0), T(1), T(0), T(0)}));
+  // |q|^2 subnormal: the rounded sum lost most of its bits.
+  const T x = std::is_same_v<T, float> ? T(3e-23) : T(0x1.59843e8c86a09p-537);
+  const Quat<T> n4 = normalized(Quat<T>{x, x, x, x});
+  EXPECT_NEAR(double(n4.w), 0.5, kUnitComponentUlps * eps);
+  EXPECT_NEAR(double(normalized(Quat<T>{x, T(0), T(0), T(0)}).w), 1.0, kUnitComponentUlps * eps);
+  // Axis-angle with a tiny axis: the direction counts, not its length.
+  const Quat<T> q = quat_from_axis_angle(AxisAngle<T>{{tiny, T(0), T(0)}, T(1)});
+  EXPECT_NEAR(double(q.w), std::cos(0.5), 4 * eps);
+  EXPECT_NEAR(double(q.x), std::sin(0.5), 4 * eps);
+  const Vec3<T> phi_tiny_axis = rotation_vector_from_axis_angle(AxisAngle<T>{{tiny, T(0), T(0)}, T(2)});
+  EXPECT_EQ(phi_tiny_axis, (Vec3<T>{T(2), T(0), T(0)}));
+  // angle / |axis| beyond the largest T: the unit axis times the angle.
+  const T huge = std::is_same_v<T, float> ? T(3e38) : T(1e308);
+  EXPECT_EQ(rotation_vector_from_axis_angle(AxisAngle<T>{{T(0.5), T(0), T(0)}, huge}),
+            (Vec3<T>{huge, T(0), T(0)}));
+  const Vec3<T> phi_big = rotation_vector_from_axis_angle(AxisAngle<T>{{T(0.25), T(0.25), T(0)}, L::max()});
+  EXPECT_TRUE(is_finite(phi_big));
+  EXPECT_NEAR(double(phi_big.x) / double(L::max()), std::sqrt(0.5), 4 * eps);
+  // Axis-angle of rotation vectors whose |phi|^2 under- or overflows.
+  const AxisAngle<T> small = axis_angle_from_rotation_vector(Vec3<T>{T(0), tiny, T(0)});
+  EXPECT_EQ(small.axis, (Vec3<T>{T(0), T(1), T(0)}));
+  EXPECT_NEAR(double(small.angle_rad) / double(tiny), 1.0, 2 * eps);
+  const AxisAngle<T> denorm = axis_angle_from_rotation_vector(Vec3<T>{L::denorm_min(), T(0), T(0)});
+  EXPECT_EQ(denorm.axis, (Vec3<T>{T(1), T(0), T(0)}));
+  EXPECT_EQ(denorm.angle_rad, L::denorm_min());
+  const AxisAngle<T> large = axis_angle_from_rotation_vector(Vec3<T>{huge / 4, huge / 4, T(0)});
+  EXPECT_NEAR(double(large.axis.x), std::sqrt(0.5), 2 * eps);
+  EXPECT_NEAR(double(large.angle_rad) / (double(huge / 4) * std::sqrt(2.0)), 1.0, 4 * eps);
+  // |phi| itself beyond the largest T: saturated, never Inf.
+  const AxisAngle<T> beyond = axis_angle_from_rotation_vector(Vec3<T>{L::max(), L::max(), L::max()});
+  EXPECT_EQ(beyond.angle_rad, L::max());
+  EXPECT_NEAR(double(beyond.axis.z), 1 / std::sqrt(3.0), 2 * eps);
+  // Euler angles of a tiny quaternion are those of its direction.
+  const Quat<T> unit = quat_cast<T>(quat_from_rotation_vector(Vec3<double>{0.3, -1.1, 2.0}));
+  const EulerConvention zyx{EulerAxes::zyx, EulerFrame::body};
+  const EulerAngles<T> e_unit = euler_from_quat(unit, zyx);
+  const EulerAngles<T> e_tiny = euler_from_quat(tiny * unit, zyx);
+  EXPECT_NEAR(double(e_tiny.a1), double(e_unit.a1), 8 * eps);
+  EXPECT_NEAR(double(e_tiny.a3), double(e_unit.a3), 8 * eps);
 }
 
 TEST(RotationTest, QuaternionAndMatrixAgreeOnEveryVector) {

@@ -160,7 +160,10 @@ constexpr Quat<T> quat_from_euler(const EulerAngles<T>& e, EulerConvention conv)
 /// the outer ones from the half sum and half difference.
 template <typename T>
 constexpr EulerAngles<T> euler_from_quat(const Quat<T>& q_in, EulerConvention conv) {
-  if (!is_finite(q_in) || !(squared_norm(q_in) > T(0))) return {};
+  // Zero angles for a zero q (not the identity's formula result, which is
+  // off 0 by roundings); any other finite q gives its direction's angles,
+  // also when |q|^2 under- or overflows (rescaled as in normalized()).
+  if (!is_finite(q_in) || !(detail::rescale_for_norm<T>(q_in).n2 > T(0))) return {};
   const Quat<T> q = normalized(q_in);
   const EulerAxisIndices ax = axis_indices(conv.axes);
   // The formula is stated for reference axes; a body sequence is the reversed

@@ -71,13 +71,15 @@ constexpr bool is_finite(const Quat<T>& q) {
   return is_finite(q.w) && is_finite(q.x) && is_finite(q.y) && is_finite(q.z);
 }
 
-/// q / |q|. A zero or non-finite q has no direction: the identity is returned
-/// (documented choice; never NaN).
+/// q / |q| for every finite non-zero q, also when |q|^2 under- or overflows
+/// (q is scaled by a power of two first, detail::rescale_for_norm). A zero
+/// or non-finite q has no direction: the identity is returned (documented
+/// choice; never NaN).
 template <typename T>
 constexpr Quat<T> normalized(const Quat<T>& q) {
-  const T n2 = squared_norm(q);
-  if (!(n2 > T(0)) || !is_finite(n2)) return Quat<T>::identity();
-  return (T(1) / sora::sqrt(n2)) * q;
+  const detail::NormRescaled<Quat<T>, T> r = detail::rescale_for_norm<T>(q);
+  if (!(r.n2 > T(0)) || !is_finite(r.n2)) return Quat<T>::identity();
+  return (T(1) / sora::sqrt(r.n2)) * r.v;
 }
 
 /// Rotates a vector: q (x) (0, v) (x) q*, for a unit q. Written as

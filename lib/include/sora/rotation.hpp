@@ -7,6 +7,8 @@
 // degenerate input gives a documented result, never NaN (for finite input).
 #pragma once
 
+#include <limits>
+
 #include "sora/half_angle.hpp"
 #include "sora/mat3.hpp"
 #include "sora/quat.hpp"
@@ -63,7 +65,9 @@ inline constexpr T log_series_limit_sq = sora::sqrt(Constants<T>::eps);
 /// non-finite q gives the zero vector.
 template <typename T>
 constexpr Vec3<T> rotation_vector_from_quat(const Quat<T>& q_in) {
-  if (!is_finite(q_in) || !(squared_norm(q_in) > T(0))) return {};
+  // normalized() gives the identity, so the zero vector, for a zero q, and
+  // the direction of any other finite q even when |q|^2 under- or overflows.
+  if (!is_finite(q_in)) return {};
   Quat<T> q = normalized(q_in);
   if (q.w < T(0)) q = -q;
   const T v_sq = squared_norm(q.vec());
@@ -78,23 +82,43 @@ constexpr Vec3<T> rotation_vector_from_quat(const Quat<T>& q_in) {
   return scale * q.vec();
 }
 
-/// Axis-angle of a rotation vector. The zero vector gives axis x, angle 0
-/// (any axis is right; x is the documented choice).
+/// Axis-angle of a rotation vector, for every finite phi_rad (|phi|^2 may
+/// under- or overflow: phi is scaled by a power of two first). The angle is
+/// |phi|, saturated at the largest finite T for a |phi| beyond it (3
+/// components near the largest T). The zero vector gives axis x, angle 0
+/// (any axis is right; x is the documented choice); so does a non-finite phi.
 template <typename T>
 constexpr AxisAngle<T> axis_angle_from_rotation_vector(const Vec3<T>& phi_rad) {
-  const T theta_sq = squared_norm(phi_rad);
-  if (!(theta_sq > T(0)) || !is_finite(theta_sq)) return {};
-  const T theta = sora::sqrt(theta_sq);
-  return {(T(1) / theta) * phi_rad, theta};
+  if (!is_finite(phi_rad)) return {};
+  const detail::NormRescaled<Vec3<T>, T> r = detail::rescale_for_norm<T>(phi_rad);
+  if (!(r.n2 > T(0))) return {};
+  const T theta_scaled = sora::sqrt(r.n2);
+  // 1 / scale is a power of two: exact unless the angle itself overflows.
+  const T theta = theta_scaled * (T(1) / r.scale);
+  return {(T(1) / theta_scaled) * r.v,
+          is_finite(theta) ? theta : std::numeric_limits<T>::max()};
 }
 
-/// Rotation vector of an axis-angle; the axis need not be unit (it is
-/// normalised). A zero or non-finite axis gives the zero vector.
+/// Rotation vector of an axis-angle, for every finite axis and angle: the
+/// axis need not be unit (it is normalised, also when its |axis|^2 under- or
+/// overflows), and |angle_rad| / |axis| may exceed the largest T (the axis
+/// is then made unit first, so |phi| <= |angle_rad|). A zero or non-finite
+/// axis, or a non-finite angle, gives the zero vector.
 template <typename T>
 constexpr Vec3<T> rotation_vector_from_axis_angle(const AxisAngle<T>& aa) {
-  const T n_sq = squared_norm(aa.axis);
-  if (!(n_sq > T(0)) || !is_finite(n_sq) || !is_finite(aa.angle_rad)) return {};
-  return (aa.angle_rad / sora::sqrt(n_sq)) * aa.axis;
+  if (!is_finite(aa.axis) || !is_finite(aa.angle_rad)) return {};
+  const detail::NormRescaled<Vec3<T>, T> r = detail::rescale_for_norm<T>(aa.axis);
+  if (!(r.n2 > T(0))) return {};
+  const T n = sora::sqrt(r.n2);
+  const Vec3<T> phi = (aa.angle_rad / n) * r.v;  // one rounding of the ratio
+  if (is_finite(phi)) return phi;
+  // angle / |axis| overflowed: the unit axis, clamped to [-1, 1] against
+  // its rounding, times the angle cannot.
+  const auto unit = [n](T c) {
+    const T u = c / n;
+    return u > T(1) ? T(1) : (u < T(-1) ? T(-1) : u);
+  };
+  return aa.angle_rad * Vec3<T>{unit(r.v.x), unit(r.v.y), unit(r.v.z)};
 }
 
 template <typename T>
@@ -109,12 +133,16 @@ constexpr AxisAngle<T> axis_angle_from_quat(const Quat<T>& q) {
 }
 
 /// Rotation matrix of q (columns = body axes in the reference frame). A
-/// non-unit q is treated as q/|q| (the homogeneous form divides by |q|^2);
-/// a zero or non-finite q gives the identity.
+/// non-unit q is treated as q/|q| (the homogeneous form divides by |q|^2;
+/// q is scaled by a power of two first when |q|^2 would under- or overflow,
+/// so 2/|q|^2 is finite for every finite non-zero q); a zero or non-finite
+/// q gives the identity.
 template <typename T>
-constexpr Mat3<T> matrix_from_quat(const Quat<T>& q) {
-  const T n_sq = squared_norm(q);
+constexpr Mat3<T> matrix_from_quat(const Quat<T>& q_in) {
+  const detail::NormRescaled<Quat<T>, T> scaled = detail::rescale_for_norm<T>(q_in);
+  const T n_sq = scaled.n2;
   if (!(n_sq > T(0)) || !is_finite(n_sq)) return Mat3<T>::identity();
+  const Quat<T>& q = scaled.v;
   const T s = T(2) / n_sq;
   const T xx = s * q.x * q.x, yy = s * q.y * q.y, zz = s * q.z * q.z;
   const T xy = s * q.x * q.y, xz = s * q.x * q.z, yz = s * q.y * q.z;

@@ -77,6 +77,58 @@ constexpr T pow2(int e) {
   return __builtin_bit_cast(T, static_cast<typename B::U>(biased << B::mantissa_bits));
 }
 
+// Power-of-two rescaling for squared norms (the idea of LAPACK's dnrm2 and
+// Blue, ACM TOMS 4(1), 1978, with one exact multiplication instead of three
+// accumulators). A vector whose squared norm, as rounded, lies in
+// [safe_lo, safe_hi] is used as it is: no square under- or overflows enough
+// to matter (a subnormal square is off by at most 2^-1075 / 2^-150, nothing
+// against safe_lo), and 1/sqrt of it is finite. Outside that range (0 or
+// subnormal from tiny components, Inf from huge ones) the components are
+// multiplied by `up` or `down`: exact, and chosen so that the scaled squared
+// norm is again inside the normal range for every finite input:
+//   up:   the smallest non-zero component (2^-1074 / 2^-149) scaled has a
+//         normal square (2^-948 / 2^-98), and every component below
+//         sqrt(safe_lo) scaled has 4 squares below the largest T
+//         (2^(2 (-100 + 600) + 2) / 2^(2 (-38 + 100) + 2)).
+//   down: the largest component (< 2^1024 / 2^128) scaled has 4 squares
+//         below the largest T, and with n2 > safe_hi the largest component
+//         (>= sqrt(safe_hi)/2) scaled still has a normal square.
+template <typename T> struct NormRange;
+template <> struct NormRange<float> {
+  static constexpr float safe_lo = 0x1p-76f;
+  static constexpr float safe_hi = 0x1p76f;
+  static constexpr float up = 0x1p100f;
+  static constexpr float down = 0x1p-80f;
+};
+template <> struct NormRange<double> {
+  static constexpr double safe_lo = 0x1p-200;
+  static constexpr double safe_hi = 0x1p200;
+  static constexpr double up = 0x1p600;
+  static constexpr double down = 0x1p-600;
+};
+
+/// A vector (or quaternion) multiplied by an exact power of two `scale`, and
+/// its squared norm n2 after that.
+template <typename V, typename T>
+struct NormRescaled {
+  V v;
+  T n2;
+  T scale;  ///< v = input * scale; 1 when the input was used as it is
+};
+
+/// v as it is when its squared norm is safe (see NormRange), else v scaled
+/// by up or down. For finite v: n2 is 0 only for the zero vector and never
+/// Inf. A non-finite v gives a NaN or Inf n2. V is Vec3<T> or Quat<T>.
+template <typename T, typename V>
+constexpr NormRescaled<V, T> rescale_for_norm(const V& v) {
+  using R = NormRange<T>;
+  const T n2 = squared_norm(v);
+  if (n2 >= R::safe_lo && n2 <= R::safe_hi) return {v, n2, T(1)};
+  const T f = n2 < R::safe_lo ? R::up : R::down;  // NaN: down, stays NaN
+  const V u = f * v;
+  return {u, squared_norm(u), f};
+}
+
 }  // namespace detail
 
 /// Square root, within 1 ulp. Splits x = m * 4^k with m in [0.5, 2), takes a
