@@ -278,6 +278,27 @@ TEST(FixedIntegratorTest, ResetNormalisesAndZeroGivesIdentity) {
   EXPECT_NEAR(static_cast<double>(squared_norm(f.orientation_as<double>())), 1.0, 4 * kLsb);
 }
 
+TEST(FixedIntegratorTest, ResetOfSmallRawComponentsIsUnit) {
+  // Issue 12, item 2: the integer sqrt ran on the raw components as given,
+  // so raw (3, 0, 0, 1) gave r = round(sqrt(10)) = 3 and |q| = 1.054. Each
+  // case is compared with its direction computed in double: the rounding of
+  // r (< 2^-30 relative) and of each quotient (1/2 LSB) bound the error.
+  constexpr double kResetLsb = 1.5;
+  const std::int32_t cases[][4] = {{3, 0, 0, 1}, {1, 0, 0, 0}, {0, -1, 1, 0}, {-1, 1, -1, 1},
+                                   {7, -5, 3, 2}, {1000, 0, -2, 1}, {(1 << 28) + 1, 3, 0, -1}};
+  for (const auto& c : cases) {
+    SoraIntegratorFixed f(Quat<Q2_30>{Q2_30::from_raw(c[0]), Q2_30::from_raw(c[1]),
+                                      Q2_30::from_raw(c[2]), Q2_30::from_raw(c[3])});
+    const Quat<double> q = f.orientation_as<double>();
+    const double n = std::sqrt(double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2] +
+                               double(c[3]) * c[3]);
+    EXPECT_NEAR(q.w, c[0] / n, kResetLsb * kLsb) << c[0] << " " << c[1] << " " << c[2] << " " << c[3];
+    EXPECT_NEAR(q.x, c[1] / n, kResetLsb * kLsb);
+    EXPECT_NEAR(q.y, c[2] / n, kResetLsb * kLsb);
+    EXPECT_NEAR(q.z, c[3] / n, kResetLsb * kLsb);
+  }
+}
+
 TEST(FixedIntegratorTest, NormStaysWithinAFewLsbForEver) {
   // The issue's check: 10^8 updates of a fast, irregular rotation. |q|^2 is
   // compared in raw Q2.30 squared units (2^-60), so "a few LSB" of |q|^2 at

@@ -198,6 +198,43 @@ TYPED_TEST(IntegratorTest, RawScaleIsSplitSoThatTheFirstProductIsExact) {
   EXPECT_EQ(static_cast<double>(integ.raw_scale()), static_cast<double>(split.hi + split.lo));
 }
 
+// Issue 12, item 2: scales too small to split. detail_round_to_bits scaled
+// x = 1e-300 (or 4.9e-324) up to 2^(bits-1) by doubling, reached Inf and
+// converted Inf to uint64 (undefined behaviour). Evaluated at compile time,
+// where undefined behaviour is a compile error: this did not build before.
+template <typename T>
+constexpr Status set_scale_at_compile_time(T k) {
+  SoraIntegrator<T> integ;
+  return integ.set_raw_scale(k);
+}
+template <typename T>
+constexpr Status set_split_scale_at_compile_time(double k) {
+  SoraIntegrator<T> integ;
+  return integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(k));
+}
+static_assert(set_split_scale_at_compile_time<double>(1e-300) == Status::invalid_argument);
+static_assert(set_split_scale_at_compile_time<float>(1e-300) == Status::invalid_argument);
+static_assert(set_scale_at_compile_time<double>(4.9e-324) == Status::invalid_argument);
+static_assert(set_scale_at_compile_time<float>(1e-45f) == Status::invalid_argument);
+
+TYPED_TEST(IntegratorTest, RawScalesBelowTheSplitRangeAreRefused) {
+  using T = TypeParam;
+  using L = std::numeric_limits<T>;
+  // The documented edge, 2^digits times the smallest normal T.
+  const T edge = std::ldexp(L::min(), L::digits);
+  EXPECT_EQ(SoraIntegrator<T>::min_raw_scale, edge);
+  SoraIntegrator<T> integ;
+  EXPECT_EQ(integ.set_raw_scale(L::denorm_min()), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(std::nextafter(edge, T(0))), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(1e-300)), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(4.9e-324)), Status::invalid_argument);
+  EXPECT_EQ(integ.raw_scale(), T(0));  // nothing was set
+  EXPECT_EQ(integ.set_raw_scale(edge), Status::ok);
+  EXPECT_EQ(integ.raw_scale(), edge);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(static_cast<double>(edge))), Status::ok);
+  EXPECT_EQ(integ.raw_scale(), edge);
+}
+
 // The raw path skips per-sample checks only for scales that set_raw_scale()
 // proves safe (every int16 triple within the step's series); any scale
 // gives the same bits as apply_rotation_vector of the same phi, and a scale

@@ -118,8 +118,17 @@ class SoraIntegrator {
     T lo;
   };
 
+  /// Smallest raw-path scale (rad per LSB) set_raw_scale() accepts: 2^digits
+  /// times the smallest normal T (2^-969 double, 2^-102 float), so that hi
+  /// and every hi * counts are exact (no bit falls below the subnormals) and
+  /// the split below never needs a scale factor beyond the range of double.
+  static constexpr T min_raw_scale =
+      std::numeric_limits<T>::min() * detail::pow2<T>(std::numeric_limits<T>::digits);
+
   /// The RawScale of k rad per LSB given in double (config time; on a core
-  /// without a double FPU this is a soft-float call, never per sample).
+  /// without a double FPU this is a soft-float call, never per sample). A k
+  /// that set_raw_scale() refuses (<= 0, NaN, Inf, below min_raw_scale or
+  /// beyond T's range) gives a RawScale it refuses too (invalid_argument).
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     const double hi = detail_round_to_bits(rad_per_lsb, kScaleHiBits);
     return {static_cast<T>(hi), static_cast<T>(rad_per_lsb - hi)};
@@ -156,17 +165,18 @@ class SoraIntegrator {
   /// Sets the fast path's scale k = (rad/s per LSB) * dt_s in rad per LSB, so
   /// that a raw sample's rotation vector is phi = k * raw (one rounding, not
   /// two as in (raw * lsb) * dt). Returns ok, or invalid_argument (k kept)
-  /// for k NaN, Inf or <= 0.
+  /// for k NaN, Inf or below min_raw_scale (so also for k <= 0).
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
-    if (!(rad_per_lsb > T(0)) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
+    if (!(rad_per_lsb >= min_raw_scale) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
     // The split of a T is exact: hi + lo == rad_per_lsb.
     const T hi = static_cast<T>(detail_round_to_bits(static_cast<double>(rad_per_lsb), kScaleHiBits));
     return set_raw_scale(RawScale{hi, rad_per_lsb - hi});
   }
   /// As above with a scale from make_raw_scale() (more precise than one T).
-  /// invalid_argument (scale kept) unless hi > 0 and both parts are finite.
+  /// invalid_argument (scale kept) unless hi >= min_raw_scale and both parts
+  /// are finite.
   [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
-    if (!(k.hi > T(0)) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
+    if (!(k.hi >= min_raw_scale) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
     raw_scale_ = k;
     raw_series_only_ = raw_scale_in_series_range(k);
     return Status::ok;
@@ -332,9 +342,14 @@ class SoraIntegrator {
   // hi * counts must be exact for |counts| <= 2^15.
   static constexpr int kScaleHiBits = std::numeric_limits<T>::digits - 15;
 
-  // x rounded to `bits` significant bits (x > 0 finite; else returned as is).
+  // x rounded to `bits` significant bits (<= 53) for x >= 2^-969 finite;
+  // x <= 0, NaN and Inf are returned as is, and 0 < x < 2^-969 gives 0 (a
+  // scale every set_raw_scale() refuses): there the loop below would need
+  // a factor 2^(969 + bits) or more, past double's range (an Inf, whose
+  // conversion to uint64 was undefined behaviour).
   static constexpr double detail_round_to_bits(double x, int bits) {
     if (!(x > 0.0) || !is_finite(x)) return x;
+    if (x < std::numeric_limits<double>::min() * 0x1p53) return 0.0;
     double scale = 1.0;
     const double lo = static_cast<double>(std::uint64_t{1} << (bits - 1));
     while (x * scale >= 2.0 * lo) scale *= 0.5;

@@ -630,15 +630,26 @@ class SoraIntegratorFixed {
     if (large) {
       for (std::int32_t& v : c) v = detail::floor_shift<std::int32_t>(v, 1);
     }
-    // |c_j| <= 2^30, so n2 <= 2^62.
-    std::uint64_t n2 = 0;
-    for (std::int32_t v : c) n2 += detail::mul_wide_u(detail::abs_u32(v), detail::abs_u32(v));
-    if (n2 == 0) {
+    // Small inputs: doubled (exact) until the largest |c_j| is in [2^29,
+    // 2^30], so r below has 30 or more significant bits and its rounding
+    // costs at most 2^-30 of |q|. (Unscaled, raw (3, 0, 0, 1) gave r =
+    // round(sqrt(10)) = 3 and |q| = 1.054.) A unit q's largest component is
+    // at least 1/2 = 2^29 raw: unchanged.
+    std::uint32_t m = 0;
+    for (std::int32_t v : c) m = detail::abs_u32(v) > m ? detail::abs_u32(v) : m;
+    if (m == 0) {
       q_ = Quat<Q2_30>::identity();
       return;
     }
-    // |q| = r 2^-30 with r = sqrt(n2) rounded, in [1, 2^31]; the quotients
-    // |c_j| 2^30 / r are at most 2^30 (+ 1/2), so fit 32 bits.
+    if (m < (std::uint32_t{1} << 29)) {
+      const std::int32_t up = std::int32_t{1} << (29 - detail::msb_index(m));
+      for (std::int32_t& v : c) v *= up;  // |v| * up <= m * up < 2^30
+    }
+    // |c_j| <= 2^30, so n2 <= 2^62.
+    std::uint64_t n2 = 0;
+    for (std::int32_t v : c) n2 += detail::mul_wide_u(detail::abs_u32(v), detail::abs_u32(v));
+    // |q| = r 2^-30 with r = sqrt(n2) rounded, in [2^29, 2^31]; the
+    // quotients |c_j| 2^30 / r are at most 2^30 (+ 1/2), so fit 32 bits.
     const auto r = static_cast<std::uint32_t>(isqrt64_rounded(n2));
     auto scaled = [r](std::int32_t cj) {
       const std::int64_t num = std::int64_t{cj} * (std::int64_t{1} << 30);  // |num| <= 2^60
