@@ -186,6 +186,37 @@ TEST(FixedRotationBam, RadHelpersHaveTheFloatRanges) {
   report("bam_from_rad_q4_28", worst_bam, "LSB bam");
 }
 
+TEST(FixedRotationBam, BamFromRadIsCorrectlyRounded) {
+  // Issue 12, item 2: 2^33/pi was held with the fraction of a double
+  // quotient (21 good bits), so raw 1376208898, whose binary angle x 8/pi is
+  // 3504487181.49999988 (mpmath at 200 bits), came out as ...182: 0.50000012
+  // LSB off. The exact values are written out here from mpmath.
+  constexpr std::int64_t kTurn = std::int64_t{1} << 32;
+  EXPECT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(1376208898)), 3504487181 - kTurn);
+  EXPECT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(-1376208898)), kTurn - 3504487181);
+  // The closest to a tie of all magnitudes: 170131365.49999999983.
+  EXPECT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(66810431)), 170131365);
+  // A stride over every raw value against long double: x 8/pi < 2^34 is
+  // held to 2^-29 LSB there, so values within kLongDoubleTie of a tie,
+  // where the reference itself may round either way, are skipped (counted).
+  constexpr long double kLongDoubleTie = 0x1p-20L;
+  constexpr std::int64_t kStride = 104729;  // prime: every residue class of low bits
+  int skipped = 0;
+  for (std::int64_t raw = INT32_MIN; raw <= INT32_MAX; raw += kStride) {
+    const long double v = static_cast<long double>(raw < 0 ? -raw : raw) * 8.0L / 3.141592653589793238462643383279502884L;
+    const long double f = v - std::floor(v);
+    if (std::fabs(f - 0.5L) < kLongDoubleTie) {
+      ++skipped;
+      continue;
+    }
+    const auto mag = static_cast<std::int64_t>(std::floor(v + 0.5L)) % kTurn;
+    std::int64_t want = (raw < 0 ? kTurn - mag : mag) % kTurn;
+    if (want >= kTurn / 2) want -= kTurn;
+    ASSERT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(static_cast<std::int32_t>(raw))), want) << raw;
+  }
+  EXPECT_LE(skipped, 2);  // 2^-19 of ~41,000 cases: expected none
+}
+
 // ------------------------------------------------------------------ log map
 
 void check_log(const Quat<Q2_30>& q, double tol, double* worst) {

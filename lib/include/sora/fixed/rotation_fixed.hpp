@@ -170,19 +170,29 @@ inline constexpr std::uint64_t kPiQ29Frac = static_cast<std::uint64_t>(
 /// x * pi * 2^29 for x <= 2^32, truncated (< 2^62.7; loses < 2 units).
 /// A binary angle a is a * 2pi/2^32 rad = a * pi * 2^29 / 2^60 rad.
 constexpr std::uint64_t times_pi_q29(std::uint64_t x) { return x * kPiQ29Int + ((x * kPiQ29Frac) >> 32); }
-/// 2^33 / pi = 2734261102.68 as an integer part and 32 fraction bits (the
-/// double quotient is good to 2^-19, so the fraction to ~2^13 of its 2^32:
-/// a relative error below 1e-15 in all, against 1.8e-10 for the integer
-/// alone, which would cost 0.4 LSB of a binary angle near a turn).
-inline constexpr std::uint64_t kTwo33OverPiInt = static_cast<std::uint64_t>(0x1p33 / Constants<double>::pi);
-inline constexpr std::uint64_t kTwo33OverPiFrac = static_cast<std::uint64_t>(
-    (0x1p33 / Constants<double>::pi - static_cast<double>(kTwo33OverPiInt)) * 0x1p32 + 0.5);
+/// 2^33 / pi = 2734261102.68 as an integer part and 64 fraction bits, in two
+/// words: the binary expansion of 2/pi (0xA2F9836E.4E441529FC2757D1...,
+/// the digits Payne-Hanek argument reductions tabulate), here written out
+/// because a double quotient holds only 21 of the fraction bits. The
+/// truncated constant is below 2^33/pi by less than 2^-64.
+inline constexpr std::uint64_t kTwo33OverPiInt = 0xA2F9836Eu;
+inline constexpr std::uint64_t kTwo33OverPiFrac1 = 0x4E441529u;  ///< fraction bits 1..32
+inline constexpr std::uint64_t kTwo33OverPiFrac2 = 0xFC2757D1u;  ///< fraction bits 33..64
+// The double quotient's fraction (a multiple of 2^-21, rounded) is within
+// 2^-22 of the written-out one, i.e. 2^10 units of frac1.
+static_assert(kTwo33OverPiInt == static_cast<std::uint64_t>(0x1p33 / Constants<double>::pi) &&
+                  abs((0x1p33 / Constants<double>::pi - static_cast<double>(kTwo33OverPiInt)) * 0x1p32 -
+                      static_cast<double>(kTwo33OverPiFrac1)) <= 0x1p10,
+              "the written-out 2^33/pi agrees with the double quotient's 21 fraction bits");
 
-/// x * 2^33/pi for x < 2^32, truncated to an integer (< 2^63.4; the
-/// truncations lose < 2 units). The binary angle of x rad is x 2^32/(2 pi) =
-/// x 2^31/pi, so for a Q4.28 raw x it is this / 2^30, for its half angle / 2^31.
+/// floor(x * 2^33/pi) for x <= 2^32, exactly, except when x * 2^33/pi is
+/// within x 2^-64 < 2^-32 below an integer (then it may be one less). The
+/// binary angle of x rad is x 2^32/(2 pi) = x 2^31/pi, so for a Q4.28 raw x
+/// it is this / 2^30, for its half angle / 2^31. Products: x * frac2 < 2^64,
+/// x * frac1 + carry < 2^63 + 2^32, the sum < 2^63.4.
 constexpr std::uint64_t times_two33_over_pi(std::uint64_t x) {
-  return x * kTwo33OverPiInt + ((x * kTwo33OverPiFrac) >> 32);
+  const std::uint64_t low = (x * kTwo33OverPiFrac1 + ((x * kTwo33OverPiFrac2) >> 32)) >> 32;
+  return x * kTwo33OverPiInt + low;
 }
 
 /// sin and cos in Q1.31 units, in [-2^31, 2^31] (so +-1 is exact).
@@ -243,7 +253,13 @@ constexpr Q4_28 rad_q4_28_from_bam(std::int32_t angle) {
 }
 
 /// The binary angle of x rad (Q4.28), wrapped to [-2^31, 2^31) (any x is
-/// valid; +pi gives INT32_MIN, the same angle). Rounded to nearest.
+/// valid; +pi gives INT32_MIN, the same angle). Correctly rounded: round(x
+/// 8/pi), with times_two33_over_pi's floor of x 2^33/pi exact except within
+/// 2^-32 of an integer, i.e. within 2^-62 LSB of a tie, and no |raw| <= 2^31
+/// comes that close: x 8/pi is at least 1.66e-10 LSB (2^-32.5, at |raw| =
+/// 66810431) from every half integer, checked once for all 2^31 magnitudes
+/// with 128-bit integers and the 96-bit constant (error < 2^-63 LSB);
+/// tests/fixed_rotation_test.cpp checks a stride against long double.
 constexpr std::int32_t bam_from_rad_q4_28(Q4_28 x) {
   // |raw| <= 2^31: the magnitude's product is < 2^62.4; the sign and the wrap
   // mod 2^32 are applied in unsigned arithmetic.
