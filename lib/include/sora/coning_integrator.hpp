@@ -36,6 +36,9 @@
 // Order samples, the scale and a count.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <cstdint>
 
 #include "sora/coning_rule.hpp"
@@ -159,7 +162,7 @@ class ConingIntegrator {
     const std::uint8_t saved_count = count_;
     if (mode_ != Mode::rate || frame != frame_) {
       count_ = 0;  // a new stream: raw counts are not rates, body rates not reference rates
-    } else if (dt_s != scale_) {
+    } else if (!detail::exactly_equal(dt_s, scale_)) {
       keep_newest_only();
     }
     const Status s = step(rate_rad_s, dt_s, frame);
@@ -234,7 +237,7 @@ class ConingIntegrator {
   // flips the commutation term (it is bilinear in the samples).
   static constexpr Vec3<T> rule(const Vec3<T>* w, int n, T scale, Frame frame) {
     if (frame == Frame::body) return window_rule(w, n, scale);
-    Vec3<T> negated[Order > 1 ? Order : 1] = {};
+    Vec3<T> negated[static_cast<std::size_t>(Order > 1 ? Order : 1)] = {};
     for (int i = 0; i < n; ++i) negated[i] = -w[i];
     return -window_rule(negated, n, scale);
   }
@@ -258,7 +261,7 @@ class ConingIntegrator {
   }
 
   SoraIntegrator<T> base_{};
-  Vec3<T> samples_[kNew + 1] = {};  ///< see kNew
+  Vec3<T> samples_[static_cast<std::size_t>(kNew) + 1] = {};  ///< see kNew
   T scale_ = T(0);                                   ///< spacing of samples_
   std::uint8_t count_ = 0;
   Mode mode_ = Mode::none;

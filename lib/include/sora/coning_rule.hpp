@@ -24,6 +24,8 @@
 // is exactly zero, so phi = h w_{n-1} bit for bit: the single-sample step.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/vec3.hpp"

@@ -21,6 +21,8 @@
 //  7. Euler angles: see sora/euler.hpp (24 conventions, order of application).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 namespace sora {

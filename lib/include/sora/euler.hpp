@@ -21,6 +21,8 @@
 // ill-conditioned, still reproduce q to rounding.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/mat3.hpp"

@@ -10,6 +10,9 @@
 // and why no angle is ever divided by when it is near zero.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <type_traits>
 
 #include "sora/scalar.hpp"
@@ -57,8 +60,8 @@ constexpr T series_theta_sq_limit() {
 template <typename T, int n_terms = half_angle_terms<T>>
 struct HalfAngleSeries {
   static_assert(n_terms >= 2, "the series needs the theta^2 term");
-  T cos_coeff[n_terms] = {};
-  T sinc_coeff[n_terms] = {};
+  T cos_coeff[static_cast<std::size_t>(n_terms)] = {};
+  T sinc_coeff[static_cast<std::size_t>(n_terms)] = {};
   constexpr HalfAngleSeries() {
     // Coefficients of (theta^2)^n: (-1)^n / (4^n (2n)!) and (-1)^n / (2 * 4^n (2n+1)!).
     double c = 1.0;

@@ -41,6 +41,8 @@
 // (errors, large angles) is out of line.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 #include <limits>
 #include <type_traits>

@@ -6,6 +6,8 @@
 // paper's eq. (3)-(4)).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include "sora/vec3.hpp"
 
 namespace sora {

@@ -6,6 +6,8 @@
 // reference: v_ref = q (x) v_body (x) q*.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include "sora/vec3.hpp"
 
 namespace sora {
@@ -43,7 +45,8 @@ constexpr Quat<T> operator-(const Quat<T>& q) {
 }
 template <typename T>
 constexpr bool operator==(const Quat<T>& a, const Quat<T>& b) {
-  return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z;
+  return detail::exactly_equal(a.w, b.w) && detail::exactly_equal(a.x, b.x) &&
+         detail::exactly_equal(a.y, b.y) && detail::exactly_equal(a.z, b.z);
 }
 template <typename T>
 constexpr bool operator!=(const Quat<T>& a, const Quat<T>& b) {

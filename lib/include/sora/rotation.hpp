@@ -7,6 +7,8 @@
 // degenerate input gives a documented result, never NaN (for finite input).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <limits>
 
 #include "sora/half_angle.hpp"

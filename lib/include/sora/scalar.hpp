@@ -15,6 +15,9 @@
 //   * atan2 follows C's signs for zeros and infinities; atan2(0, 0) = 0.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -35,11 +38,30 @@ struct Constants {
   static constexpr T eps = std::numeric_limits<T>::epsilon();
 };
 
+namespace detail {
+
+// a == b where exact floating-point equality is meant (a zero test, a
+// bit-for-bit comparison): the one place -Wfloat-equal is silenced, so the
+// headers stay clean under it and the comparison compiles as it is written.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wfloat-equal"
+#endif
+template <typename T>
+constexpr bool exactly_equal(T a, T b) {
+  return a == b;
+}
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace detail
+
 /// True for every value except NaN and +-infinity. No <cmath> needed:
 /// x - x is 0 for finite x and NaN otherwise.
 template <typename T>
 constexpr bool is_finite(T x) {
-  return (x - x) == T(0);
+  return detail::exactly_equal(x - x, T(0));
 }
 
 template <typename T>
@@ -138,7 +160,7 @@ template <typename T>
 constexpr T sqrt(T x) {
   using B = detail::FloatBits<T>;
   if (!(x > T(0))) {
-    if (x == T(0)) return x;  // keeps the sign of zero
+    if (detail::exactly_equal(x, T(0))) return x;  // keeps the sign of zero
     return std::numeric_limits<T>::quiet_NaN();  // x < 0 or NaN
   }
   if (!is_finite(x)) return x;  // +inf
@@ -165,7 +187,7 @@ namespace detail {
 // (an FPU divide costs 14+ cycles; soft-float divides far more).
 template <typename T, int Max>
 struct FactorStepTable {
-  T inv[Max + 1] = {};
+  T inv[static_cast<std::size_t>(Max) + 1] = {};
   constexpr FactorStepTable() {
     for (int n = 2; n <= Max; ++n) inv[n] = T(1) / static_cast<T>(n * (n - 1));
   }
@@ -279,7 +301,7 @@ namespace detail {
 // 1/(2n+1) for n = 0..N-1: the coefficients of the atan series.
 template <typename T, int N>
 struct OddReciprocals {
-  T v[N] = {};
+  T v[static_cast<std::size_t>(N)] = {};
   constexpr OddReciprocals() {
     for (int n = 0; n < N; ++n) v[n] = T(1) / static_cast<T>(2 * n + 1);
   }
@@ -315,15 +337,15 @@ constexpr T atan_unit(T t) {
 template <typename T>
 constexpr T atan2(T y, T x) {
   using C = Constants<T>;
-  if (y != y || x != x) return std::numeric_limits<T>::quiet_NaN();
-  const bool y_neg = y < T(0) || (y == T(0) && T(1) / y < T(0));
-  const bool x_neg = x < T(0) || (x == T(0) && T(1) / x < T(0));
+  if (!detail::exactly_equal(y, y) || !detail::exactly_equal(x, x)) return std::numeric_limits<T>::quiet_NaN();
+  const bool y_neg = y < T(0) || (detail::exactly_equal(y, T(0)) && T(1) / y < T(0));
+  const bool x_neg = x < T(0) || (detail::exactly_equal(x, T(0)) && T(1) / x < T(0));
   const T ay = abs(y);
   const T ax = abs(x);
   T angle = T(0);  // angle of (ax, ay) in [0, pi/2]
-  if (ay == T(0)) {
+  if (detail::exactly_equal(ay, T(0))) {
     angle = T(0);
-  } else if (ax == T(0)) {
+  } else if (detail::exactly_equal(ax, T(0))) {
     angle = C::half_pi;
   } else if (!is_finite(ay) || !is_finite(ax)) {
     if (!is_finite(ay) && !is_finite(ax)) angle = C::quarter_pi;

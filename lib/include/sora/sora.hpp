@@ -2,6 +2,8 @@
 // sora — umbrella header for the floating-point core.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include "sora/conventions.hpp"
 #include "sora/euler.hpp"
 #include "sora/half_angle.hpp"

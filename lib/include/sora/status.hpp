@@ -6,6 +6,8 @@
 // an ignored status is a compile-time warning (an error under -Werror).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 namespace sora {

@@ -2,6 +2,8 @@
 // sora — 3-vector value type (rotation vectors, rates, axes).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include "sora/scalar.hpp"
 
 namespace sora {
@@ -40,7 +42,8 @@ constexpr Vec3<T> operator*(const Vec3<T>& a, T s) {
 }
 template <typename T>
 constexpr bool operator==(const Vec3<T>& a, const Vec3<T>& b) {
-  return a.x == b.x && a.y == b.y && a.z == b.z;
+  return detail::exactly_equal(a.x, b.x) && detail::exactly_equal(a.y, b.y) &&
+         detail::exactly_equal(a.z, b.z);
 }
 template <typename T>
 constexpr bool operator!=(const Vec3<T>& a, const Vec3<T>& b) {

@@ -44,6 +44,9 @@
 // the cross scale, the spacing, a count.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
@@ -464,7 +467,7 @@ class ConingIntegratorFixed {
     constexpr detail::ConingIntRule r = detail::coning_int_rule<N>;
     const Sample* v = &samples_[kNew + 1 - N];
     const Sample& vn = v[N - 1];
-    std::int32_t d[N - 1][3];
+    std::int32_t d[static_cast<std::size_t>(N - 1)][3];
     SORA_DETAIL_UNROLL
     for (int i = 0; i + 1 < N; ++i) {
       SORA_DETAIL_UNROLL
@@ -511,7 +514,7 @@ class ConingIntegratorFixed {
     // G d = sum g_i v_i - gsum v_new, exact: |G d| <= 1708 * 2^32 < 2^42.8.
     std::int64_t lin[3];
     std::int64_t gd[3];
-    std::int64_t dw[N - 1][3];  // |d| <= 2^32
+    std::int64_t dw[static_cast<std::size_t>(N - 1)][3];  // |d| <= 2^32
     std::uint64_t dmax = 0;
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
@@ -534,7 +537,7 @@ class ConingIntegratorFixed {
     const int ed = detail::drop_to_bits(dmax, detail::kConingWindowBits + 1);  // <= 13
     std::int32_t vs[3];
     std::int32_t gs[3];
-    std::int32_t ds[N - 1][3];
+    std::int32_t ds[static_cast<std::size_t>(N - 1)][3];
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // Rounded to nearest: |v_new 2^-ev|, |G d 2^-eg| <= 2^30, |d 2^-ed| <= 2^20.
@@ -628,7 +631,7 @@ class ConingIntegratorFixed {
   }
 
   SoraIntegratorFixed base_{};
-  std::int32_t samples_[kNew + 1][3] = {};  ///< see kNew
+  std::int32_t samples_[static_cast<std::size_t>(kNew) + 1][3] = {};  ///< see kNew
   FixedScale kx_{};                          ///< k 2^30 / 20160 (raw path)
   FixedScale dt_{};                          ///< spacing of a rate history
   std::uint8_t count_ = 0;

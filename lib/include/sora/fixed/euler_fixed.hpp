@@ -27,6 +27,8 @@
 //   quat_from_euler_bam: <= 2.0 LSB of Q2.30 per component (1.90 measured).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/euler.hpp"

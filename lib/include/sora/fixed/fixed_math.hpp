@@ -12,6 +12,8 @@
 //                                      (full turn = 2^32), max error 0.82 LSB
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 #include <limits>
 #include <type_traits>

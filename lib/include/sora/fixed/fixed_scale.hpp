@@ -9,6 +9,8 @@
 // mantissa in [2^30, 2^31), so every scale is held to 2^-31 relative.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 #include <type_traits>
 

@@ -71,6 +71,8 @@
 // intermediate is stated where it is formed.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/conventions.hpp"

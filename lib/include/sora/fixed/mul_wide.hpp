@@ -6,6 +6,8 @@
 // the table sin/cos (sora/fixed/trig.hpp).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/fixed/q.hpp"

@@ -28,6 +28,8 @@
 // exceptions, no libm, no global state. Everything is constexpr.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 #include <limits>
 #include <type_traits>

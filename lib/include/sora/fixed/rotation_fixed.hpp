@@ -38,6 +38,9 @@
 //   rad <-> binary angle                0.5        0.50 (correctly rounded)
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -70,7 +73,7 @@ constexpr std::int64_t div_round(std::int64_t n, std::uint64_t d) {
 }
 
 /// A vector of N int64 components rescaled by an exact power of two.
-template <int N>
+template <std::size_t N>
 struct Scaled {
   std::int64_t c[N] = {};
   int shift = 0;  ///< c = input * 2^shift (rounded when shift < 0)
@@ -82,7 +85,7 @@ struct Scaled {
 /// rounded right shift only for max |v_i| > max_mag. Unit quaternions, whose
 /// largest component is in [1/2, 1] = [2^29, 2^30] raw, always pass
 /// unchanged. Inputs |v_i| < 2^40; max_mag >= 2^30.
-template <int N>
+template <std::size_t N>
 constexpr Scaled<N> prescale(const std::int64_t (&v)[N], std::uint64_t max_mag = std::uint64_t{1} << 30) {
   Scaled<N> out;
   std::uint64_t m = 0;
@@ -99,19 +102,19 @@ constexpr Scaled<N> prescale(const std::int64_t (&v)[N], std::uint64_t max_mag =
     }
   }
   if (s > 0) {
-    for (int i = 0; i < N; ++i) out.c[i] = round_shift<std::int64_t>(v[i], s);
+    for (std::size_t i = 0; i < N; ++i) out.c[i] = round_shift<std::int64_t>(v[i], s);
     out.shift = -s;
     return out;
   }
   s = 29 - msb_index64(m) > 0 ? 29 - msb_index64(m) : 0;
-  for (int i = 0; i < N; ++i) out.c[i] = v[i] * (std::int64_t{1} << s);  // |c_i| <= 2^30
+  for (std::size_t i = 0; i < N; ++i) out.c[i] = v[i] * (std::int64_t{1} << s);  // |c_i| <= 2^30
   out.shift = s;
   return out;
 }
 
 /// Sum of squares (callers bound it below 2^64: 3 raw int32 squares, or 4 of
 /// magnitude < 2^31).
-template <int N>
+template <std::size_t N>
 constexpr std::uint64_t sum_sq(const std::int64_t (&c)[N]) {
   std::uint64_t n2 = 0;
   for (std::int64_t x : c) n2 += abs_u64(x) * abs_u64(x);
@@ -121,7 +124,7 @@ constexpr std::uint64_t sum_sq(const std::int64_t (&c)[N]) {
 /// Doubles the prescaled vector s (exactly) until its squared length is in
 /// [2^62, 2^64), so that its length, from isqrt, has 32 significant bits.
 /// Returns the squared length. s must not be zero.
-template <int N>
+template <std::size_t N>
 constexpr std::uint64_t lengthen(Scaled<N>& s) {
   std::uint64_t n2 = sum_sq(s.c);
   while (n2 < (std::uint64_t{1} << 62)) {  // at most 31 times (n2 >= 1)

@@ -49,6 +49,8 @@
 // (checked on all 2^30 angles once; the test checks it around every entry).
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include <cstdint>
 
 #include "sora/fixed/mul_wide.hpp"
