@@ -643,9 +643,9 @@ class SoraIntegratorFixed {
       q_ = Quat<Q2_30>::identity();
       return;
     }
-    if (m < (std::uint32_t{1} << 29)) {
-      const std::int32_t up = std::int32_t{1} << (29 - detail::msb_index(m));
-      for (std::int32_t& v : c) v *= up;  // |v| * up <= m * up < 2^30
+    while (m < (std::uint32_t{1} << 29)) {  // at most 29 times; |v| <= m < 2^29 before each
+      m *= 2;
+      for (std::int32_t& v : c) v *= 2;
     }
     // |c_j| <= 2^30, so n2 <= 2^62.
     std::uint64_t n2 = 0;
