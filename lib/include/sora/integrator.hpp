@@ -18,14 +18,21 @@
 // after 10^6 float samples in the product form).
 //
 // Renormalisation: each step also multiplies q by 1 + (1 - |q|^2)/2, one
-// Newton step towards 1/|q| from 1, folded into the scalar part of the
-// increment: q <- q + q (x) ((1 - |q|^2)/2 - a, s phi) (step_with). The state
-// a step starts from is off unit by O(eps); the Newton step leaves O(eps^2),
-// so after each step |q| is off unit by that step's own rounding, a few
-// ulps, indefinitely. Folding saves a rounding of every component per step
-// as well as the operations: measured by tools/accuracy, float32 on the
-// varied run 6.2e-5 -> 4.4e-5 rad, after 1000 constant-rate turns
-// 1.1e-4 -> 1.0e-5 rad (docs/accuracy.md).
+// Newton step towards 1/|q| from 1. On the series path it is folded into the
+// scalar part of the increment: q <- q + q (x) ((1 - |q|^2)/2 - a, s phi)
+// (step_with). The state a step starts from is off unit by O(eps); the
+// Newton step leaves O(eps^2), so after each step |q| is off unit by that
+// step's own rounding, a few ulps, indefinitely. Folding saves a rounding of
+// every component per step as well as the operations: measured by
+// tools/accuracy, float32 on the varied run 6.2e-5 -> 4.4e-5 rad, after 1000
+// constant-rate turns 1.1e-4 -> 1.0e-5 rad (docs/accuracy.md).
+// Folded, the correction n is multiplied by cos(|phi|/2): |q (x) (c + n, s
+// phi)|^2 = |q|^2 (1 + 2 c n + ..), so a norm error e becomes e (1 - c).
+// That contracts for the series' c > 0.98, but not near |phi| = pi, and for
+// c < 0 (|phi| in (pi, 3 pi) mod 4 pi) it grows every step until q is 0 or
+// NaN. The general path therefore steps first and renormalises the result
+// separately (step_then_renormalise), as the fixed integrator does after a
+// table step.
 //
 // Per-sample checks: update() tests dt > 0 and |phi|^2 against the series
 // limit (two compares cover every validation: a NaN or Inf input fails the
@@ -33,6 +40,8 @@
 // int16 count triple is proven to give a phi within the series. The rest
 // (errors, large angles) is out of line.
 #pragma once
+
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
 
 #include <cstdint>
 #include <limits>
@@ -111,8 +120,17 @@ class SoraIntegrator {
     T lo;
   };
 
+  /// Smallest raw-path scale (rad per LSB) set_raw_scale() accepts: 2^digits
+  /// times the smallest normal T (2^-969 double, 2^-102 float), so that hi
+  /// and every hi * counts are exact (no bit falls below the subnormals) and
+  /// the split below never needs a scale factor beyond the range of double.
+  static constexpr T min_raw_scale =
+      std::numeric_limits<T>::min() * detail::pow2<T>(std::numeric_limits<T>::digits);
+
   /// The RawScale of k rad per LSB given in double (config time; on a core
-  /// without a double FPU this is a soft-float call, never per sample).
+  /// without a double FPU this is a soft-float call, never per sample). A k
+  /// that set_raw_scale() refuses (<= 0, NaN, Inf, below min_raw_scale or
+  /// beyond T's range) gives a RawScale it refuses too (invalid_argument).
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     const double hi = detail_round_to_bits(rad_per_lsb, kScaleHiBits);
     return {static_cast<T>(hi), static_cast<T>(rad_per_lsb - hi)};
@@ -149,17 +167,18 @@ class SoraIntegrator {
   /// Sets the fast path's scale k = (rad/s per LSB) * dt_s in rad per LSB, so
   /// that a raw sample's rotation vector is phi = k * raw (one rounding, not
   /// two as in (raw * lsb) * dt). Returns ok, or invalid_argument (k kept)
-  /// for k NaN, Inf or <= 0.
+  /// for k NaN, Inf or below min_raw_scale (so also for k <= 0).
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
-    if (!(rad_per_lsb > T(0)) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
+    if (!(rad_per_lsb >= min_raw_scale) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
     // The split of a T is exact: hi + lo == rad_per_lsb.
     const T hi = static_cast<T>(detail_round_to_bits(static_cast<double>(rad_per_lsb), kScaleHiBits));
     return set_raw_scale(RawScale{hi, rad_per_lsb - hi});
   }
   /// As above with a scale from make_raw_scale() (more precise than one T).
-  /// invalid_argument (scale kept) unless hi > 0 and both parts are finite.
+  /// invalid_argument (scale kept) unless hi >= min_raw_scale and both parts
+  /// are finite.
   [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
-    if (!(k.hi > T(0)) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
+    if (!(k.hi >= min_raw_scale) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
     raw_scale_ = k;
     raw_series_only_ = raw_scale_in_series_range(k);
     return Status::ok;
@@ -232,8 +251,21 @@ class SoraIntegrator {
     constexpr T max_sq = max_step_angle_rad<T> * max_step_angle_rad<T>;
     if (!(theta_sq <= max_sq)) return Status::out_of_range;
     const HalfAngle<T> h = half_angle(theta_sq);
-    step_with(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
+    step_then_renormalise(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
     return Status::ok;
+  }
+
+  // The general path's step: q1 = q + q (x) (-a, s phi), then the Newton
+  // step q1 (1 + n1), n1 = (1 - |q1|^2)/2, unscaled by cos(|phi|/2) (see the
+  // file comment). |q1|^2 is off unit by the state's few ulps plus this
+  // step's roundings, so the Newton step leaves O(eps^2) plus the final
+  // rounding of q1 + n1 q1: a few ulps after every step, for any angle.
+  constexpr void step_then_renormalise(T a, T s, const Vec3<T>& phi, Frame frame) {
+    const Quat<T> q = q_;
+    const Quat<T> d{-a, s * phi.x, s * phi.y, s * phi.z};
+    const Quat<T> q1 = q + (frame == Frame::body ? q * d : d * q);
+    const T n1 = T(0.5) - T(0.5) * squared_norm(q1);
+    q_ = q1 + n1 * q1;
   }
 
   constexpr Status step(const Vec3<T>& rate_rad_s, T dt_s, Frame frame) {
@@ -312,9 +344,14 @@ class SoraIntegrator {
   // hi * counts must be exact for |counts| <= 2^15.
   static constexpr int kScaleHiBits = std::numeric_limits<T>::digits - 15;
 
-  // x rounded to `bits` significant bits (x > 0 finite; else returned as is).
+  // x rounded to `bits` significant bits (<= 53) for x >= 2^-969 finite;
+  // x <= 0, NaN and Inf are returned as is, and 0 < x < 2^-969 gives 0 (a
+  // scale every set_raw_scale() refuses): there the loop below would need
+  // a factor 2^(969 + bits) or more, past double's range (an Inf, whose
+  // conversion to uint64 was undefined behaviour).
   static constexpr double detail_round_to_bits(double x, int bits) {
     if (!(x > 0.0) || !is_finite(x)) return x;
+    if (x < std::numeric_limits<double>::min() * 0x1p53) return 0.0;
     double scale = 1.0;
     const double lo = static_cast<double>(std::uint64_t{1} << (bits - 1));
     while (x * scale >= 2.0 * lo) scale *= 0.5;

@@ -6,6 +6,8 @@
 // reference: v_ref = q (x) v_body (x) q*.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
 #include "sora/vec3.hpp"
 
 namespace sora {
@@ -43,7 +45,8 @@ constexpr Quat<T> operator-(const Quat<T>& q) {
 }
 template <typename T>
 constexpr bool operator==(const Quat<T>& a, const Quat<T>& b) {
-  return a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z;
+  return detail::exactly_equal(a.w, b.w) && detail::exactly_equal(a.x, b.x) &&
+         detail::exactly_equal(a.y, b.y) && detail::exactly_equal(a.z, b.z);
 }
 template <typename T>
 constexpr bool operator!=(const Quat<T>& a, const Quat<T>& b) {
@@ -71,13 +74,15 @@ constexpr bool is_finite(const Quat<T>& q) {
   return is_finite(q.w) && is_finite(q.x) && is_finite(q.y) && is_finite(q.z);
 }
 
-/// q / |q|. A zero or non-finite q has no direction: the identity is returned
-/// (documented choice; never NaN).
+/// q / |q| for every finite non-zero q, also when |q|^2 under- or overflows
+/// (q is scaled by a power of two first, detail::rescale_for_norm). A zero
+/// or non-finite q has no direction: the identity is returned (documented
+/// choice; never NaN).
 template <typename T>
 constexpr Quat<T> normalized(const Quat<T>& q) {
-  const T n2 = squared_norm(q);
-  if (!(n2 > T(0)) || !is_finite(n2)) return Quat<T>::identity();
-  return (T(1) / sora::sqrt(n2)) * q;
+  const detail::NormRescaled<Quat<T>, T> r = detail::rescale_for_norm<T>(q);
+  if (!(r.n2 > T(0)) || !is_finite(r.n2)) return Quat<T>::identity();
+  return (T(1) / sora::sqrt(r.n2)) * r.v;
 }
 
 /// Rotates a vector: q (x) (0, v) (x) q*, for a unit q. Written as

@@ -15,6 +15,9 @@
 //   * atan2 follows C's signs for zeros and infinities; atan2(0, 0) = 0.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
+
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -35,11 +38,30 @@ struct Constants {
   static constexpr T eps = std::numeric_limits<T>::epsilon();
 };
 
+namespace detail {
+
+// a == b where exact floating-point equality is meant (a zero test, a
+// bit-for-bit comparison): the one place -Wfloat-equal is silenced, so the
+// headers stay clean under it and the comparison compiles as it is written.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wfloat-equal"
+#endif
+template <typename T>
+constexpr bool exactly_equal(T a, T b) {
+  return a == b;
+}
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace detail
+
 /// True for every value except NaN and +-infinity. No <cmath> needed:
 /// x - x is 0 for finite x and NaN otherwise.
 template <typename T>
 constexpr bool is_finite(T x) {
-  return (x - x) == T(0);
+  return detail::exactly_equal(x - x, T(0));
 }
 
 template <typename T>
@@ -77,6 +99,58 @@ constexpr T pow2(int e) {
   return __builtin_bit_cast(T, static_cast<typename B::U>(biased << B::mantissa_bits));
 }
 
+// Power-of-two rescaling for squared norms (the idea of LAPACK's dnrm2 and
+// Blue, ACM TOMS 4(1), 1978, with one exact multiplication instead of three
+// accumulators). A vector whose squared norm, as rounded, lies in
+// [safe_lo, safe_hi] is used as it is: no square under- or overflows enough
+// to matter (a subnormal square is off by at most 2^-1075 / 2^-150, nothing
+// against safe_lo), and 1/sqrt of it is finite. Outside that range (0 or
+// subnormal from tiny components, Inf from huge ones) the components are
+// multiplied by `up` or `down`: exact, and chosen so that the scaled squared
+// norm is again inside the normal range for every finite input:
+//   up:   the smallest non-zero component (2^-1074 / 2^-149) scaled has a
+//         normal square (2^-948 / 2^-98), and every component below
+//         sqrt(safe_lo) scaled has 4 squares below the largest T
+//         (2^(2 (-100 + 600) + 2) / 2^(2 (-38 + 100) + 2)).
+//   down: the largest component (< 2^1024 / 2^128) scaled has 4 squares
+//         below the largest T, and with n2 > safe_hi the largest component
+//         (>= sqrt(safe_hi)/2) scaled still has a normal square.
+template <typename T> struct NormRange;
+template <> struct NormRange<float> {
+  static constexpr float safe_lo = 0x1p-76f;
+  static constexpr float safe_hi = 0x1p76f;
+  static constexpr float up = 0x1p100f;
+  static constexpr float down = 0x1p-80f;
+};
+template <> struct NormRange<double> {
+  static constexpr double safe_lo = 0x1p-200;
+  static constexpr double safe_hi = 0x1p200;
+  static constexpr double up = 0x1p600;
+  static constexpr double down = 0x1p-600;
+};
+
+/// A vector (or quaternion) multiplied by an exact power of two `scale`, and
+/// its squared norm n2 after that.
+template <typename V, typename T>
+struct NormRescaled {
+  V v;
+  T n2;
+  T scale;  ///< v = input * scale; 1 when the input was used as it is
+};
+
+/// v as it is when its squared norm is safe (see NormRange), else v scaled
+/// by up or down. For finite v: n2 is 0 only for the zero vector and never
+/// Inf. A non-finite v gives a NaN or Inf n2. V is Vec3<T> or Quat<T>.
+template <typename T, typename V>
+constexpr NormRescaled<V, T> rescale_for_norm(const V& v) {
+  using R = NormRange<T>;
+  const T n2 = squared_norm(v);
+  if (n2 >= R::safe_lo && n2 <= R::safe_hi) return {v, n2, T(1)};
+  const T f = n2 < R::safe_lo ? R::up : R::down;  // NaN: down, stays NaN
+  const V u = f * v;
+  return {u, squared_norm(u), f};
+}
+
 }  // namespace detail
 
 /// Square root, within 1 ulp. Splits x = m * 4^k with m in [0.5, 2), takes a
@@ -86,7 +160,7 @@ template <typename T>
 constexpr T sqrt(T x) {
   using B = detail::FloatBits<T>;
   if (!(x > T(0))) {
-    if (x == T(0)) return x;  // keeps the sign of zero
+    if (detail::exactly_equal(x, T(0))) return x;  // keeps the sign of zero
     return std::numeric_limits<T>::quiet_NaN();  // x < 0 or NaN
   }
   if (!is_finite(x)) return x;  // +inf
@@ -113,7 +187,7 @@ namespace detail {
 // (an FPU divide costs 14+ cycles; soft-float divides far more).
 template <typename T, int Max>
 struct FactorStepTable {
-  T inv[Max + 1] = {};
+  T inv[static_cast<std::size_t>(Max) + 1] = {};
   constexpr FactorStepTable() {
     for (int n = 2; n <= Max; ++n) inv[n] = T(1) / static_cast<T>(n * (n - 1));
   }
@@ -227,7 +301,7 @@ namespace detail {
 // 1/(2n+1) for n = 0..N-1: the coefficients of the atan series.
 template <typename T, int N>
 struct OddReciprocals {
-  T v[N] = {};
+  T v[static_cast<std::size_t>(N)] = {};
   constexpr OddReciprocals() {
     for (int n = 0; n < N; ++n) v[n] = T(1) / static_cast<T>(2 * n + 1);
   }
@@ -263,15 +337,15 @@ constexpr T atan_unit(T t) {
 template <typename T>
 constexpr T atan2(T y, T x) {
   using C = Constants<T>;
-  if (y != y || x != x) return std::numeric_limits<T>::quiet_NaN();
-  const bool y_neg = y < T(0) || (y == T(0) && T(1) / y < T(0));
-  const bool x_neg = x < T(0) || (x == T(0) && T(1) / x < T(0));
+  if (!detail::exactly_equal(y, y) || !detail::exactly_equal(x, x)) return std::numeric_limits<T>::quiet_NaN();
+  const bool y_neg = y < T(0) || (detail::exactly_equal(y, T(0)) && T(1) / y < T(0));
+  const bool x_neg = x < T(0) || (detail::exactly_equal(x, T(0)) && T(1) / x < T(0));
   const T ay = abs(y);
   const T ax = abs(x);
   T angle = T(0);  // angle of (ax, ay) in [0, pi/2]
-  if (ay == T(0)) {
+  if (detail::exactly_equal(ay, T(0))) {
     angle = T(0);
-  } else if (ax == T(0)) {
+  } else if (detail::exactly_equal(ax, T(0))) {
     angle = C::half_pi;
   } else if (!is_finite(ay) || !is_finite(ax)) {
     if (!is_finite(ay) && !is_finite(ax)) angle = C::quarter_pi;
