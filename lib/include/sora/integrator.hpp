@@ -171,7 +171,7 @@ class SoraIntegrator {
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
     if (!(rad_per_lsb >= min_raw_scale) || !is_finite(rad_per_lsb)) return Status::invalid_argument;
     // The split of a T is exact: hi + lo == rad_per_lsb.
-    const T hi = static_cast<T>(detail_round_to_bits(static_cast<double>(rad_per_lsb), kScaleHiBits));
+    const T hi = detail_round_to_bits(rad_per_lsb, kScaleHiBits);
     return set_raw_scale(RawScale{hi, rad_per_lsb - hi});
   }
   /// As above with a scale from make_raw_scale() (more precise than one T).
@@ -335,28 +335,38 @@ class SoraIntegrator {
   // True when |k * counts|^2 as rounded stays within step_series_limit_sq
   // for every int16 count triple (the worst is three counts of -32768):
   // 3 (2^15 (|hi| + |lo|))^2 with a relative margin of 2^-20 for the
-  // roundings of phi and of its squared norm (a few ulps of T).
+  // roundings of phi and of its squared norm (a few ulps of T). Evaluated in
+  // T, not double, so that a float image needs no soft double: its own four
+  // roundings (hi + |lo|, m * m, 3 *, the margin; each <= 2^-24 for float)
+  // fit with the step's few ulps under the 2^-20 margin.
   static constexpr bool raw_scale_in_series_range(const RawScale& k) {
-    const double m = 32768.0 * (static_cast<double>(k.hi) + abs(static_cast<double>(k.lo)));
-    return 3.0 * m * m * (1.0 + 0x1p-20) <= static_cast<double>(step_series_limit_sq);
+    const T m = T(32768) * (k.hi + abs(k.lo));
+    return T(3) * m * m * (T(1) + detail::pow2<T>(-20)) <= step_series_limit_sq;
   }
 
   // hi * counts must be exact for |counts| <= 2^15.
   static constexpr int kScaleHiBits = std::numeric_limits<T>::digits - 15;
 
-  // x rounded to `bits` significant bits (<= 53) for x >= 2^-969 finite;
-  // x <= 0, NaN and Inf are returned as is, and 0 < x < 2^-969 gives 0 (a
-  // scale every set_raw_scale() refuses): there the loop below would need
-  // a factor 2^(969 + bits) or more, past double's range (an Inf, whose
-  // conversion to uint64 was undefined behaviour).
-  static constexpr double detail_round_to_bits(double x, int bits) {
-    if (!(x > 0.0) || !is_finite(x)) return x;
-    if (x < std::numeric_limits<double>::min() * 0x1p53) return 0.0;
-    double scale = 1.0;
-    const double lo = static_cast<double>(std::uint64_t{1} << (bits - 1));
-    while (x * scale >= 2.0 * lo) scale *= 0.5;
-    while (x * scale < lo) scale *= 2.0;
-    const double m = static_cast<double>(static_cast<std::uint64_t>(x * scale + 0.5));
+  // x rounded to `bits` significant bits (<= U's digits) for x >= 2^digits
+  // times U's smallest normal (2^-969 double, 2^-102 float), in U's own
+  // arithmetic (a float scale set on an FPU-less or single-precision core
+  // costs no soft double); x <= 0, NaN and Inf are returned as is, and
+  // smaller x gives 0 (a scale every set_raw_scale() refuses): there the
+  // loop below would need a factor past U's range (an Inf, whose conversion
+  // to uint64 was undefined behaviour).
+  template <typename U>
+  static constexpr U detail_round_to_bits(U x, int bits) {
+    if (!(x > U(0)) || !is_finite(x)) return x;
+    if (x < std::numeric_limits<U>::min() * detail::pow2<U>(std::numeric_limits<U>::digits)) {
+      return U(0);
+    }
+    U scale = U(1);
+    const U lo = static_cast<U>(std::uint64_t{1} << (bits - 1));
+    while (x * scale >= U(2) * lo) scale *= U(0.5);
+    while (x * scale < lo) scale *= U(2);
+    // x * scale is in [2^(bits-1), 2^bits): + 0.5 is exact, and the
+    // truncation rounds half up.
+    const U m = static_cast<U>(static_cast<std::uint64_t>(x * scale + U(0.5)));
     return m / scale;  // scale is a power of two: exact
   }
 
