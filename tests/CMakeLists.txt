@@ -208,3 +208,6 @@ endforeach()
 if(TARGET port_tests_sanitized)
   target_compile_options(port_tests_sanitized PRIVATE -fno-sanitize=vptr)
 endif()
+
+# libFuzzer targets, built with clang at test time (tests/fuzz, label `fuzz`).
+add_subdirectory(fuzz)

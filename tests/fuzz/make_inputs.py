@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Writes the fuzz targets' binary seed inputs (corpus/<target>/) and the
+regression inputs (regressions/<target>/), each a known failure in the
+fuzzers' input format (see the comment at the top of each fuzz_*.cpp).
+The files are committed; rerun this after changing an input format:
+    python3 tests/fuzz/make_inputs.py
+"""
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# fuzz_core subjects (first byte) and op bytes.
+FLOAT, DOUBLE, FIXED, CONING_F, CONING_D, CONING_X, CONV_F, CONV_D = range(8)
+
+
+def op(code, repeat=1):
+    """An op byte and its repeat byte (the call runs 1 + byte times)."""
+    return bytes([code, repeat - 1])
+
+
+def f32(*v):
+    return struct.pack('<%df' % len(v), *v)
+
+
+def f64(*v):
+    return struct.pack('<%dd' % len(v), *v)
+
+
+def i32(*v):
+    return struct.pack('<%di' % len(v), *v)
+
+
+def i16(*v):
+    return struct.pack('<%dh' % len(v), *v)
+
+
+def u32(*v):
+    return struct.pack('<%dI' % len(v), *v)
+
+
+CORE_SEEDS = {
+    # 1 kHz samples of 1 rad/s, then raw counts with a scale.
+    'float_steps': bytes([FLOAT]) + op(0, 10) + f32(1, 0.5, -0.25) + f32(1e-3)
+    + op(3) + f32(1e-6) + f64(0) + op(5, 5) + i16(100, -200, 300),
+    'double_steps': bytes([DOUBLE]) + op(1, 10) + f64(1, 0.5, -0.25) + f64(1e-3)
+    + op(2) + f64(0.1, 0.2, 0.3) + b'\x00' + op(6) + f64(0.5, 0.5, 0.5, 0.5),
+    # Q8.24 rates with dt = 2^-10 s (mantissa 2^30, shift 40), raw counts.
+    'fixed_steps': bytes([FIXED]) + op(4, 10) + i32(1 << 24, 1 << 23, -(1 << 22)) + u32(1 << 30) + i32(40)
+    + op(1) + u32(1 << 30) + i32(50) + op(3, 5) + i16(1000, -1000, 32767),
+    'coning_float': bytes([CONING_F]) + op(0, 8) + f32(1, 2, 3) + f32(1e-3) + op(2) + f32(1e-6) + op(1, 8)
+    + i16(1, 2, 3),
+    'coning_double': bytes([CONING_D]) + op(0, 8) + f64(1, 2, 3) + f64(1e-3) + op(4) + op(0) + f64(1, 0, 0)
+    + f64(1e-3),
+    'coning_fixed': bytes([CONING_X]) + op(0, 8) + i32(1 << 24, 0, 0) + u32(1 << 30) + i32(40)
+    + op(2) + b'\x01' + u32(1 << 30) + i32(50) + op(1, 8) + i16(5, 6, 7),
+    'conversions_float': bytes([CONV_F]) + b''.join(op(k) + f32(0.3, -0.2, 0.1, 0.9, 0.2, 0.1, 0.3, 0.4, 0.5)
+                                                    for k in range(12)),
+    'conversions_double': bytes([CONV_D]) + b''.join(op(k) + f64(0.3, -0.2, 0.1, 0.9, 0.2, 0.1, 0.3, 0.4, 0.5)
+                                                     for k in range(12)),
+}
+
+CORE_REGRESSIONS = {
+    # 100 x update({4, 0.3, 0}, 1): the attitude decayed to |q| = 0.0044.
+    'float_large_steps_lose_unit_norm': bytes([FLOAT]) + op(0, 100) + f32(4, 0.3, 0) + f32(1),
+    # matrix_from_quat of a tiny q: NaN (double |q| ~ 1e-160, float 1e-21).
+    'double_matrix_from_tiny_quat': bytes([CONV_D]) + op(6) + f64(1e-160, 0, 0, 0),
+    'float_matrix_from_tiny_quat': bytes([CONV_F]) + op(6) + f32(1e-21, 0, 0, 0),
+    # normalized(0, 1e-200, 0, 0) gave the identity, not (0, 1, 0, 0).
+    'double_normalized_tiny_quat': bytes([CONV_D]) + op(11) + f64(0, 1e-200, 0, 0),
+    # rotation_vector_from_axis_angle({{0.5, 0, 0}, 1e308}) gave (inf, NaN, NaN).
+    'double_rotation_vector_from_huge_angle': bytes([CONV_D]) + op(3) + f64(0.5, 0, 0, 1e308),
+    # SoraIntegratorFixed::reset to raw (3, 0, 0, 1) left |q| = 1.054.
+    'fixed_reset_tiny_raw_quat': bytes([FIXED]) + op(0) + i32(3, 0, 0, 1),
+    # make_raw_scale(1e-300): inf converted to uint64 (UB), float and double.
+    'float_make_raw_scale_tiny': bytes([FLOAT]) + op(4) + f32(0) + f64(1e-300),
+    'double_make_raw_scale_tiny': bytes([DOUBLE]) + op(4) + f64(0) + f64(1e-300),
+    # set_raw_scale(4.9e-324), the smallest subnormal: the same UB.
+    'double_set_raw_scale_subnormal': bytes([DOUBLE]) + op(3) + f64(4.9e-324) + f64(0),
+    'fixed_make_raw_scale_tiny': bytes([FIXED]) + op(2) + f64(1e-300),
+}
+
+# fuzz_driver_pipeline: head byte = driver (head % 6) | bus << 4 (0 C++ SPI,
+# 1 C++ I2C, 2 C SPI, 3 C I2C); four config bytes (0x80: default); then
+# steps. A transaction reads a status byte (< 0xE0 ok) and its rx bytes.
+DEFAULT_CFG = b'\x80\x80\x00\x80'
+
+
+def ok(*rx):
+    return b'\x00' + bytes(rx)
+
+
+DRIVER_SEEDS = {
+    # Each driver on each bus, default config: the bring-up then polls read
+    # whatever bytes follow (zeros: mostly failed identity checks).
+    'drv%d_bus%d' % (d, b): bytes([d | (b << 4)]) + DEFAULT_CFG + b'\x00' + bytes(range(64)) + b'\x02\x04' * 8
+    for d in range(6) for b in range(4)
+}
+
+DRIVER_REGRESSIONS = {
+    # A C HAL callback returning 17, which no sora_port_status has: the
+    # conversion to the enum was undefined behaviour. ICM-42688-P on C SPI.
+    'c_hal_out_of_range_status': bytes([0 | (2 << 4)]) + DEFAULT_CFG + b'\x00' + bytes([0xE0 + 17]) + b'\x00\x47',
+    # The same through C I2C on the L3GD20H.
+    'c_hal_out_of_range_status_i2c': bytes([5 | (3 << 4)]) + DEFAULT_CFG + b'\x00' + bytes([0xE0 + 31]) + b'\xd7',
+}
+
+TRACE_REGRESSIONS = {
+    # Times +-1.7e308: t - t0 overflows to inf, and the resampler never ends.
+    'times_near_dbl_max': b'\x00t_s,gx,gy,gz\n-1.7e308,0,0,0\n1.7e308,0.1,0,0\n',
+    # t_ns +-9.2e18: ns - first_ns_ overflows int64 (UB).
+    'ns_stamps_overflow': b'\x00t_ns,gx,gy,gz\n-9200000000000000000,0,0,0\n9200000000000000000,0,0,0\n',
+    'euroc_stamps_overflow': b'\x02#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],'
+    b'w_RS_S_z [rad s^-1]\n-9200000000000000000,0,0,0\n9200000000000000000,0,0,0\n',
+    # An embedded NUL ended the field: "1\0junk" was read as 1.
+    'nul_ends_field': b'\x00t_s,gx,gy,gz\n0,1\x00junk,0,0\n0.001,1,0,0\n',
+    'nul_in_time': b'\x00t_s,gx,gy,gz\n0,1,0,0\n0.001\x009,1,0,0\n',
+}
+
+
+def write(kind, target, files):
+    d = os.path.join(HERE, kind, target)
+    os.makedirs(d, exist_ok=True)
+    for name, data in files.items():
+        with open(os.path.join(d, name), 'wb') as f:
+            f.write(data)
+
+
+write('corpus', 'fuzz_core', CORE_SEEDS)
+write('regressions', 'fuzz_core', CORE_REGRESSIONS)
+write('corpus', 'fuzz_driver_pipeline', DRIVER_SEEDS)
+write('regressions', 'fuzz_driver_pipeline', DRIVER_REGRESSIONS)
+write('regressions', 'fuzz_trace_reader', TRACE_REGRESSIONS)
