@@ -163,6 +163,13 @@ sora_add_test(chip_tests
   LIBS sora::host_sim sora::port
   SANITIZED_LIBS ${_sim_sanitized_lib}
 )
+# A seeded fault campaign over every chip model on both buses (10^6
+# transactions per chip; 10^5 in the sanitized twin). Counts: docs/robustness.md.
+sora_add_test(fault_campaign_tests
+  SOURCES fault_campaign_test.cpp
+  LIBS sora::host_sim sora::port
+  SANITIZED_LIBS ${_sim_sanitized_lib}
+)
 # chip_firmware_test.cpp runs the target image's own cases (firmware_cases.hpp).
 foreach(_t chip_tests chip_tests_sanitized)
   if(TARGET ${_t})
@@ -174,6 +181,7 @@ endforeach()
 # their polymorphic classes have no typeinfo for UBSan's vptr check to compare
 # against; every other UBSan check stays on.
 foreach(_t sim_tests_sanitized coning_tests_sanitized sim_io_tests_sanitized chip_tests_sanitized
+           fault_campaign_tests_sanitized
            ${_sim_sanitized_lib} ${_port_sanitized_lib} ${_sim_io_sanitized_lib})
   if(TARGET ${_t})
     target_compile_options(${_t} PRIVATE -fno-sanitize=vptr)
