@@ -6,6 +6,7 @@
 //   sora-linux-gyro lsm6dso i2c /dev/i2c-1 0x6a
 //
 // Chips: icm42688, lsm6dso, bmi088, mpu6050, mpu6500, l3gd20h.
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -71,6 +72,16 @@ int run(Driver& gyro, const Config& config, int seconds) {
   return 0;
 }
 
+// A whole argument as a number in [lo, hi] (strtol's bases: 0x.., 0.., decimal).
+bool parse_long(const char* text, long lo, long hi, long& out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 0);
+  if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > hi) return false;
+  out = v;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,8 +95,14 @@ int main(int argc, char** argv) {
   linux_host::Spidev spidev;
   linux_host::I2cDev i2cdev;
   linux_host::SleepDelay delay;
-  const long address = argc > 4 ? std::strtol(argv[4], nullptr, 0) : 0x68;
-  const int seconds = argc > 5 ? std::atoi(argv[5]) : 10;
+  long address = 0x68;
+  long seconds_arg = 10;
+  if ((argc > 4 && !parse_long(argv[4], 0x08, 0x77, address)) ||
+      (argc > 5 && !parse_long(argv[5], 1, 86400, seconds_arg))) {
+    std::fprintf(stderr, "%s: I2C_ADDRESS must be 0x08..0x77, SECONDS 1..86400\n", argv[0]);
+    return 2;
+  }
+  const int seconds = static_cast<int>(seconds_arg);  // 1..86400
   Status s = spi ? spidev.open(argv[3], 3, 1000000) : i2cdev.open(argv[3]);
   if (s != Status::ok) {
     std::perror(argv[3]);

@@ -190,7 +190,8 @@ void panel(std::string& svg, double top, double height, const std::string& title
   svg += "<rect x=\"" + fmt("%.1f", left) + "\" y=\"" + fmt("%.1f", top) + "\" width=\"" +
          fmt("%.1f", width) + "\" height=\"" + fmt("%.1f", height) +
          "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (double v = y_min; v <= y_max + ystep * 0.5; v += ystep) {
+  for (int i = 0; y_min + i * ystep <= y_max + ystep * 0.5; ++i) {
+    const double v = y_min + i * ystep;
     const double y = py(v);
     svg += "<line x1=\"" + fmt("%.1f", left) + "\" y1=\"" + fmt("%.1f", y) + "\" x2=\"" +
            fmt("%.1f", left + width) + "\" y2=\"" + fmt("%.1f", y) +
@@ -199,7 +200,9 @@ void panel(std::string& svg, double top, double height, const std::string& title
            fmt("%.4g", std::fabs(v) < ystep * 1e-9 ? 0.0 : v) + "</text>\n";
   }
   const double tstep = tick_step(t1 - t0, 10);
-  for (double v = std::ceil(t0 / tstep) * tstep; v <= t1 + tstep * 1e-9; v += tstep) {
+  const double t_first = std::ceil(t0 / tstep) * tstep;
+  for (int i = 0; t_first + i * tstep <= t1 + tstep * 1e-9; ++i) {
+    const double v = t_first + i * tstep;
     const double x = px(v);
     svg += "<line x1=\"" + fmt("%.1f", x) + "\" y1=\"" + fmt("%.1f", top) + "\" x2=\"" +
            fmt("%.1f", x) + "\" y2=\"" + fmt("%.1f", top + height) +

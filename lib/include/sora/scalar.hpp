@@ -73,7 +73,7 @@ template <> struct FloatBits<double> {
 template <typename T>
 constexpr T pow2(int e) {
   using B = FloatBits<T>;
-  const auto biased = static_cast<typename B::U>(e + B::bias);
+  const auto biased = static_cast<typename B::U>(e + B::bias);  // NOLINT(bugprone-misplaced-widening-cast): |e| within the normal range, so e + bias fits int
   return __builtin_bit_cast(T, static_cast<typename B::U>(biased << B::mantissa_bits));
 }
 

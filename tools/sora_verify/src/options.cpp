@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <utility>
 
 namespace sora::verify {
@@ -15,10 +16,9 @@ bool parse_double(const std::string& text, double& out) {
   if (text.empty()) return false;
   const char first = text.front();
   if (first == ' ' || first == '\t' || first == '\n') return false;
-  int consumed = 0;
-  double value = 0.0;
-  if (std::sscanf(text.c_str(), "%lf%n", &value, &consumed) != 1) return false;
-  if (consumed < 0 || static_cast<std::size_t>(consumed) != text.size()) return false;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return false;
   out = value;
   return true;
 }
@@ -113,7 +113,7 @@ ParseResult parse_arguments(const std::vector<std::string>& args) {
     const std::size_t eq = flag.find('=');
     if (flag.rfind("--", 0) == 0 && eq != std::string::npos) {
       value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
+      flag.resize(eq);
       has_inline_value = true;
     }
     const bool takes_value = flag == "--phi" || flag == "--n";

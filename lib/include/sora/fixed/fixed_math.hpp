@@ -120,9 +120,10 @@ struct CordicAtanTable {
 
   constexpr CordicAtanTable() {
     double t = 1.0;  // 2^-i, exact
-    for (int i = 0; i < kCordicSteps; ++i, t *= 0.5) {
+    for (int i = 0; i < kCordicSteps; ++i) {
       const double turns = atan_unit(t) / (2.0 * Constants<double>::pi);
       entry[i] = static_cast<std::uint64_t>(turns * 0x1p56 + 0.5);  // > 0: round to nearest
+      t *= 0.5;
     }
   }
 };
