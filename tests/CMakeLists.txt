@@ -217,5 +217,14 @@ if(TARGET port_tests_sanitized)
   target_compile_options(port_tests_sanitized PRIVATE -fno-sanitize=vptr)
 endif()
 
+# sora-linux-gyro refuses an I2C address or duration that is not a whole
+# number in range (atoi/strtol used to read "ten" as 0 and carry on): exit 2,
+# before any device is opened.
+if(TARGET sora_linux_gyro)
+  add_test(NAME sora_linux_gyro.rejects_bad_numbers
+    COMMAND sh -c "\"$0\" icm42688 i2c /nonexistent 0x68 ten; test $? -eq 2 && \"$0\" icm42688 i2c /nonexistent zz; test $? -eq 2"
+            $<TARGET_FILE:sora_linux_gyro>)
+endif()
+
 # libFuzzer targets, built with clang at test time (tests/fuzz, label `fuzz`).
 add_subdirectory(fuzz)
