@@ -16,8 +16,10 @@ add_library(sora_host_sim STATIC
   src/chip_l3gd20h.cpp
 )
 add_library(sora::host_sim ALIAS sora_host_sim)
-target_include_directories(sora_host_sim PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+set_target_properties(sora_host_sim PROPERTIES EXPORT_NAME host_sim)
+target_include_directories(sora_host_sim ${SORA_SYSTEM_INCLUDES} PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(sora_host_sim PUBLIC cxx_std_17)
 # -ffp-contract=off: no fused multiply-adds, so a seeded stream is
 # bit-identical across hosts and targets (see sora/sim/motion.hpp).
@@ -25,10 +27,9 @@ target_compile_features(sora_host_sim PUBLIC cxx_std_17)
 # (sim::chip::ChipModel), and a derived class compiled with RTTI needs its
 # base's typeinfo. The code uses no typeid/dynamic_cast, so a target build
 # with -fno-rtti (the toolchain's flags) is the same code.
-target_compile_options(sora_host_sim PRIVATE -fno-exceptions -ffp-contract=off)
+target_compile_options(sora_host_sim PRIVATE -fno-exceptions -ffp-contract=off ${SORA_WARNING_FLAGS})
 target_link_libraries(sora_host_sim
-  PUBLIC sora::core sora_port  # chip models are port::SpiDevice / I2cDevice; by name for the sanitized twin
-  PRIVATE $<BUILD_INTERFACE:sora_warnings>)
+  PUBLIC sora::core sora_port)  # chip models are port::SpiDevice / I2cDevice; by name for the sanitized twin
 
 # Host-only I/O beside the models: trace readers, replay, metrics, writers.
 if(NOT CMAKE_CROSSCOMPILING)

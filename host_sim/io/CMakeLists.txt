@@ -11,8 +11,10 @@ add_library(sora_sim_io STATIC
   src/chip_path.cpp
 )
 add_library(sora::sim_io ALIAS sora_sim_io)
-target_include_directories(sora_sim_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+set_target_properties(sora_sim_io PROPERTIES EXPORT_NAME sim_io)
+target_include_directories(sora_sim_io ${SORA_SYSTEM_INCLUDES} PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(sora_sim_io PUBLIC cxx_std_17)
 target_link_libraries(sora_sim_io
   PUBLIC sora_host_sim  # by name, so tests can swap in its sanitized twin
