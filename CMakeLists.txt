@@ -8,7 +8,8 @@ if(ESP_PLATFORM)
   return()
 endif()
 
-project(sora VERSION 0.1.0 DESCRIPTION "SORA gyroscope integration for microcontrollers"
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/sora_version.cmake)
+project(sora VERSION ${SORA_VERSION} DESCRIPTION "SORA gyroscope integration for microcontrollers"
   LANGUAGES CXX)
 
 # Top level or a guest in someone else's build (add_subdirectory,
@@ -71,7 +72,7 @@ target_compile_options(sora_warnings INTERFACE ${SORA_WARNING_FLAGS})
 
 # sora/version.hpp from project(VERSION), into the build tree (and installed).
 set(SORA_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
-configure_file(cmake/version.hpp.in ${SORA_GENERATED_INCLUDE_DIR}/sora/version.hpp @ONLY)
+sora_write_version_header(${SORA_GENERATED_INCLUDE_DIR})
 
 include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR for the targets' install interface
 include(cmake/sora_sources.cmake)

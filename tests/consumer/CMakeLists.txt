@@ -10,8 +10,11 @@ enable_language(C)
 set(_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 
-# Consumer projects: tests/consumer/app built against sora four ways.
-foreach(_mode IN ITEMS package pkgconfig subdirectory fetch)
+# Consumer projects: tests/consumer/app built against sora four ways, and
+# against the Zephyr module, the ESP-IDF component, the Arduino bundle and
+# library.json the way those build systems read them (none of them can run
+# here: stand-ins for their functions, or their compile rules by hand).
+foreach(_mode IN ITEMS package pkgconfig subdirectory fetch zephyr esp-idf arduino platformio)
   add_test(NAME consumer.${_mode}
     COMMAND ${CMAKE_COMMAND} -DMODE=${_mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DBINARY_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${_work}/${_mode}
@@ -41,3 +44,17 @@ add_test(NAME toolchain.configure_errors
           -DGENERATOR=${CMAKE_GENERATOR} -P ${_here}/toolchain_check.cmake)
 set_tests_properties(toolchain.configure_errors PROPERTIES LABELS "consumer;toolchain"
   TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# The manifests (library.json, arduino/library.properties and its bundle,
+# zephyr/, idf_component.yml): valid, this version, the same sources as
+# cmake/sora_sources.cmake, paths that exist.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  list(JOIN SORA_CORE_SOURCES "," _core)
+  list(JOIN SORA_PORT_SOURCES "," _port)
+  add_test(NAME consumer.manifests
+    COMMAND ${Python3_EXECUTABLE} ${_here}/check_manifests.py --root ${PROJECT_SOURCE_DIR}
+            --version ${PROJECT_VERSION} --core-sources ${_core} --port-sources ${_port}
+            --cmake ${CMAKE_COMMAND} --bundle ${_work}/manifests)
+  set_tests_properties(consumer.manifests PROPERTIES LABELS consumer TIMEOUT 60)
+endif()

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # sora — one consumer test (CTest label consumer; tests/consumer/CMakeLists.txt):
-#   cmake -DMODE=<package|pkgconfig|subdirectory|fetch> -DSOURCE_DIR=<sora>
+#   cmake -DMODE=<package|pkgconfig|subdirectory|fetch|zephyr|esp-idf|arduino|platformio> -DSOURCE_DIR=<sora>
 #         -DBINARY_DIR=<sora's build> -DWORK_DIR=<scratch> -DGENERATOR=<gen>
 #         -DCXX=<compiler> -DVERSION=<x.y.z> -P run_consumer.cmake
 # Builds tests/consumer/app (main.cpp) against sora the way MODE says, then
@@ -126,6 +126,54 @@ elseif(MODE STREQUAL "fetch")
   endif()
   configure_build_run(-DSORA_CONSUME=fetch -DSORA_GIT_REPOSITORY=file://${SOURCE_DIR}
     -DSORA_GIT_TAG=${_head})
+elseif(MODE STREQUAL "zephyr")
+  configure_build_run(-DSORA_CONSUME=zephyr -DSORA_SOURCE_DIR=${SOURCE_DIR})
+elseif(MODE STREQUAL "esp-idf")
+  # IDF's first pass: the component's CMakeLists.txt in script mode, with
+  # CMAKE_BUILD_EARLY_EXPANSION set, to collect its requirements.
+  file(WRITE ${WORK_DIR}/early.cmake
+    "set(ESP_PLATFORM 1)\nset(CMAKE_BUILD_EARLY_EXPANSION 1)\n"
+    "macro(idf_component_register)\n  set(_sora_registered 1)\nendmacro()\n"
+    "include(${SOURCE_DIR}/CMakeLists.txt)\n"
+    "if(NOT _sora_registered)\n  message(FATAL_ERROR \"no idf_component_register\")\nendif()\n")
+  run("IDF early expansion" ${CMAKE_COMMAND} -P ${WORK_DIR}/early.cmake)
+  configure_build_run(-DSORA_CONSUME=esp-idf -DSORA_SOURCE_DIR=${SOURCE_DIR})
+elseif(MODE STREQUAL "arduino")
+  # The bundle as Arduino builds it: every src/**/*.cpp with src/ on the
+  # include path, linked with the sketch (here main.cpp).
+  run("write the bundle" ${CMAKE_COMMAND} -DOUT=${WORK_DIR} -P ${SOURCE_DIR}/cmake/arduino_bundle.cmake)
+  file(GLOB_RECURSE _sources ${WORK_DIR}/sora/src/*.cpp)
+  run("compile and link" ${CXX} ${_flags} -fno-exceptions -fno-rtti -I${WORK_DIR}/sora/src
+    ${_app}/main.cpp ${_sources} -o ${WORK_DIR}/consumer)
+  run("run" ${WORK_DIR}/consumer)
+elseif(MODE STREQUAL "platformio")
+  # library.json as PlatformIO reads it: srcDir, the srcFilter's files,
+  # includeDir and the -I flags (exported to the project). sora/version.hpp
+  # is CMake-generated; PlatformIO builds get it from this step's stand-in.
+  file(READ ${SOURCE_DIR}/library.json _json)
+  string(JSON _src_dir GET "${_json}" build srcDir)
+  string(JSON _include_dir GET "${_json}" build includeDir)
+  set(_cmd ${CXX} ${_flags} -fno-exceptions -fno-rtti -I${SOURCE_DIR}/${_include_dir})
+  string(JSON _n LENGTH "${_json}" build flags)
+  math(EXPR _last "${_n} - 1")
+  foreach(_i RANGE ${_last})
+    string(JSON _flag GET "${_json}" build flags ${_i})
+    if(_flag MATCHES "^-I *(.+)$")
+      list(APPEND _cmd -I${SOURCE_DIR}/${_src_dir}/${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  string(JSON _n LENGTH "${_json}" build srcFilter)
+  math(EXPR _last "${_n} - 1")
+  foreach(_i RANGE ${_last})
+    string(JSON _filter GET "${_json}" build srcFilter ${_i})
+    if(_filter MATCHES "^\\+<(.+)>$")
+      list(APPEND _cmd ${SOURCE_DIR}/${_src_dir}/${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  include(${SOURCE_DIR}/cmake/sora_version.cmake)
+  sora_write_version_header(${WORK_DIR}/include)
+  run("compile and link" ${_cmd} -I${WORK_DIR}/include ${_app}/main.cpp -o ${WORK_DIR}/consumer)
+  run("run" ${WORK_DIR}/consumer)
 else()
   message(FATAL_ERROR "run_consumer.cmake: MODE='${MODE}'")
 endif()
