@@ -58,3 +58,12 @@ if(Python3_FOUND)
             --cmake ${CMAKE_COMMAND} --bundle ${_work}/manifests)
   set_tests_properties(consumer.manifests PROPERTIES LABELS consumer TIMEOUT 60)
 endif()
+
+# The API reference (Doxyfile): builds into the build tree without a warning.
+find_program(SORA_DOXYGEN doxygen)
+add_test(NAME consumer.doxygen
+  COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${SORA_DOXYGEN} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${_work}/doxygen -DEXTRA_INPUT=${SORA_GENERATED_INCLUDE_DIR}
+          -P ${_here}/doxygen_check.cmake)
+set_tests_properties(consumer.doxygen PROPERTIES LABELS consumer TIMEOUT 300
+  SKIP_RETURN_CODE 77)

@@ -35,7 +35,7 @@ struct Constants {
   static constexpr T eps = std::numeric_limits<T>::epsilon();
 };
 
-/// True for every value except NaN and +-infinity. No <cmath> needed:
+/// True for every value except NaN and +-infinity. No `<cmath>` needed:
 /// x - x is 0 for finite x and NaN otherwise.
 template <typename T>
 constexpr bool is_finite(T x) {
