@@ -57,7 +57,7 @@ constexpr bool exactly_equal(T a, T b) {
 
 }  // namespace detail
 
-/// True for every value except NaN and +-infinity. No <cmath> needed:
+/// True for every value except NaN and +-infinity. No `<cmath>` needed:
 /// x - x is 0 for finite x and NaN otherwise.
 template <typename T>
 constexpr bool is_finite(T x) {
