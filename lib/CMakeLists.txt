@@ -4,6 +4,7 @@
 add_library(sora_core STATIC
   src/instantiate.cpp
   src/fixed.cpp
+  src/sora_c.cpp  # the C API, sora/sora.h
 )
 add_library(sora::core ALIAS sora_core)
 target_include_directories(sora_core PUBLIC

@@ -10,6 +10,7 @@ add_library(sora_port STATIC
   src/bmi088_gyro.cpp
   src/mpu6xxx.cpp
   src/l3gd20h.cpp
+  src/sora_pipeline_c.cpp  # the C pipeline handle, sora/port/sora_pipeline.h
 )
 add_library(sora::port ALIAS sora_port)
 target_include_directories(sora_port PUBLIC
