@@ -208,3 +208,6 @@ endforeach()
 if(TARGET port_tests_sanitized)
   target_compile_options(port_tests_sanitized PRIVATE -fno-sanitize=vptr)
 endif()
+
+# The C API from C99 (tests/c_api).
+add_subdirectory(c_api)
