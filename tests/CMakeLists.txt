@@ -211,3 +211,6 @@ endif()
 
 # The C API from C99 (tests/c_api).
 add_subdirectory(c_api)
+
+# examples/ built and run as a user would (tests/examples, label consumer).
+add_subdirectory(examples)

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+// Bare-metal example, Cortex-M0 (no FPU): an ICM-42688-P on SPI, its FIFO
+// drained by sora::port::GyroPipeline into sora::SoraIntegratorFixed (Q2.30,
+// integer only per sample), either from the main loop (default) or from the
+// gyro's data-ready interrupt (EXAMPLE_DRAIN_IN_ISR=1).
+//
+// With EXAMPLE_SIMULATED_GYRO (the QEMU demo, microbit) the chip is the
+// simulator's model, fed a scripted rotation (common/demo_motion.h); the
+// image checks its final attitude and exits 0 (match) or 1 via semihosting.
+#include <cstdint>
+
+#include "board.h"
+#include "bring_up.hpp"
+#include "console.h"
+#include "demo_motion.h"
+#include "sora/fixed/integrator_fixed.hpp"
+#include "sora/port/c_platform.hpp"
+#include "sora/port/drivers/icm42688.hpp"
+#include "sora/port/pipeline.hpp"
+
+#ifndef EXAMPLE_DRAIN_IN_ISR
+#define EXAMPLE_DRAIN_IN_ISR 0
+#endif
+
+namespace {
+
+using Integrator = sora::SoraIntegratorFixed;
+using Pipeline = sora::port::GyroPipeline<sora::port::Icm42688, Integrator>;
+
+// The chain from your SPI function to the attitude. All of it is touched
+// by one context at a time: the main loop during bring-up, then either the
+// main loop (polling) or only the interrupt handler (EXAMPLE_DRAIN_IN_ISR).
+sora::port::CSpiDevice g_spi(sora_port_spi{nullptr, board_gyro_spi_transfer});
+sora::port::CDelay g_delay(sora_port_delay{nullptr, board_delay_us});
+sora::port::SpiRegisterBus g_bus(g_spi);  // ICM-42688-P: bit 7 = read (DS-000347 §9)
+sora::port::Icm42688 g_gyro(g_bus, g_delay);
+Integrator g_attitude;
+Pipeline g_pipeline(g_gyro, g_attitude);
+
+// Written by the interrupt handler, read by the main loop: volatile. Each
+// is one aligned word, so a read is atomic; anything wider (the attitude,
+// the counters) is copied with interrupts masked.
+volatile std::uint32_t g_bad_polls = 0;
+volatile std::uint8_t g_last_bad_status = 0;
+
+void drain() {
+  const sora::Status s = g_pipeline.poll();
+  if (s != sora::Status::ok) {
+    g_bad_polls = g_bad_polls + 1u;
+    g_last_bad_status = static_cast<std::uint8_t>(s);
+  }
+}
+
+// FIFO watermark / data-ready interrupt (INT1 -> Gyro_IRQHandler -> here).
+void on_gyro_interrupt() { drain(); }
+
+struct Snapshot {
+  sora::Quat<sora::Q2_30> q;
+  sora::port::PipelineCounters counters;
+};
+
+Snapshot snapshot() {
+  if (EXAMPLE_DRAIN_IN_ISR) board_irq_disable();
+  const Snapshot s{g_attitude.orientation(), g_pipeline.counters()};
+  if (EXAMPLE_DRAIN_IN_ISR) board_irq_enable();
+  return s;
+}
+
+}  // namespace
+
+int main() {
+  board_init();
+  console_write(EXAMPLE_DRAIN_IN_ISR
+                    ? "sora bare-metal-m0: ICM-42688-P -> SPI -> FIFO drained in the data-ready "
+                      "interrupt -> SoraIntegratorFixed\n"
+                    : "sora bare-metal-m0: ICM-42688-P -> SPI -> FIFO drained in the main loop "
+                      "-> SoraIntegratorFixed\n");
+  const sora::port::Icm42688Config config{};  // +-2000 deg/s, 1 kHz, FIFO
+  if (!example::bring_up(g_gyro, config, g_pipeline)) console_exit(0);
+
+  const std::int16_t counts[3] = DEMO_COUNTS_INIT;
+  board_sim_start_motion(counts, DEMO_LSB_PER_DPS, DEMO_SAMPLES);
+
+  if (EXAMPLE_DRAIN_IN_ISR && board_enable_gyro_interrupt(on_gyro_interrupt) != 0) {
+    console_write("no gyro interrupt on this board\n");
+    console_exit(0);
+  }
+  // The firmware's loop. A real one never ends; the demo stops once the
+  // scripted motion is over and the FIFO has been drained.
+  std::uint32_t last_poll_ms = board_millis();
+  std::uint32_t done_at_ms = 0;
+  bool motion_done = false;
+  for (;;) {
+    board_wait_for_interrupt();  // SysTick (1 ms), or the gyro's interrupt
+    const std::uint32_t now = board_millis();
+    if (!EXAMPLE_DRAIN_IN_ISR && now - last_poll_ms >= 4u) {  // 4 FIFO packets at 1 kHz
+      last_poll_ms = now;
+      drain();
+    }
+#if EXAMPLE_SIMULATED_GYRO
+    if (!motion_done && board_sim_motion_left() == 0) {
+      motion_done = true;
+      done_at_ms = now;
+    }
+    if (motion_done && now - done_at_ms >= DEMO_SETTLE_MS) break;
+#endif
+  }
+  (void)done_at_ms;
+
+  // The demo's check: the attitude against the closed-form rotation.
+  const Snapshot s = snapshot();
+  // Integer only: each Q2.30 word within DEMO_Q30_TOL_LSB of the
+  // closed-form attitude's (common/demo_motion.h).
+  const std::int32_t want[4] = DEMO_Q30_INIT;
+  const std::int32_t got[4] = {s.q.w.raw(), s.q.x.raw(), s.q.y.raw(), s.q.z.raw()};
+  bool attitude_ok = true;
+  for (int i = 0; i < 4; ++i) {
+    const std::int32_t diff = got[i] - want[i];  // |both| <= 2^30 + a few: no overflow
+    if (diff > DEMO_Q30_TOL_LSB || diff < -DEMO_Q30_TOL_LSB) attitude_ok = false;
+  }
+  const bool counts_ok = s.counters.integrated >= DEMO_SAMPLES && s.counters.lost == 0 &&
+                         s.counters.skipped == 0 && g_bad_polls == 0;
+
+  console_write("attitude q = ");
+  for (int i = 0; i < 4; ++i) {
+    console_write_q30(got[i]);
+    console_write(i < 3 ? " " : "\n");
+  }
+  console_write("expected q = ");
+  for (int i = 0; i < 4; ++i) {
+    console_write_q30(want[i]);
+    console_write(i < 3 ? " " : "");
+  }
+  console_write(" (tolerance 591 LSB of Q2.30 per component: 1.1e-6 rad)\n");
+  console_write("samples integrated ");
+  console_write_i32(static_cast<std::int32_t>(s.counters.integrated));
+  console_write(", lost ");
+  console_write_i32(static_cast<std::int32_t>(s.counters.lost));
+  console_write(", skipped ");
+  console_write_i32(static_cast<std::int32_t>(s.counters.skipped));
+  console_write(", failed polls ");
+  console_write_i32(static_cast<std::int32_t>(g_bad_polls));
+  if (g_bad_polls != 0) {
+    console_write(" (last: ");
+    console_write(sora::to_string(static_cast<sora::Status>(g_last_bad_status)));
+    console_write(")");
+  }
+  console_write("\n");
+  console_write(attitude_ok && counts_ok ? "PASS: attitude within tolerance\n"
+                                         : "FAIL: attitude or counters off\n");
+  console_exit(attitude_ok && counts_ok);
+}
