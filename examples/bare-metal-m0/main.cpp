@@ -88,8 +88,10 @@ int main() {
   // The firmware's loop. A real one never ends; the demo stops once the
   // scripted motion is over and the FIFO has been drained.
   std::uint32_t last_poll_ms = board_millis();
+#if EXAMPLE_SIMULATED_GYRO
   std::uint32_t done_at_ms = 0;
   bool motion_done = false;
+#endif
   for (;;) {
     board_wait_for_interrupt();  // SysTick (1 ms), or the gyro's interrupt
     const std::uint32_t now = board_millis();
@@ -105,7 +107,6 @@ int main() {
     if (motion_done && now - done_at_ms >= DEMO_SETTLE_MS) break;
 #endif
   }
-  (void)done_at_ms;
 
   // The demo's check: the attitude against the closed-form rotation.
   const Snapshot s = snapshot();

@@ -65,9 +65,11 @@ int main(void) {
 
   /* The main loop: drain the FIFO every 4 ms (4 packets at 1 kHz). */
   uint32_t last_poll_ms = board_millis();
-  uint32_t done_at_ms = 0;
   uint32_t failed_polls = 0;
+#if EXAMPLE_SIMULATED_GYRO
+  uint32_t done_at_ms = 0;
   int motion_done = 0;
+#endif
   for (;;) {
     board_wait_for_interrupt();
     const uint32_t now = board_millis();
@@ -79,11 +81,14 @@ int main(void) {
         if (s == SORA_FAILED_PRECONDITION) (void)sora_pipeline_start(pipeline, 0);
       }
     }
+#if EXAMPLE_SIMULATED_GYRO
+    /* The demo ends after the scripted motion; your firmware runs on. */
     if (!motion_done && board_sim_motion_left() == 0) {
       motion_done = 1;
       done_at_ms = now;
     }
     if (motion_done && now - done_at_ms >= DEMO_SETTLE_MS) break;
+#endif
   }
 
   sora_pipeline_counters n;

@@ -2,6 +2,16 @@
 // sora — the C API of the integrators (sora/sora.h): each entry point checks
 // its pointers and the handle, then calls the C++ integrator. No heap: the
 // integrators are built with placement new in the caller's storage.
+// GCC 12 with -fsanitize=address reports a write past residual_[4] in
+// SoraIntegratorFixed::normalise_exactly() once reset() is inlined here
+// (-Wstringop-overflow, "writing 1 byte into a region of size 0"): a false
+// positive of the range-for over the 4-element array (the plain build, and
+// the same code in tests/fixed_integrator_test.cpp under ASan, are clean).
+// Silenced for the sanitized build of this file only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__SANITIZE_ADDRESS__)
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
+#endif
+
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -68,17 +78,10 @@ sora::FixedScale scale_from_c(sora_fixed_scale s) { return {s.mantissa, s.shift}
 extern "C" {
 
 const char* sora_status_name(sora_status status) {
-  switch (status) {
-    case SORA_OK:
-    case SORA_INVALID_ARGUMENT:
-    case SORA_OUT_OF_RANGE:
-    case SORA_UNAVAILABLE:
-    case SORA_DEADLINE_EXCEEDED:
-    case SORA_DATA_LOSS:
-    case SORA_FAILED_PRECONDITION:
-      return sora::to_string(static_cast<sora::Status>(status));
-  }
-  return "unknown";
+  // Any int may arrive from C: compare the integer, not the enum.
+  const auto v = static_cast<long long>(sora::c_api::enum_bits(status));
+  if (v < 0 || v > static_cast<long long>(SORA_FAILED_PRECONDITION)) return "unknown";
+  return sora::to_string(static_cast<sora::Status>(v));
 }
 
 sora_status sora_fixed_scale_from_double(double value, sora_fixed_scale* out) {

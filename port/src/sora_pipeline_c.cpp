@@ -301,8 +301,14 @@ bool full_scale_ok(sora_chip chip, std::uint16_t dps) {
   return false;
 }
 
-// Every check of a config, so that building it cannot fail.
+// Every check of a config, so that building it cannot fail. chip and bus
+// are checked as integers first (any int can arrive from C), so only
+// enumerator values are ever loaded as the enum types.
 sora_status check_config(const sora_pipeline_config& c, Wire& w) {
+  const auto chip = static_cast<long long>(sora::c_api::enum_bits(c.chip));
+  const auto bus = static_cast<long long>(sora::c_api::enum_bits(c.bus));
+  if (chip < SORA_CHIP_ICM42688 || chip > SORA_CHIP_L3GD20H) return SORA_INVALID_ARGUMENT;
+  if (bus != SORA_BUS_SPI && bus != SORA_BUS_I2C) return SORA_INVALID_ARGUMENT;
   if (!wire_of(c.chip, w)) return SORA_INVALID_ARGUMENT;
   if (c.delay.delay_us == nullptr) return SORA_INVALID_ARGUMENT;
   if (c.bus == SORA_BUS_SPI) {
@@ -312,8 +318,6 @@ sora_status check_config(const sora_pipeline_config& c, Wire& w) {
     if (c.i2c_address_7bit != 0 && !port::I2cRegisterBus::valid_address(c.i2c_address_7bit)) {
       return SORA_INVALID_ARGUMENT;
     }
-  } else {
-    return SORA_INVALID_ARGUMENT;
   }
   if (!full_scale_ok(c.chip, c.full_scale_dps)) return SORA_INVALID_ARGUMENT;
   if ((c.fixed == nullptr) == (c.floating == nullptr)) return SORA_INVALID_ARGUMENT;

@@ -232,6 +232,7 @@ static void test_float_raw_path(void) {
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, -1e-6), SORA_INVALID_ARGUMENT);
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, NAN), SORA_INVALID_ARGUMENT);
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, INFINITY), SORA_INVALID_ARGUMENT);
+  CHECK_STATUS(sora_float_integrator_set_raw_scale(f, 1e300), SORA_INVALID_ARGUMENT); /* > FLT_MAX */
   CHECK_STATUS(sora_float_integrator_update_raw(f, raw), SORA_FAILED_PRECONDITION); /* still none */
   const double k = kPi / 180.0 / kLsbPerDps * kDt1k;
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, k), SORA_OK);

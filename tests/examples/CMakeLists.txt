@@ -16,6 +16,7 @@ add_executable(sora_c_example_host ${_examples}/c/main.c ${_common}/board_host_s
 set_target_properties(sora_c_example_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF)
 target_include_directories(sora_c_example_host PRIVATE ${_common})
+target_compile_definitions(sora_c_example_host PRIVATE EXAMPLE_SIMULATED_GYRO=1)
 target_link_libraries(sora_c_example_host PRIVATE sora::port sora::host_sim sora::core sora_warnings)
 add_test(NAME consumer.c.host COMMAND sora_c_example_host)
 set_tests_properties(consumer.c.host PROPERTIES LABELS consumer PASS_REGULAR_EXPRESSION "PASS: ")

@@ -168,8 +168,8 @@ sora_status sora_float_integrator_update(sora_float_integrator* integrator,
 
 /* Sets the raw path's scale k in rad per LSB (see the fixed version), kept
  * to ~2^-33 relative (a double is split into two floats). Returns SORA_OK;
- * SORA_INVALID_ARGUMENT for a NULL handle or k NaN, Inf or <= 0 (old scale
- * kept); SORA_FAILED_PRECONDITION (never created). */
+ * SORA_INVALID_ARGUMENT for a NULL handle or k NaN, Inf, <= 0 or beyond
+ * float's range (old scale kept); SORA_FAILED_PRECONDITION (never created). */
 sora_status sora_float_integrator_set_raw_scale(sora_float_integrator* integrator,
                                                 double rad_per_lsb);
 

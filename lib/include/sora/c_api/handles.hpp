@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
@@ -47,6 +48,19 @@ inline bool has_magic(const void* storage, std::uint32_t magic) {
     if (got[i] != want[i]) return false;
   }
   return true;
+}
+
+/// The integer a C caller stored in an enum object, read as bytes. C lets
+/// any int reach a C enum parameter or field; in C++ loading a value outside
+/// the enumerators' range as the enum type is undefined, so C entry points
+/// read enums this way and compare the integer before trusting it.
+template <typename E>
+std::underlying_type_t<E> enum_bits(const E& e) {
+  std::underlying_type_t<E> v{};
+  const auto* from = reinterpret_cast<const unsigned char*>(&e);
+  auto* to = reinterpret_cast<unsigned char*>(&v);
+  for (unsigned i = 0; i < sizeof v; ++i) to[i] = from[i];
+  return v;
 }
 
 /// The integrator behind a handle, or nullptr for NULL or a never-created one.
