@@ -10,6 +10,7 @@ include_guard(GLOBAL)
 set(SORA_CORE_SOURCES
   src/instantiate.cpp
   src/fixed.cpp
+  src/sora_c.cpp  # the C API, sora/sora.h
 )
 set(SORA_PORT_SOURCES
   src/bus.cpp
@@ -19,6 +20,7 @@ set(SORA_PORT_SOURCES
   src/bmi088_gyro.cpp
   src/mpu6xxx.cpp
   src/l3gd20h.cpp
+  src/sora_pipeline_c.cpp  # the C pipeline handle, sora/port/sora_pipeline.h
 )
 # Public include roots, relative to the repository root.
 set(SORA_CORE_INCLUDE_DIR lib/include)

@@ -229,3 +229,9 @@ endif()
 
 # libFuzzer targets, built with clang at test time (tests/fuzz, label `fuzz`).
 add_subdirectory(fuzz)
+
+# The C API from C99 (tests/c_api).
+add_subdirectory(c_api)
+
+# examples/ built and run as a user would (tests/examples, label consumer).
+add_subdirectory(examples)
