@@ -16,7 +16,7 @@
 #include "sora/sora.h"
 
 /* Caller-provided storage: the integrator (48 bytes) and the pipeline
- * handle (320 bytes), static here; nothing is allocated. */
+ * handle (512 bytes), static here; nothing is allocated. */
 static sora_fixed_integrator_storage g_attitude_storage;
 static sora_pipeline_storage g_pipeline_storage;
 

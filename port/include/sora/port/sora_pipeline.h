@@ -94,8 +94,9 @@ typedef struct sora_pipeline_counters {
 
 /* 8-byte aligned storage that holds a pipeline handle on 32- and 64-bit
  * targets (port/src/sora_pipeline_c.cpp checks it at compile time; the
- * handle takes 208 bytes on Cortex-M, 296 on x86-64). */
-#define SORA_PIPELINE_STORAGE_BYTES 320u
+ * handle takes 400 bytes on Cortex-M, 488 on x86-64: the pipeline holds its
+ * 16-sample batch, so poll() needs no batch on the stack). */
+#define SORA_PIPELINE_STORAGE_BYTES 512u
 
 typedef union sora_pipeline_storage {
   unsigned char bytes[SORA_PIPELINE_STORAGE_BYTES];
