@@ -184,6 +184,53 @@ TEST_P(Faked, Icm42688ResetDoneAfterConfigureMeansTheChipResetItself) {
   EXPECT_FALSE(d.configured());
 }
 
+// Regression (fault campaign, docs/robustness.md): a chip reset while
+// configure() runs reverts the registers written before it, and
+// configure()'s final INT_STATUS read (meant to drop a stale power-on
+// RESET_DONE_INT) used to swallow the evidence: ok, with the gyro off.
+// Power-on values from DS-000347 §14: INTF_CONFIG0 0x30, GYRO_CONFIG0 0x06,
+// FIFO_CONFIG1/FIFO_CONFIG/PWR_MGMT0 0x00, INT_STATUS 0x10 (RESET_DONE_INT).
+TEST_P(Faked, Icm42688ResetDuringConfigureIsNotOk) {
+  struct Case { std::uint8_t reset_before_write_of; bool harmless; };
+  const Case cases[] = {
+      {0x4C, true},   // before the first write: every write lands after it
+      {0x4F, true},   // INTF_CONFIG0 back to 0x30, the value written anyway
+      {0x5F, false},  // GYRO_CONFIG0 back to 0x06 (2000 dps, 1 kHz)
+      {0x16, false},  // FIFO_CONFIG1 back to 0x00: no gyro packets
+      {0x4E, false},  // FIFO_CONFIG back to bypass
+      {0x4B, false},  // after PWR_MGMT0: the gyro back off
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE("chip reset before the write of " + std::to_string(c.reset_before_write_of));
+    FakeChip f(kIcmWire);
+    setup_icm(f);
+    BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+    RecordingDelay delay;
+    Icm42688 d(b.bus(), delay);
+    ASSERT_EQ(d.reset(), Status::ok);
+    bool done = false;
+    f.on_write = [&](std::uint8_t reg, std::uint8_t v) {
+      if (done || reg != c.reset_before_write_of) return;
+      done = true;
+      for (std::uint8_t& x : f.regs) x = 0;
+      f.regs[0x75] = 0x47;
+      f.regs[0x4C] = 0x30;
+      f.regs[0x4F] = 0x06;
+      f.regs[0x2D] = 0x10;
+      f.regs[reg] = v;  // the write lands after the reset
+    };
+    constexpr Icm42688Config cfg{Icm42688FullScale::dps1000, Icm42688Odr::hz2000, true};
+    const Status s = d.configure(cfg);
+    ASSERT_TRUE(done);
+    if (c.harmless) {
+      EXPECT_EQ(s, Status::ok);
+    } else {
+      EXPECT_EQ(s, Status::unavailable);
+    }
+    EXPECT_EQ(d.configured(), c.harmless);
+  }
+}
+
 TEST_P(Faked, Icm42688FifoDrainsAtMostTheSpanAndStopsAtEmptyHeader) {
   FakeChip f(kIcmWire);
   setup_icm(f);
@@ -214,6 +261,61 @@ TEST_P(Faked, Icm42688FifoDrainsAtMostTheSpanAndStopsAtEmptyHeader) {
   };
   ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
   EXPECT_EQ(res.samples, 1u);
+  // The first burst (64 bytes, SpiRegisterBus::max_burst_bytes) was popped
+  // whole: its other 7 packets are counted invalid; no second burst.
+  EXPECT_EQ(popped, 64);
+  EXPECT_EQ(res.invalid, 7u);
+  EXPECT_FALSE(res.more);
+}
+
+// Regression (fault campaign, docs/robustness.md): a corrupted byte that sets
+// HEADER_MSG in one packet's header used to end the drain there, and the
+// packets after it in the same burst, already popped from the chip, were
+// counted nowhere. Every popped packet must come back as a sample, an
+// invalid word or a loss.
+TEST_P(Faked, Icm42688FifoEmptyHeaderInsideABurstCountsEveryPoppedPacket) {
+  FakeChip f(kIcmWire);
+  setup_icm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Icm42688 d(b.bus(), delay);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  const Bytes fifo = {0x20, 0, 1, 0, 2, 0, 3, 0x19,   // valid gyro packet
+                      0xA0, 0, 4, 0, 5, 0, 6, 0x19,   // 0x20 with bit 7 flipped: "empty"
+                      0x20, 0, 7, 0, 8, 0, 9, 0x19,   // valid, but after the bad header
+                      0x20, 0, 10, 0, 11, 0, 12, 0x19};
+  std::size_t popped = 0;
+  f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
+    if (reg != 0x30) return f.regs[reg];
+    const std::size_t i = popped++;
+    return i < fifo.size() ? fifo[i] : std::uint8_t{0xFF};  // 0xFF: the chip's empty FIFO
+  };
+  f.regs[0x2E] = 0x00;
+  f.regs[0x2F] = 32;  // 4 packets, one burst
+  GyroSample out[8] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  constexpr std::size_t kPacketBytes = 8;  // packet 2, DS-000347 §6.1
+  ASSERT_EQ(popped, fifo.size());
+  EXPECT_EQ(res.samples + res.invalid + res.lost, popped / kPacketBytes)
+      << "a popped packet is in none of the counts";
+  ASSERT_EQ(res.samples, 1u);
+  EXPECT_EQ(out[0].raw, (Vec3<std::int16_t>{1, 2, 3}));
+  EXPECT_EQ(res.invalid, 3u);
+  EXPECT_FALSE(res.more);
+
+  // A count larger than the FIFO (e.g. a corrupted FIFO_COUNTL): the chip
+  // runs dry inside the first burst; the 0xFF packets read are counted
+  // invalid, and no further burst is read from an empty FIFO.
+  popped = fifo.size();  // nothing left: every FIFO_DATA read gives 0xFF
+  f.regs[0x2E] = 0x00;
+  f.regs[0x2F] = 96;  // 12 packets claimed
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  EXPECT_EQ(popped - fifo.size(), 64u) << "one burst of 8 packets, then stop";
+  EXPECT_EQ(res.samples, 0u);
+  EXPECT_EQ(res.invalid, 8u);
+  EXPECT_EQ(res.lost, 0u);
+  EXPECT_FALSE(res.more);
 }
 
 TEST_P(Faked, Icm42688FifoBurstCutShortCountsItsPacketsLost) {

@@ -21,6 +21,24 @@ Status write_checked(RegisterBus& bus, std::uint8_t reg, std::uint8_t value,
   return ((back ^ value) & readback_mask) == 0 ? Status::ok : Status::unavailable;
 }
 
+Status write_all_checked(RegisterBus& bus, Span<const RegisterValue> regs) {
+  for (const RegisterValue& r : regs) {
+    const Status s = write_checked(bus, r.reg, r.value, r.readback_mask);
+    if (s != Status::ok) return s;
+  }
+  return Status::ok;
+}
+
+Status expect_all(RegisterBus& bus, Span<const RegisterValue> regs) {
+  for (const RegisterValue& r : regs) {
+    std::uint8_t back = 0;
+    const Status s = bus.read_u8(r.reg, back);
+    if (s != Status::ok) return s;
+    if (((back ^ r.value) & r.readback_mask) != 0) return Status::unavailable;
+  }
+  return Status::ok;
+}
+
 Status poll_register(RegisterBus& bus, Delay& delay, std::uint8_t reg, std::uint8_t mask,
                      std::uint8_t want, PollPlan plan) {
   // A chip that is rebooting may not answer (NACK) for a while: that counts

@@ -31,23 +31,23 @@ Status Icm42688::configure(const Icm42688Config& config) {
   Status s = bank0();
   if (s != Status::ok) return s;
   RegisterBus& bus = banks_.bus();
-  s = detail::write_checked(bus, r(Icm42688Reg::intf_config0),
-                            icm42688::intf_config0_big_endian_bytes);
-  if (s != Status::ok) return s;
   const auto gyro_config0 = static_cast<std::uint8_t>(
       icm42688::gyro_fs_sel.encode(static_cast<std::uint8_t>(config.full_scale)) |
       icm42688::gyro_odr.encode(static_cast<std::uint8_t>(config.odr)));
-  s = detail::write_checked(bus, r(Icm42688Reg::gyro_config0), gyro_config0);
-  if (s != Status::ok) return s;
-  if (config.use_fifo) {
-    s = detail::write_checked(bus, r(Icm42688Reg::fifo_config1), icm42688::fifo_config1_gyro);
-    if (s != Status::ok) return s;
-  }
-  s = detail::write_checked(bus, r(Icm42688Reg::fifo_config),
-                            icm42688::fifo_mode.encode(config.use_fifo ? icm42688::fifo_mode_stream
-                                                                       : icm42688::fifo_mode_bypass));
-  if (s != Status::ok) return s;
+  const std::uint8_t fifo_mode = icm42688::fifo_mode.encode(
+      config.use_fifo ? icm42688::fifo_mode_stream : icm42688::fifo_mode_bypass);
   const std::uint8_t pwr = icm42688::gyro_mode.encode(icm42688::gyro_mode_low_noise);
+  // Written and read back in this order; PWR_MGMT0, last, is written alone
+  // below: 200 us must pass before its read-back (§14 PWR_MGMT0 note).
+  detail::RegisterValue regs[5] = {};
+  std::size_t n_regs = 0;
+  regs[n_regs++] = {r(Icm42688Reg::intf_config0), icm42688::intf_config0_big_endian_bytes};
+  regs[n_regs++] = {r(Icm42688Reg::gyro_config0), gyro_config0};
+  if (config.use_fifo) regs[n_regs++] = {r(Icm42688Reg::fifo_config1), icm42688::fifo_config1_gyro};
+  regs[n_regs++] = {r(Icm42688Reg::fifo_config), fifo_mode};
+  s = detail::write_all_checked(bus, Span<const detail::RegisterValue>(regs, n_regs));
+  if (s != Status::ok) return s;
+  regs[n_regs++] = {r(Icm42688Reg::pwr_mgmt0), pwr};
   s = bus.write_u8(r(Icm42688Reg::pwr_mgmt0), pwr);
   if (s != Status::ok) return s;
   delay_.delay_us(200);
@@ -67,12 +67,22 @@ Status Icm42688::configure(const Icm42688Config& config) {
     if (s != Status::ok) return s;
     lost_pkt_seen_ = static_cast<std::uint16_t>(lost[0] | (lost[1] << 8));
   }
-  // INT_STATUS is clear-on-read: drop a RESET_DONE_INT left from power-on
-  // (or a reset() never polled), so that read_fifo()/data_ready() seeing it
-  // set means the chip has reset since.
+  // INT_STATUS is clear-on-read: this read drops a RESET_DONE_INT, so that
+  // read_fifo()/data_ready() seeing it set means the chip has reset since.
   std::uint8_t status = 0;
   s = bus.read_u8(r(Icm42688Reg::int_status), status);
   if (s != Status::ok) return s;
+  if ((status & icm42688::int_status_reset_done) != 0) {
+    // Left from power-on (or a reset() never polled), harmless; or the chip
+    // reset while being configured, which this read just hid, and the
+    // registers written before it are back at their defaults. Every register
+    // still holding its value tells the two apart: a reset after the
+    // PWR_MGMT0 write turned the gyro off (reset value 0x00), one before a
+    // write left that register right. The read-backs cost nothing on the
+    // usual path, where reset() has already cleared the flag.
+    s = detail::expect_all(bus, Span<const detail::RegisterValue>(regs, n_regs));
+    if (s != Status::ok) return s;
+  }
   fifo_ = config.use_fifo;
   scale_ = {sensitivity(config.full_scale), odr_period_ns(config.odr)};
   configured_ = true;
@@ -148,7 +158,14 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
     packets -= n;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint8_t* p = buf + i * icm42688::fifo_packet_bytes;
-      if ((p[0] & icm42688::header_msg) != 0) {  // FIFO ran empty
+      if ((p[0] & icm42688::header_msg) != 0) {
+        // "FIFO empty" (§6.1) inside the count: either the chip ran dry (a
+        // wrong count, a reset since it was read) or a corrupted header.
+        // The burst's packets are popped either way, so this one and the
+        // rest of the burst are counted invalid, not dropped from every
+        // count; what follows an empty header is not trusted to be aligned
+        // packets. No further burst is read: the count is not trusted either.
+        result.invalid += static_cast<std::uint32_t>(n - i);
         empty = true;
         break;
       }

@@ -134,6 +134,21 @@ ProbeResult probe(RegisterBus& bus, std::uint8_t reg, std::uint8_t expected);
 Status write_checked(RegisterBus& bus, std::uint8_t reg, std::uint8_t value,
                      std::uint8_t readback_mask = 0xFF);
 
+/// A configuration register, the value configure() writes to it and the
+/// bits of it that must read back so.
+struct RegisterValue {
+  std::uint8_t reg;
+  std::uint8_t value;
+  std::uint8_t readback_mask = 0xFF;
+};
+/// write_checked() of each, in order; the first failure is returned.
+Status write_all_checked(RegisterBus& bus, Span<const RegisterValue> regs);
+/// Reads each register back, in order: ok when all still hold their value
+/// under their mask; unavailable at the first that does not (the chip lost
+/// its configuration, e.g. it reset while being configured); or the first
+/// bus status.
+Status expect_all(RegisterBus& bus, Span<const RegisterValue> regs);
+
 /// Waits settle_us, then polls reg until (reg & mask) == want, at most
 /// plan.polls reads, delaying interval_us between them. A NACK while
 /// polling counts as "not done yet". Returns ok; deadline_exceeded (the chip

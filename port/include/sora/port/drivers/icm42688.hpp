@@ -152,7 +152,12 @@ class Icm42688 {
   /// FIFO_LOST_PKT when INT_STATUS.FIFO_FULL_INT is set (the counter does not
   /// clear on read: result.lost is its change since the previous read or
   /// configure()), then FIFO_DATA in
-  /// bursts of up to 8 packets. Returns ok; data_loss when packets were lost
+  /// bursts of up to 8 packets. A packet whose header says "FIFO empty"
+  /// (HEADER_MSG) ends the drain: it and the rest of its burst, already
+  /// popped from the chip, are counted in result.invalid; the packets the
+  /// count promised beyond that burst are left in the FIFO (result.more
+  /// false). Every packet read is thus a sample, invalid, or lost.
+  /// Returns ok; data_loss when packets were lost
   /// (result.lost, result.overflow; the samples read are still valid);
   /// failed_precondition (not configured or FIFO off); a bus status (the
   /// samples before the failed burst are in out, the burst's packets are
