@@ -537,10 +537,13 @@ TEST_P(Scripted, Mpu6500ProbeResetConfigureSample) {
       wr(0x1A, {0x03}), rd(0x1A, {0x03}),                    // DLPF_CFG 3: 1 kHz internal
       wr(0x1B, {0x00}), rd(0x1B, {0x00}),                    // +-250 dps
       wr(0x38, {0x01}), rd(0x38, {0x01}),                    // DATA_RDY_EN
+      rd(0x6B, {0x01}), rd(0x19, {0x04}), rd(0x1A, {0x03}),  // all read back again,
+      rd(0x1B, {0x00}), rd(0x38, {0x01}),                    // INT_ENABLE last
       rd(0x3A, {0x01}),
       rd(0x43, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),        // big-endian
       rd(0x3A, {0x00}),                                      // no DATA_RDY_INT:
-      rd(0x38, {0x01}),                                      // DATA_RDY_EN still set
+      rd(0x38, {0x01}),                                      // DATA_RDY_EN still set,
+      rd(0x6B, {0x01}),                                      // PLL clock, awake
       rd(0x3A, {0x00}),
       rd(0x38, {0x00}),                                      // INT_ENABLE reset value: the chip reset
   });
@@ -562,6 +565,82 @@ TEST_P(Scripted, Mpu6500ProbeResetConfigureSample) {
   EXPECT_EQ(d.read_available(Span<GyroSample>(out), res), Status::failed_precondition);
   EXPECT_FALSE(d.configured());
   EXPECT_TRUE(r->wire.all_consumed()) << r->wire.remaining() << " transactions left";
+}
+
+// Power-on register values (RM-MPU-6000A / RM-MPU-6500A register maps):
+// every register 0x00 but WHO_AM_I and PWR_MGMT_1, 0x40 (asleep) on the
+// 6050 and 0x01 on the 6500.
+void mpu_power_on(FakeChip& f, Mpu6xxxVariant v) {
+  for (std::uint8_t& x : f.regs) x = 0;
+  f.regs[0x75] = v == Mpu6xxxVariant::mpu6050 ? 0x68 : 0x70;
+  f.regs[0x6B] = v == Mpu6xxxVariant::mpu6050 ? 0x40 : 0x01;
+}
+
+// Regression (fault campaign, docs/robustness.md): a chip reset in the middle
+// of configure() used to leave configure() saying ok with the registers
+// written before the reset at their defaults (a 6050 asleep). Config with
+// every register off its default: SMPLRT_DIV 4, DLPF_CFG 3, FS_SEL 1.
+TEST_P(Faked, Mpu6xxxResetDuringConfigureIsNotOk) {
+  struct Case { Mpu6xxxVariant v; std::uint8_t reset_before_write_of; bool harmless; };
+  constexpr auto k6050 = Mpu6xxxVariant::mpu6050;
+  constexpr auto k6500 = Mpu6xxxVariant::mpu6500;
+  const Case cases[] = {
+      {k6050, 0x6B, true},   // before the first write: all land after it
+      {k6050, 0x19, false},  // PWR_MGMT_1 back to 0x40: asleep
+      {k6050, 0x1A, false},
+      {k6050, 0x1B, false},
+      {k6050, 0x38, false},  // the campaign's case (seed 0x6050, window 121)
+      {k6500, 0x6B, true},
+      {k6500, 0x19, true},   // PWR_MGMT_1 back to 0x01, the value written anyway
+      {k6500, 0x1A, false},  // SMPLRT_DIV back to 0
+      {k6500, 0x1B, false},
+      {k6500, 0x38, false},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE((c.v == k6050 ? std::string("6050") : std::string("6500")) +
+                 ", chip reset before the write of " + std::to_string(c.reset_before_write_of));
+    FakeChip f(kMpuWire);
+    mpu_power_on(f, c.v);
+    BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+    RecordingDelay delay;
+    Mpu6xxx d(b.bus(), delay, c.v);
+    bool done = false;
+    f.on_write = [&](std::uint8_t reg, std::uint8_t v) {
+      if (done || reg != c.reset_before_write_of) return;
+      done = true;
+      mpu_power_on(f, c.v);
+      f.regs[reg] = v;  // the write lands after the reset
+    };
+    constexpr Mpu6xxxConfig cfg{Mpu6xxxFullScale::dps500, 3, 4};
+    const Status s = d.configure(cfg);
+    ASSERT_TRUE(done);
+    if (c.harmless) {
+      EXPECT_EQ(s, Status::ok);
+    } else {
+      EXPECT_EQ(s, Status::unavailable);
+    }
+    EXPECT_EQ(d.configured(), c.harmless);
+  }
+}
+
+// A configured 6050 found asleep (PWR_MGMT_1.SLEEP) with INT_ENABLE intact
+// gives no samples: the poll says failed_precondition so the caller brings
+// it up again, instead of ok with nothing, forever.
+TEST_P(Faked, Mpu6050FoundAsleepIsFailedPrecondition) {
+  FakeChip f(kMpuWire);
+  mpu_power_on(f, Mpu6xxxVariant::mpu6050);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  Mpu6xxx d(b.bus(), delay, Mpu6xxxVariant::mpu6050);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  GyroSample out[1] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_available(Span<GyroSample>(out), res), Status::ok);  // awake, nothing yet
+  EXPECT_TRUE(d.configured());
+  f.regs[0x6B] = 0x40;  // SLEEP, CLKSEL internal: the power-on value
+  EXPECT_EQ(d.read_available(Span<GyroSample>(out), res), Status::failed_precondition);
+  EXPECT_EQ(res.samples, 0u);
+  EXPECT_FALSE(d.configured());
 }
 
 TEST_P(Scripted, Mpu6050ProbeNamesExpectedAndFound) {

@@ -27,18 +27,25 @@ Status Mpu6xxx::reset() {
 Status Mpu6xxx::configure(const Mpu6xxxConfig& config) {
   if (!is_valid(config)) return Status::invalid_argument;
   configured_ = false;
-  Status s = detail::write_checked(bus_, r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::clksel_pll_x_gyro);
+  // FCHOICE_B (MPU-6500 GYRO_CONFIG bits [1:0]) stays 00 so DLPF_CFG decides
+  // the rate. INT_ENABLE comes last: its reset value 0x00 differs from what
+  // is written on both parts, so the read-back pass below ends on a register
+  // that any reset up to that read would have cleared.
+  const detail::RegisterValue regs[] = {
+      {r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::clksel_pll_x_gyro},
+      {r(Mpu6xxxReg::smplrt_div), config.smplrt_div},
+      {r(Mpu6xxxReg::config), mpu6xxx::dlpf_cfg.encode(config.dlpf_cfg), mpu6xxx::dlpf_cfg.mask()},
+      {r(Mpu6xxxReg::gyro_config), mpu6xxx::fs_sel.encode(static_cast<std::uint8_t>(config.full_scale))},
+      {r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy},
+  };
+  Status s = detail::write_all_checked(bus_, Span<const detail::RegisterValue>(regs));
   if (s != Status::ok) return s;
-  s = detail::write_checked(bus_, r(Mpu6xxxReg::smplrt_div), config.smplrt_div);
-  if (s != Status::ok) return s;
-  s = detail::write_checked(bus_, r(Mpu6xxxReg::config), mpu6xxx::dlpf_cfg.encode(config.dlpf_cfg),
-                            mpu6xxx::dlpf_cfg.mask());
-  if (s != Status::ok) return s;
-  // FCHOICE_B (MPU-6500, bits [1:0]) stays 00 so DLPF_CFG decides the rate.
-  s = detail::write_checked(bus_, r(Mpu6xxxReg::gyro_config),
-                            mpu6xxx::fs_sel.encode(static_cast<std::uint8_t>(config.full_scale)));
-  if (s != Status::ok) return s;
-  s = detail::write_checked(bus_, r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy);
+  // A chip reset between two writes (brown-out, power-on) leaves the
+  // registers written before it at their defaults while the later writes
+  // land: the 6050 asleep (PWR_MGMT_1 = 0x40), or a 6500 at its reset rate
+  // and full scale. Each write's own read-back cannot see that; reading
+  // them all back once more, after the last write, does.
+  s = detail::expect_all(bus_, Span<const detail::RegisterValue>(regs));
   if (s != Status::ok) return s;
   scale_ = {sensitivity(config.full_scale), sample_period_ns(config, variant_)};
   configured_ = true;
@@ -47,14 +54,19 @@ Status Mpu6xxx::configure(const Mpu6xxxConfig& config) {
 
 Status Mpu6xxx::data_ready(bool& ready) {
   if (!configured_) return Status::failed_precondition;
-  const Status s = detail::test_bits(bus_, r(Mpu6xxxReg::int_status), mpu6xxx::data_rdy, ready);
+  Status s = detail::test_bits(bus_, r(Mpu6xxxReg::int_status), mpu6xxx::data_rdy, ready);
   if (s != Status::ok || ready) return s;
   // A reset puts INT_ENABLE to 0x00 on both parts (RM60 / RM65 register
   // map: every register 0x00 but PWR_MGMT_1 and WHO_AM_I); configure()
-  // sets DATA_RDY_EN. PWR_MGMT_1 would not do: the 6500 resets to 0x01,
-  // the value configure() writes.
-  return detail::expect_configured(bus_, r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy,
-                                   mpu6xxx::data_rdy, configured_);
+  // sets DATA_RDY_EN. PWR_MGMT_1 alone would not do: the 6500 resets to
+  // 0x01, the value configure() writes.
+  s = detail::expect_configured(bus_, r(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy,
+                                mpu6xxx::data_rdy, configured_);
+  if (s != Status::ok) return s;
+  // Asleep (SLEEP, the 6050's reset value 0x40) or off the PLL: no samples
+  // come, whatever INT_ENABLE says.
+  return detail::expect_configured(bus_, r(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::clksel_pll_x_gyro,
+                                   0xFF, configured_);
 }
 
 Status Mpu6xxx::read_sample(GyroSample& out) {

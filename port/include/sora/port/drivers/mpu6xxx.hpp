@@ -103,10 +103,14 @@ class Mpu6xxx {
   [[nodiscard]] Status reset();
   /// PWR_MGMT_1 = CLKSEL PLL (wakes a 6050 from its post-reset sleep; a
   /// 6500 comes out of reset awake, PWR_MGMT_1 = 0x01), SMPLRT_DIV,
-  /// CONFIG, GYRO_CONFIG, INT_ENABLE.DATA_RDY_EN, each read back.
+  /// CONFIG, GYRO_CONFIG, INT_ENABLE.DATA_RDY_EN, each read back, then all
+  /// five read back again in that order (a chip reset between two writes
+  /// leaves the earlier ones at their defaults). Returns ok;
+  /// invalid_argument (config rejected, driver state unchanged); a bus
+  /// status, or unavailable when a read-back differs (driver unconfigured).
   [[nodiscard]] Status configure(const Mpu6xxxConfig& config);
   /// INT_STATUS.DATA_RDY_INT (clears on read). When it is clear, also
-  /// reads INT_ENABLE back (the chip-reset check below).
+  /// reads INT_ENABLE and PWR_MGMT_1 back (the chip-reset check below).
   [[nodiscard]] Status data_ready(bool& ready);
   [[nodiscard]] Status read_sample(GyroSample& out);
   /// data_ready() + read_sample(): 0 or 1 sample.
@@ -119,8 +123,10 @@ class Mpu6xxx {
   /// raised; the 6050 also comes back asleep, the 6500 awake, sampling at
   /// its reset rate and full scale, which the driver must not mistake for
   /// its configuration. A poll that finds DATA_RDY_INT clear therefore reads
-  /// INT_ENABLE back and checks DATA_RDY_EN. Cost: nothing when a sample is
-  /// ready; one 1-byte register read on a poll that finds none.
+  /// INT_ENABLE back and checks DATA_RDY_EN, then PWR_MGMT_1 (still the
+  /// PLL clock, not asleep: a 6050 asleep gives no samples whatever
+  /// INT_ENABLE says). Cost: nothing when a sample is ready; two 1-byte
+  /// register reads on a poll that finds none.
   /// Unconfirmed: that the status bit, not only the INT pin, follows
   /// DATA_RDY_EN (the chip model assumes so); if it did not, a 6500 reset
   /// would give samples at the reset scale and go unnoticed here.
