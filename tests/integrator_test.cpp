@@ -235,6 +235,24 @@ TYPED_TEST(IntegratorTest, RawScalesBelowTheSplitRangeAreRefused) {
   EXPECT_EQ(integ.raw_scale(), edge);
 }
 
+// A raw scale near T's largest value makes k * counts overflow: that is the
+// step being too large (out_of_range, as update() says for a finite rate
+// times a finite dt that overflowed), not bad input. update_raw returned
+// invalid_argument here before (found by fuzz_core).
+TYPED_TEST(IntegratorTest, RawStepThatOverflowsIsOutOfRange) {
+  using T = TypeParam;
+  SoraIntegrator<T> integ;
+  ASSERT_EQ(integ.set_raw_scale(std::numeric_limits<T>::max() / T(4)), Status::ok);
+  const Quat<T> before = integ.orientation();
+  EXPECT_EQ(integ.update_raw({std::int16_t{1000}, std::int16_t{0}, std::int16_t{0}}), Status::out_of_range);
+  EXPECT_EQ(integ.update_raw_reference({std::int16_t{0}, std::int16_t{-7}, std::int16_t{0}}),
+            Status::out_of_range);
+  EXPECT_EQ(integ.orientation().w, before.w);
+  EXPECT_EQ(integ.orientation().x, before.x);
+  EXPECT_EQ(integ.orientation().y, before.y);
+  EXPECT_EQ(integ.orientation().z, before.z);
+}
+
 // The raw path skips per-sample checks only for scales that set_raw_scale()
 // proves safe (every int16 triple within the step's series); any scale
 // gives the same bits as apply_rotation_vector of the same phi, and a scale

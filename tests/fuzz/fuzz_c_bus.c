@@ -10,7 +10,9 @@ static sora_port_status outcome(sora_fuzz_c_bus* b) {
   if (b->pos >= b->size) return SORA_PORT_UNAVAILABLE;
   const uint8_t s = take(b);
   ++b->transactions;
-  return s < 0xE0u ? SORA_PORT_OK : (sora_port_status)(s - 0xE0u);
+  if (s < 0xE0u) return SORA_PORT_OK;
+  if (s - 0xE0u == (unsigned)SORA_PORT_INVALID_ARGUMENT) ++b->invalid_argument_returned;
+  return (sora_port_status)(s - 0xE0u);
 }
 
 static sora_port_status spi_transfer(void* context, const uint8_t* tx, uint8_t* rx, size_t len) {

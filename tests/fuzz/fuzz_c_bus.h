@@ -19,6 +19,9 @@ typedef struct sora_fuzz_c_bus {
   size_t size;
   size_t pos;
   unsigned long transactions;
+  /* Transfers whose platform status was invalid_argument: a driver passes
+   * a bus status through, so a poll may then return it. */
+  unsigned long invalid_argument_returned;
 } sora_fuzz_c_bus;
 
 /* Fills the platform structs with this bus's callbacks. */

@@ -80,7 +80,9 @@ class FuzzBus final : public port::SpiDevice, public port::I2cDevice, public por
     if (s < 0xE0u) return Status::ok;
     const Status failures[4] = {Status::unavailable, Status::deadline_exceeded, Status::data_loss,
                                 Status::invalid_argument};
-    return failures[s & 3u];
+    const Status f = failures[s & 3u];
+    if (f == Status::invalid_argument) ++in_.invalid_argument_returned;
+    return f;
   }
   Status do_transfer(port::ConstByteSpan /*tx*/, port::ByteSpan rx) override {
     const Status s = outcome();
@@ -174,6 +176,7 @@ void run(Driver& driver, const Config& config, sora_fuzz_c_bus& in) {
     const bool fixed = (step & 1u) != 0;
     const bool timed = (step & 2u) != 0;
     if (timed) now_ns += take(in) * 250000u;  // 0 .. 64 ms, repeats included
+    const unsigned long hal_invalid_before = in.invalid_argument_returned;
     Status s;
     if (fixed) {
       if (!p_fixed.started()) continue;
@@ -183,7 +186,10 @@ void run(Driver& driver, const Config& config, sora_fuzz_c_bus& in) {
       s = timed ? p_float.poll(now_ns) : p_float.poll();
     }
     SORA_FUZZ_CHECK(driver_status(s));
-    SORA_FUZZ_CHECK(timed || s != Status::invalid_argument);
+    // invalid_argument from an untimed poll only passes a bus status on
+    // (never the pipeline's or driver's own misuse of the bus).
+    SORA_FUZZ_CHECK(timed || s != Status::invalid_argument ||
+                    in.invalid_argument_returned != hal_invalid_before);
     check_counters(p_float, for_float);
     check_counters(p_fixed, for_fixed);
     SORA_FUZZ_CHECK(unit_float(att_float.orientation()));
@@ -222,7 +228,7 @@ void with_bus(int bus_kind, std::uint8_t i2c_address, sora_fuzz_c_bus& in,
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  sora_fuzz_c_bus in{data, size, 0, 0};
+  sora_fuzz_c_bus in{data, size, 0, 0, 0};
   const std::uint8_t head = take(in);
   const int bus_kind = (head >> 4) & 3;
   const std::uint8_t c0 = take(in), c1 = take(in), c2 = take(in), c3 = take(in);

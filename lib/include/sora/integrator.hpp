@@ -188,8 +188,9 @@ class SoraIntegrator {
 
   /// Fast path: one raw 16-bit gyro sample (body frame) with the scale from
   /// set_raw_scale(). Returns ok; failed_precondition (no scale set, state
-  /// unchanged); or data_loss when a component sits at a rail (+32767 or
-  /// -32768: the sensor clipped): that sample is still integrated, as the
+  /// unchanged); out_of_range (state unchanged) when |k * raw| exceeds
+  /// max_step_angle_rad or overflows T; or data_loss when a component sits
+  /// at a rail (+32767 or -32768: the sensor clipped): that sample is still integrated, as the
   /// best value there is, and counted in clipped_samples().
   [[nodiscard]] constexpr Status update_raw(const Vec3<std::int16_t>& raw) {
     return step_raw(raw, Frame::body);
@@ -311,7 +312,11 @@ class SoraIntegrator {
 
   SORA_DETAIL_NOINLINE constexpr Status step_raw_checked(const Vec3<std::int16_t>& raw, Frame frame) {
     if (!(raw_scale_.hi > T(0))) return Status::failed_precondition;
-    const Status s = apply_rotation_vector({raw_phi(raw.x), raw_phi(raw.y), raw_phi(raw.z)}, frame);
+    const Vec3<T> phi_rad{raw_phi(raw.x), raw_phi(raw.y), raw_phi(raw.z)};
+    // Finite scale times finite counts: a non-finite phi overflowed, as in
+    // step_checked (not a NaN/Inf input, which invalid_argument means).
+    if (!is_finite(phi_rad)) return Status::out_of_range;
+    const Status s = apply_rotation_vector(phi_rad, frame);
     if (s != Status::ok) return s;
     return any_clipped(raw) ? count_clipped() : Status::ok;
   }

@@ -3,6 +3,8 @@
 // std::span). Used for every byte buffer that crosses the bus seam.
 #pragma once
 
+#include "sora/detail/require_cxx17.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
