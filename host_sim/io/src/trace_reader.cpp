@@ -314,7 +314,7 @@ Status TraceReader::open(const std::string& path, TraceFormat format, DuplicateP
   return start(format, duplicates, repeated);
 }
 
-Status TraceReader::open_buffer(std::string text, const std::string& name, TraceFormat format,
+Status TraceReader::open_buffer(const std::string& text, const std::string& name, TraceFormat format,
                                 DuplicatePolicy duplicates, RepeatedTimePolicy repeated) {
   if (in_ || failed_) {
     error_ = {name, 0, 0, "a TraceReader opens one trace only"};
@@ -322,7 +322,7 @@ Status TraceReader::open_buffer(std::string text, const std::string& name, Trace
   }
   path_ = name;
   file_bytes_ = text.size();
-  in_ = std::make_unique<std::istringstream>(std::move(text), std::ios::binary);
+  in_ = std::make_unique<std::istringstream>(text, std::ios::binary);
   return start(format, duplicates, repeated);
 }
 

@@ -74,15 +74,17 @@ constexpr int bit_length(U128 x) {
   return x.hi != 0 ? n + 64 : n;
 }
 
-/// x >> s for s in [0, 127].
+/// x >> s for s >= 0 (0 from s = 128 on: every shift below is by 0..63).
 constexpr U128 shr(U128 x, int s) {
   if (s == 0) return x;
+  if (s >= 128) return {0, 0};
   if (s >= 64) return {0, x.hi >> (s - 64)};
   return {x.hi >> s, (x.lo >> s) | (x.hi << (64 - s))};
 }
-/// x << s for s in [0, 127] (bits shifted past 2^128 are lost).
+/// x << s for s >= 0 (bits shifted past 2^128 are lost; 0 from s = 128 on).
 constexpr U128 shl(U128 x, int s) {
   if (s == 0) return x;
+  if (s >= 128) return {0, 0};
   if (s >= 64) return {x.lo << (s - 64), 0};
   return {(x.hi << s) | (x.lo >> (64 - s)), x.lo << s};
 }

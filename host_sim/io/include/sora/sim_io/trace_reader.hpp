@@ -121,7 +121,7 @@ class TraceReader final : public TraceSource {
                             RepeatedTimePolicy repeated = RepeatedTimePolicy::error);
   /// The same for a trace held in memory; `name` stands for the file in
   /// messages. Returns what open() returns, never unavailable.
-  [[nodiscard]] Status open_buffer(std::string text, const std::string& name,
+  [[nodiscard]] Status open_buffer(const std::string& text, const std::string& name,
                                    TraceFormat format = TraceFormat::auto_detect,
                                    DuplicatePolicy duplicates = DuplicatePolicy::drop,
                                    RepeatedTimePolicy repeated = RepeatedTimePolicy::error);
