@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // sora link check — the same firmware on the float integrator (issue 13):
 // ICM-42688-P over SPI -> GyroPipeline -> SoraIntegrator<float>. Its size above
-// lc_empty is what a float firmware pays; the pipeline adds no double
-// arithmetic of its own (lib's set_raw_scale range check still has some).
+// lc_empty is what a float firmware pays; like the fixed one it must not
+// contain the soft-double library (linkcheck.py checks for __aeabi_d*).
 #include "lc_pipeline.hpp"
 #include "sora/integrator.hpp"
 #include "sora/port/drivers/icm42688.hpp"

@@ -12,9 +12,11 @@ linked with -nostdlib (libgcc only):
     object in RAM in any image): state lives in the caller's objects;
   * on Cortex-M0/M0+, the fixed-point path (lc_fixed) adds <= 4096 bytes of
     flash to the empty image at -Os;
-  * the fixed-point pipeline firmware (lc_pipeline_fixed: ICM-42688-P ->
-    GyroPipeline -> SoraIntegratorFixed) contains no soft-double routine
-    (issue 13: it used to carry ~8 KB of libgcc's double arithmetic);
+  * the pipeline firmware (lc_pipeline_fixed / lc_pipeline_float:
+    ICM-42688-P -> GyroPipeline -> SoraIntegratorFixed or
+    SoraIntegrator<float>) contains no soft-double routine (issue 13: the
+    fixed one used to carry ~8 KB of libgcc's double arithmetic, the float
+    one 14 routines on Cortex-M0);
   * memcpy/memset are provided by the startup code: the report lists which
     entry points' images still call them.
 Reports text/data/bss per image, the core's share (image minus lc_empty), and
@@ -171,7 +173,7 @@ def main():
                     failures.append(f"{os.path.basename(elf)}: forbidden symbol {name} ({typ})")
             soft_double[(img, opt)] = sorted({n for n, t in syms if SOFT_DOUBLE.match(n) and t in "Tt"})
             mem_calls[(img, opt)] = sorted({n for n, t in syms if n in ("memcpy", "memset") and t in "Tt"})
-            if img == "pipeline_fixed" and soft_double[(img, opt)]:
+            if img in ("pipeline_fixed", "pipeline_float") and soft_double[(img, opt)]:
                 failures.append(f"{os.path.basename(elf)}: soft double linked: "
                                 + ", ".join(soft_double[(img, opt)]))
             for sec in section_sizes(a.prefix, elf).get(elf, {}):

@@ -167,7 +167,7 @@ def render(res, cores, linkcheck):
                  "table, isqrt and everything they call); `lc_full` adds the float integrator, atan2, isqrt, the float and "
                  "fixed-point conversions (log/exp map, matrix, Euler). `lc_pipeline_fixed` / `lc_pipeline_float` are "
                  "the smallest pipeline firmware (ICM-42688-P over SPI -> GyroPipeline -> the fixed or float "
-                 "integrator; soft double must stay at 0 routines in the fixed one) and `lc_pipeline_drivers` "
+                 "integrator; soft double must stay at 0 routines in both) and `lc_pipeline_drivers` "
                  "one pipeline per driver for the stack of `poll()` (-Os only, the port built with call "
                  "graphs; virtual bus calls resolved to the deepest implementation, the platform's transfer "
                  "function not included). The static stack is the deepest path of own frames in GCC's "
