@@ -89,8 +89,8 @@ class ConingIntegrator {
     return base_.template orientation_as<U>();
   }
 
-  /// Samples in the history (0 .. Order); the next interval uses
-  /// min(history_size() + 1, Order) points.
+  /// Samples in the history: 0 .. Order - 1 (0 .. 1 for Order 1); the next
+  /// interval uses min(history_size() + 1, Order) points.
   constexpr int history_size() const { return count_; }
 
   /// Forgets the history: the next sample starts a new one and the time
