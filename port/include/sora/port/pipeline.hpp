@@ -257,11 +257,16 @@ class GyroPipeline {
     }
   }
 
-  // |dt_ns - dt in use| <= dt in use / same_dt_tolerance_den, in integers
-  // (no overflow: both are 32-bit, the product is formed in 64 bits).
+  // |dt_ns - dt in use| * den <= dt in use, per sample: for integers that is
+  // diff <= floor(dt in use / den), a 32-bit shift for a power-of-two den
+  // (no 64-bit product, a libgcc call on Cortex-M0), and an exact dt is one
+  // compare.
+  static_assert((same_dt_tolerance_den & (same_dt_tolerance_den - 1)) == 0,
+                "a power of two keeps the per-sample dt check a shift");
   bool same_dt(std::uint32_t dt_ns) const {
+    if (dt_ns == dt_ns_) return true;
     const std::uint32_t diff = dt_ns > dt_ns_ ? dt_ns - dt_ns_ : dt_ns_ - dt_ns;
-    return std::uint64_t{diff} * same_dt_tolerance_den <= dt_ns_;
+    return diff <= dt_ns_ / same_dt_tolerance_den;
   }
 
   Status set_dt(std::uint32_t dt_ns) {
