@@ -79,7 +79,7 @@ class WavyRate final : public RateInput {
 
 /// Each status seen, for the printed summary.
 struct StatusCounts {
-  std::uint64_t n[7] = {};
+  std::uint64_t n[max_status_value + 1] = {};
   void add(Status s) { ++n[static_cast<int>(s)]; }
 };
 

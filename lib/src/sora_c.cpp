@@ -80,7 +80,9 @@ extern "C" {
 const char* sora_status_name(sora_status status) {
   // Any int may arrive from C: compare the integer, not the enum.
   const auto v = static_cast<long long>(sora::c_api::enum_bits(status));
-  if (v < 0 || v > static_cast<long long>(SORA_FAILED_PRECONDITION)) return "unknown";
+  // Status has a fixed underlying type, so any value up to the largest code
+  // converts without UB; to_string names the gaps "unknown".
+  if (v < 0 || v > static_cast<long long>(sora::max_status_value)) return "unknown";
   return sora::to_string(static_cast<sora::Status>(v));
 }
 

@@ -134,6 +134,17 @@ static void test_status_names(void) {
   CHECK(strcmp(sora_status_name(SORA_OUT_OF_RANGE), "out_of_range") == 0);
   CHECK(strcmp(sora_status_name(SORA_FAILED_PRECONDITION), "failed_precondition") == 0);
   CHECK(strcmp(sora_status_name((sora_status)77), "unknown") == 0);
+  /* The canonical status numbers (absl::StatusCode / grpc::StatusCode /
+   * pw_status, typed here from their documentation): INVALID_ARGUMENT 3,
+   * DEADLINE_EXCEEDED 4, FAILED_PRECONDITION 9, OUT_OF_RANGE 11,
+   * UNAVAILABLE 14, DATA_LOSS 15. */
+  CHECK(SORA_INVALID_ARGUMENT == 3 && SORA_DEADLINE_EXCEEDED == 4);
+  CHECK(SORA_FAILED_PRECONDITION == 9 && SORA_OUT_OF_RANGE == 11);
+  CHECK(SORA_UNAVAILABLE == 14 && SORA_DATA_LOSS == 15);
+  CHECK(SORA_PORT_INVALID_ARGUMENT == 3 && SORA_PORT_DEADLINE_EXCEEDED == 4);
+  CHECK(SORA_PORT_UNAVAILABLE == 14 && SORA_PORT_DATA_LOSS == 15);
+  /* NOT_FOUND (5) is a canonical code sora never returns: no name. */
+  CHECK(strcmp(sora_status_name((sora_status)5), "unknown") == 0);
 }
 
 /* ---- float integrator --------------------------------------------------- */

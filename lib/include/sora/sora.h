@@ -32,19 +32,20 @@
 extern "C" {
 #endif
 
-/* Status codes. The values equal those of sora::Status (sora/status.hpp)
+/* Status codes: the canonical numbers of gRPC / absl / Pigweed pw_status for
+ * the codes sora uses. The values equal those of sora::Status (sora/status.hpp)
  * and, for the codes a platform function may return, of sora_port_status
  * (sora/port/sora_port.h), so a platform status passes through unchanged;
  * lib/src/sora_c.cpp and port/src/sora_pipeline_c.cpp check both at compile
  * time. */
 typedef enum sora_status {
   SORA_OK = 0,
-  SORA_INVALID_ARGUMENT = 1,   /* NULL pointer, NaN/Inf, dt <= 0, storage too small */
-  SORA_OUT_OF_RANGE = 2,       /* finite input whose step exceeds the largest step angle */
-  SORA_UNAVAILABLE = 3,        /* bus error or NACK */
-  SORA_DEADLINE_EXCEEDED = 4,  /* timed out */
-  SORA_DATA_LOSS = 5,          /* samples lost, or a clipped sample (still integrated) */
-  SORA_FAILED_PRECONDITION = 6 /* handle not created, no raw scale set, wrong chip, ... */
+  SORA_INVALID_ARGUMENT = 3,    /* NULL pointer, NaN/Inf, dt <= 0, storage too small */
+  SORA_DEADLINE_EXCEEDED = 4,   /* timed out */
+  SORA_FAILED_PRECONDITION = 9, /* handle not created, no raw scale set, wrong chip, ... */
+  SORA_OUT_OF_RANGE = 11,       /* finite input whose step exceeds the largest step angle */
+  SORA_UNAVAILABLE = 14,        /* bus error or NACK */
+  SORA_DATA_LOSS = 15           /* samples lost, or a clipped sample (still integrated) */
 } sora_status;
 
 /* Short, stable, lower-case name of a status ("ok", "invalid_argument", ...);

@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: MIT
 // sora — status codes shared by the core, the port layer and the simulator.
 //
-// One small enum with canonical meanings (after Pigweed's pw_status): every
-// operation that can fail returns it, and the enum itself is [[nodiscard]] so
-// an ignored status is a compile-time warning (an error under -Werror).
+// One small enum: every operation that can fail returns it, and the enum
+// itself is [[nodiscard]] so an ignored status is a compile-time warning (an
+// error under -Werror). The codes are a subset of the canonical status codes
+// of gRPC / absl::StatusCode / Pigweed's pw_status, with the same numbers and
+// meanings, so a log line or a C caller (sora.h, sora_port.h export them)
+// reads them as everyone else in the field does. Codes sora never returns are
+// not declared.
 #pragma once
 
 #include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
@@ -14,13 +18,25 @@ namespace sora {
 
 enum class [[nodiscard]] Status : std::uint8_t {
   ok = 0,
-  invalid_argument,     ///< NaN/Inf input, dt <= 0, a malformed value.
-  out_of_range,         ///< Finite input whose result would not fit the type.
-  unavailable,          ///< Bus error or NACK: the device did not answer.
-  deadline_exceeded,    ///< Timed out (reset never finished, no data-ready).
-  data_loss,            ///< Samples were lost (FIFO overflow, clipped input).
-  failed_precondition,  ///< Wrong device identity, not configured, etc.
+  invalid_argument = 3,      ///< NaN/Inf input, dt <= 0, a malformed value.
+  deadline_exceeded = 4,     ///< Timed out (reset never finished, no data-ready).
+  failed_precondition = 9,   ///< Wrong device identity, not configured, etc.
+  out_of_range = 11,         ///< Finite input whose result would not fit the type.
+  unavailable = 14,          ///< Bus error or NACK: the device did not answer.
+  data_loss = 15,            ///< Samples were lost (FIFO overflow, clipped input).
 };
+
+/// Largest numeric value of a Status (for tables indexed by status).
+inline constexpr int max_status_value = 15;
+
+/// Returns the status of `expr` from the enclosing function unless it is ok.
+/// For the chains of bus and configuration steps where any failure ends the
+/// operation with that failure; the expression is evaluated exactly once.
+#define SORA_TRY(expr)                                            \
+  do {                                                            \
+    const ::sora::Status sora_try_status_ = (expr);               \
+    if (sora_try_status_ != ::sora::Status::ok) return sora_try_status_; \
+  } while (false)
 
 /// Short, stable, lower-case name of a status, for logs and test messages.
 constexpr const char* to_string(Status s) {

@@ -26,10 +26,10 @@ extern "C" {
  * unavailable (c_platform.hpp), so a stray value can never read as success. */
 enum sora_port_status_code {
   SORA_PORT_OK = 0,
-  SORA_PORT_INVALID_ARGUMENT = 1,
-  SORA_PORT_UNAVAILABLE = 3,       /* bus error, NACK, peripheral busy */
+  SORA_PORT_INVALID_ARGUMENT = 3,
+  SORA_PORT_UNAVAILABLE = 14,      /* bus error, NACK, peripheral busy */
   SORA_PORT_DEADLINE_EXCEEDED = 4, /* the transfer timed out */
-  SORA_PORT_DATA_LOSS = 5          /* fewer bytes moved than asked (cut short) */
+  SORA_PORT_DATA_LOSS = 15         /* fewer bytes moved than asked (cut short) */
 };
 typedef int sora_port_status;
 
