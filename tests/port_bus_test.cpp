@@ -168,6 +168,34 @@ TEST(PortI2cBus, StSubAddressMsbOnBursts) {
   EXPECT_EQ(i2c.last_tx, (Bytes{0x27}));
 }
 
+// The bus states its framing and burst limit, so a driver can refuse a bus
+// framed for another chip family and split its FIFO bursts to the bus.
+TEST(PortBusFraming, BusesReportAutoIncrementAndMaxBurst) {
+  RecordingSpi spi;
+  RecordingI2c i2c;
+  const SpiRegisterBus spi_plain(spi, spi_read_bit7);
+  const SpiRegisterBus spi_st(spi, spi_st_ms_bit6);
+  const I2cRegisterBus i2c_p(i2c, 0x68, i2c_plain);
+  const I2cRegisterBus i2c_st(i2c, 0x6B, i2c_st_sub_msb);
+  EXPECT_EQ(spi_plain.auto_increment(), AutoIncrement::by_chip);
+  EXPECT_EQ(spi_st.auto_increment(), AutoIncrement::st_address_bit);
+  EXPECT_EQ(i2c_p.auto_increment(), AutoIncrement::by_chip);
+  EXPECT_EQ(i2c_st.auto_increment(), AutoIncrement::st_address_bit);
+  // 64 data bytes is the documented burst of both transports; one more is
+  // refused with nothing sent.
+  constexpr std::size_t kDocumentedBurst = 64;
+  EXPECT_EQ(spi_plain.max_burst(), kDocumentedBurst);
+  EXPECT_EQ(i2c_p.max_burst(), kDocumentedBurst);
+  SpiRegisterBus spi_bus(spi, spi_read_bit7);
+  I2cRegisterBus i2c_bus(i2c, 0x68, i2c_plain);
+  std::uint8_t big[kDocumentedBurst + 1] = {};
+  EXPECT_EQ(spi_bus.read(0x10, ByteSpan(big, kDocumentedBurst)), Status::ok);
+  EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst)), Status::ok);
+  i2c.last_tx.clear();
+  EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst + 1)), Status::invalid_argument);
+  EXPECT_TRUE(i2c.last_tx.empty());
+}
+
 TEST(PortI2cBus, RejectsReservedAddressesAndNacksPassThrough) {
   RecordingI2c i2c;
   std::uint8_t v = 0;

@@ -833,6 +833,8 @@ TEST_P(Faked, BurstCutShortLeavesSampleUntouched) {
       return inner_.read(reg, out);
     }
     Status do_write(std::uint8_t reg, ConstByteSpan data) override { return inner_.write(reg, data); }
+    std::size_t do_max_burst() const override { return inner_.max_burst(); }
+    AutoIncrement do_auto_increment() const override { return inner_.auto_increment(); }
     RegisterBus& inner_;
   } cut(b.bus());
   Mpu6xxx d2(cut, delay, Mpu6xxxVariant::mpu6050);

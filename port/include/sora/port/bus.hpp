@@ -76,9 +76,28 @@ class Delay {
   virtual void do_delay_us(std::uint32_t microseconds) = 0;
 };
 
+/// How a bus makes a multi-byte register access advance the address.
+enum class AutoIncrement : std::uint8_t {
+  /// The bus sends the register address unchanged; the chip advances by
+  /// itself (InvenSense, Bosch) or by a register bit (LSM6DSO CTRL3_C.IF_INC).
+  by_chip,
+  /// The bus sets ST's address bit on multi-byte accesses: SPI bit 6 (MS),
+  /// I2C the MSb of the sub-address (L3GD20H / I3G4250D, DocID023469 §5).
+  st_address_bit,
+};
+
 /// What drivers talk to: byte-wide registers with an 8-bit address.
 class RegisterBus {
  public:
+  /// Largest out.size() / data.size() one read() / write() carries; a
+  /// longer one is invalid_argument with nothing sent. Drivers split FIFO
+  /// bursts to it.
+  std::size_t max_burst() const { return do_max_burst(); }
+  /// How this bus frames multi-byte accesses. A driver checks it against
+  /// its chip's needs before the first access (a wrong framing reads the
+  /// first register N times instead of N registers).
+  AutoIncrement auto_increment() const { return do_auto_increment(); }
+
   /// Reads out.size() >= 1 consecutive registers starting at reg (or
   /// out.size() bytes from one FIFO port register, which does not advance).
   [[nodiscard]] Status read(std::uint8_t reg, ByteSpan out) {
@@ -107,6 +126,8 @@ class RegisterBus {
  private:
   virtual Status do_read(std::uint8_t reg, ByteSpan out) = 0;
   virtual Status do_write(std::uint8_t reg, ConstByteSpan data) = 0;
+  virtual std::size_t do_max_burst() const = 0;
+  virtual AutoIncrement do_auto_increment() const = 0;
 };
 
 /// How a chip frames its register address on SPI.
@@ -152,6 +173,10 @@ class SpiRegisterBus final : public RegisterBus {
  private:
   Status do_read(std::uint8_t reg, ByteSpan out) override;
   Status do_write(std::uint8_t reg, ConstByteSpan data) override;
+  std::size_t do_max_burst() const override { return max_burst_bytes; }
+  AutoIncrement do_auto_increment() const override {
+    return conv_.multi_byte_bit != 0 ? AutoIncrement::st_address_bit : AutoIncrement::by_chip;
+  }
   bool address_ok(std::uint8_t reg) const {
     return (reg & (conv_.read_bit | conv_.multi_byte_bit)) == 0;
   }
@@ -164,8 +189,9 @@ class SpiRegisterBus final : public RegisterBus {
 /// out); a write is one write of [reg, data...].
 class I2cRegisterBus final : public RegisterBus {
  public:
-  /// Largest write burst (data bytes); reads are not limited.
-  static constexpr std::size_t max_write_bytes = 32;
+  /// Largest write burst (data bytes), the same as SpiRegisterBus's so a
+  /// driver's FIFO burst split does not depend on the bus.
+  static constexpr std::size_t max_write_bytes = 64;
 
   /// address_7bit must be a general 7-bit address (0x08..0x77); others make
   /// every transfer fail with invalid_argument.
@@ -178,6 +204,12 @@ class I2cRegisterBus final : public RegisterBus {
  private:
   Status do_read(std::uint8_t reg, ByteSpan out) override;
   Status do_write(std::uint8_t reg, ConstByteSpan data) override;
+  // Reads are not limited by the bus; writes are, by the frame on the stack.
+  // One figure for both keeps the drivers' burst split simple.
+  std::size_t do_max_burst() const override { return max_write_bytes; }
+  AutoIncrement do_auto_increment() const override {
+    return conv_.auto_increment_bit != 0 ? AutoIncrement::st_address_bit : AutoIncrement::by_chip;
+  }
   bool address_ok(std::uint8_t reg) const {
     return valid_address(address_) && (reg & conv_.auto_increment_bit) == 0;
   }
