@@ -27,7 +27,7 @@ using sora::sim_io::IntegratorKind;
 using sora::sim_io::PlotPoint;
 using sora::sim_io::QuantizerPath;
 using sora::sim_io::Quatd;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::ReplayConfig;
 using sora::sim_io::ReplayHooks;
 using sora::sim_io::ReplayReport;
@@ -108,7 +108,7 @@ TEST(ResampledSourceGaps, HoldInventsNoSampleInsideAGap) {
     ResampledSource rs(list, 1000.0, GapPolicy::hold);
     std::vector<TraceSample> out;
     TraceSample x;
-    while (rs.next(x) == ReadResult::sample) out.push_back(x);
+    while (rs.next(x) == TraceRead::sample) out.push_back(x);
     ASSERT_EQ(out.size(), 5u);
     EXPECT_EQ(out[3].t_s, 5.0);
     EXPECT_TRUE(out[3].after_gap);
@@ -121,7 +121,7 @@ TEST(ResampledSourceGaps, HoldInventsNoSampleInsideAGap) {
     ResampledSource rs(list, 1000.0, GapPolicy::interpolate);
     std::uint64_t n = 0;
     TraceSample x;
-    while (rs.next(x) == ReadResult::sample) ++n;
+    while (rs.next(x) == TraceRead::sample) ++n;
     EXPECT_EQ(n, 5002u) << "0 .. 5.001 s at 1 kHz";
   }
 }
@@ -130,8 +130,8 @@ TEST(ResampledSourceLimits, SampleCapIsAnErrorWithItsLocation) {
   ListSource list({at(0.0, {}), at(1.0, {})}, false);
   ResampledSource rs(list, 1000.0, GapPolicy::hold, 10);
   TraceSample x;
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(rs.next(x), ReadResult::sample) << i;
-  ASSERT_EQ(rs.next(x), ReadResult::error);
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(rs.next(x), TraceRead::sample) << i;
+  ASSERT_EQ(rs.next(x), TraceRead::error);
   EXPECT_NE(rs.error().message.find("more than 10 samples"), std::string::npos)
       << rs.error().to_string();
   EXPECT_EQ(rs.error().file, "list.csv");
@@ -139,9 +139,9 @@ TEST(ResampledSourceLimits, SampleCapIsAnErrorWithItsLocation) {
   ListSource exact({at(0.0, {}), at(0.009, {})}, false);
   ResampledSource capped(exact, 1000.0, GapPolicy::hold, 10);
   std::uint64_t n = 0;
-  ReadResult res;
-  while ((res = capped.next(x)) == ReadResult::sample) ++n;
-  EXPECT_EQ(res, ReadResult::end_of_trace) << capped.error().to_string();
+  TraceRead res;
+  while ((res = capped.next(x)) == TraceRead::sample) ++n;
+  EXPECT_EQ(res, TraceRead::end_of_trace) << capped.error().to_string();
   EXPECT_EQ(n, 10u);
 }
 
@@ -151,8 +151,8 @@ TEST(ResampledSourceLimits, TimeThatNoLongerAdvancesIsAnError) {
   ListSource list({at(1e17, {}), at(1e17 + 64.0, {})}, false);
   ResampledSource rs(list, 1000.0);
   TraceSample x;
-  ASSERT_EQ(rs.next(x), ReadResult::sample);
-  ASSERT_EQ(rs.next(x), ReadResult::error);
+  ASSERT_EQ(rs.next(x), TraceRead::sample);
+  ASSERT_EQ(rs.next(x), TraceRead::error);
   EXPECT_NE(rs.error().message.find("no longer advances"), std::string::npos)
       << rs.error().to_string();
 }

@@ -29,7 +29,7 @@ using sora::sim_io::PlotPoint;
 using sora::sim_io::PlotSeries;
 using sora::sim_io::QuantizerPath;
 using sora::sim_io::Quatd;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::ReplayConfig;
 using sora::sim_io::ReplayHooks;
 using sora::sim_io::ReplayReport;
@@ -278,7 +278,7 @@ TEST(ResampledSource, InterpolatesRateAndTruth) {
   ResampledSource rs(list, 10.0);  // t = 1.0, 1.1, ..., 1.9: by index from the first sample
   std::vector<TraceSample> out;
   TraceSample s;
-  while (rs.next(s) == ReadResult::sample) out.push_back(s);
+  while (rs.next(s) == TraceRead::sample) out.push_back(s);
   ASSERT_EQ(out.size(), 10u);
   for (std::size_t n = 0; n < out.size(); ++n) {
     EXPECT_NEAR(out[n].t_s, 1.0 + 0.1 * static_cast<double>(n), 1e-12) << n;
@@ -330,8 +330,8 @@ TEST(Outputs, GeneratedTraceReadsBackBitExact) {
   ASSERT_EQ(reader.open(path), Status::ok) << reader.error().to_string();
   TraceSample a, b;
   std::uint64_t n = 0;
-  while (reader.next(a) == ReadResult::sample) {
-    ASSERT_EQ(again.next(b), ReadResult::sample);
+  while (reader.next(a) == TraceRead::sample) {
+    ASSERT_EQ(again.next(b), TraceRead::sample);
     ASSERT_EQ(a.t_s, b.t_s) << n;
     ASSERT_EQ(a.rate_rad_s, b.rate_rad_s) << n;
     ASSERT_TRUE(a.has_truth);

@@ -49,10 +49,10 @@ class ListSource final : public TraceSource {
  public:
   explicit ListSource(std::vector<TraceSample> s, bool truth = true)
       : s_(std::move(s)), truth_(truth) {}
-  ReadResult next(TraceSample& out) override {
-    if (i_ >= s_.size()) return ReadResult::end_of_trace;
+  TraceRead next(TraceSample& out) override {
+    if (i_ >= s_.size()) return TraceRead::end_of_trace;
     out = s_[i_++];
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
   const TraceError& error() const override { return e_; }
   bool has_truth_columns() const override { return truth_; }

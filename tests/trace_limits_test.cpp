@@ -22,7 +22,7 @@ namespace {
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
 using sora::sim_io::Quatd;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::RepeatedTimePolicy;
 using sora::sim_io::SpacingStats;
 using sora::sim_io::TraceFormat;
@@ -31,17 +31,17 @@ using sora::sim_io::TraceSample;
 using sora::sim_io::test::temp_path;
 using sora::sim_io::test::write_fixture;
 
-ReadResult read_all(TraceReader& r, std::vector<TraceSample>& out) {
+TraceRead read_all(TraceReader& r, std::vector<TraceSample>& out) {
   TraceSample s;
   while (true) {
-    const ReadResult res = r.next(s);
-    if (res != ReadResult::sample) return res;
+    const TraceRead res = r.next(s);
+    if (res != TraceRead::sample) return res;
     out.push_back(s);
   }
 }
 
 // Reads `text` from memory to its end; returns the final result.
-ReadResult read_text(const std::string& text, std::vector<TraceSample>& out, TraceReader& r,
+TraceRead read_text(const std::string& text, std::vector<TraceSample>& out, TraceReader& r,
                      RepeatedTimePolicy repeated = RepeatedTimePolicy::error) {
   EXPECT_EQ(r.open_buffer(text, "mem.csv", TraceFormat::auto_detect, DuplicatePolicy::drop,
                           repeated),
@@ -55,9 +55,9 @@ TEST(TraceReaderBuffer, ReadsTheSameAsTheFile) {
   TraceReader file;
   ASSERT_EQ(file.open(write_fixture("t.csv", text)), Status::ok);
   std::vector<TraceSample> a, b;
-  ASSERT_EQ(read_all(file, a), ReadResult::end_of_trace);
+  ASSERT_EQ(read_all(file, a), TraceRead::end_of_trace);
   TraceReader mem;
-  ASSERT_EQ(read_text(text, b, mem), ReadResult::end_of_trace);
+  ASSERT_EQ(read_text(text, b, mem), TraceRead::end_of_trace);
   ASSERT_EQ(a.size(), 2u);
   ASSERT_EQ(b.size(), 2u);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -74,7 +74,7 @@ TEST(TraceReaderLimits, TimeSpanThatIsNotAFiniteDoubleIsAnError) {
   // reach the resampler as an infinite dt and loop for ever.
   std::vector<TraceSample> s;
   TraceReader r;
-  ASSERT_EQ(read_text("t_s,gx,gy,gz\n-1.7e308,0,0,0\n1.7e308,0,0,0\n", s, r), ReadResult::error);
+  ASSERT_EQ(read_text("t_s,gx,gy,gz\n-1.7e308,0,0,0\n1.7e308,0,0,0\n", s, r), TraceRead::error);
   EXPECT_EQ(r.error().line, 3u);
   EXPECT_EQ(r.error().column, 1u);
   EXPECT_NE(r.error().message.find("not a finite number"), std::string::npos);
@@ -89,7 +89,7 @@ TEST(TraceReaderLimits, NanosecondStampsAcrossTheWholeInt64Range) {
   TraceReader r;
   ASSERT_EQ(read_text("t_ns,gx,gy,gz\n-9200000000000000000,0,0,0\n9200000000000000000,0,0,0\n",
                       s, r),
-            ReadResult::end_of_trace)
+            TraceRead::end_of_trace)
       << r.error().to_string();
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[1].t_s, 1.84e10);
@@ -100,7 +100,7 @@ TEST(TraceReaderLimits, NulByteIsAnErrorAtItsField) {
   std::vector<TraceSample> s;
   TraceReader r;
   const std::string text = std::string("t_s,gx,gy,gz\n0,0,0,0\n0.001,0,0") + '\0' + "5,0\n";
-  ASSERT_EQ(read_text(text, s, r), ReadResult::error);
+  ASSERT_EQ(read_text(text, s, r), TraceRead::error);
   EXPECT_EQ(r.error().line, 3u);
   EXPECT_EQ(r.error().column, 3u);
   EXPECT_NE(r.error().message.find("NUL byte"), std::string::npos);
@@ -111,7 +111,7 @@ TEST(TraceReaderLimits, AHugeFieldIsCutInTheMessage) {
   TraceReader r;
   const std::string field(10'000'000, '7');
   ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,0,0,0\n0.001," + field + "x,0,0\n", s, r),
-            ReadResult::error);
+            TraceRead::error);
   EXPECT_EQ(r.error().column, 2u);
   // 32 characters of the field, its length, and the words around them.
   EXPECT_LT(r.error().message.size(), 120u) << r.error().message.substr(0, 200);
@@ -135,7 +135,7 @@ TEST(TraceReaderLimits, DirectoriesAndPipesSayWhatTheyAre) {
 TEST(TraceReaderLimits, EmptyLineInsideTheDataHasLineAndColumn) {
   std::vector<TraceSample> s;
   TraceReader r;
-  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,0,0,0\n\n0.1,0,0,0\n", s, r), ReadResult::error);
+  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,0,0,0\n\n0.1,0,0,0\n", s, r), TraceRead::error);
   EXPECT_EQ(r.error().to_string(), "mem.csv:3:1: empty line inside the data");
 }
 
@@ -158,7 +158,7 @@ std::string repeated_time_trace() {
 TEST(TraceReaderRepeatedTime, IsAnErrorThatNamesTheRemedy) {
   std::vector<TraceSample> s;
   TraceReader r;
-  ASSERT_EQ(read_text(repeated_time_trace(), s, r), ReadResult::error);
+  ASSERT_EQ(read_text(repeated_time_trace(), s, r), TraceRead::error);
   EXPECT_EQ(r.error().line, 4u);
   EXPECT_NE(r.error().message.find("--repeated-time first|last|average"), std::string::npos);
 }
@@ -178,7 +178,7 @@ TEST(TraceReaderRepeatedTime, KeepFirstLastOrAverage) {
   for (const Case& c : cases) {
     std::vector<TraceSample> s;
     TraceReader r;
-    ASSERT_EQ(read_text(repeated_time_trace(), s, r, c.policy), ReadResult::end_of_trace)
+    ASSERT_EQ(read_text(repeated_time_trace(), s, r, c.policy), TraceRead::end_of_trace)
         << to_string(c.policy) << ": " << r.error().to_string();
     ASSERT_EQ(s.size(), 3u) << to_string(c.policy);
     EXPECT_EQ(r.stats().repeated_times, 1u);
@@ -241,7 +241,7 @@ TEST(TraceReaderGaps, StepsAboveTheThresholdAreMarkedAndCounted) {
             Status::ok);
   r.set_gap_threshold_s(0.01);
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace);
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace);
   ASSERT_EQ(s.size(), 5u);
   for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(s[i].after_gap, i == 3) << i;
   EXPECT_EQ(r.stats().gaps, 1u);
@@ -253,7 +253,7 @@ TEST(TraceReaderGaps, StepsAboveTheThresholdAreMarkedAndCounted) {
 TEST(TraceReaderStats, PeakRateComponent) {
   std::vector<TraceSample> s;
   TraceReader r;
-  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,1,-2000,3\n0.001,0,0,0\n", s, r), ReadResult::end_of_trace);
+  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,1,-2000,3\n0.001,0,0,0\n", s, r), TraceRead::end_of_trace);
   EXPECT_EQ(r.stats().max_abs_rate_rad_s, 2000.0);
 }
 

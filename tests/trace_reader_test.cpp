@@ -14,7 +14,7 @@ namespace {
 
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceError;
 using sora::sim_io::TraceFormat;
 using sora::sim_io::TraceReader;
@@ -24,11 +24,11 @@ using sora::sim_io::test::write_fixture;
 const double kDeg = std::acos(-1.0) / 180.0;
 
 // Reads every sample; returns the result that ended the stream.
-ReadResult read_all(TraceReader& r, std::vector<TraceSample>& out) {
+TraceRead read_all(TraceReader& r, std::vector<TraceSample>& out) {
   TraceSample s;
   while (true) {
-    const ReadResult res = r.next(s);
-    if (res != ReadResult::sample) return res;
+    const TraceRead res = r.next(s);
+    if (res != TraceRead::sample) return res;
     out.push_back(s);
   }
 }
@@ -42,14 +42,14 @@ void expect_row_error(const std::string& text, std::uint64_t line, std::uint32_t
   TraceReader r;
   ASSERT_EQ(r.open(path, format, dup), Status::ok) << r.error().to_string();
   std::vector<TraceSample> samples;
-  ASSERT_EQ(read_all(r, samples), ReadResult::error) << "expected an error in:\n" << text;
+  ASSERT_EQ(read_all(r, samples), TraceRead::error) << "expected an error in:\n" << text;
   const TraceError& e = r.error();
   EXPECT_EQ(e.file, path);
   EXPECT_EQ(e.line, line) << e.to_string();
   EXPECT_EQ(e.column, column) << e.to_string();
   EXPECT_NE(e.message.find(fragment), std::string::npos) << e.to_string();
   TraceSample s;
-  EXPECT_EQ(r.next(s), ReadResult::error) << "an error stops the stream for good";
+  EXPECT_EQ(r.next(s), TraceRead::error) << "an error stops the stream for good";
 }
 
 void expect_header_error(const std::string& text, std::uint32_t column, const std::string& fragment,
@@ -77,7 +77,7 @@ TEST(TraceReaderCsv, ReadsSecondsRadPerSecondAndTruth) {
   EXPECT_EQ(r.format(), TraceFormat::csv);
   EXPECT_TRUE(r.has_truth_columns());
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace) << r.error().to_string();
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace) << r.error().to_string();
   ASSERT_EQ(s.size(), 3u);
   EXPECT_EQ(r.start_time_s(), 10.0);
   EXPECT_EQ(s[0].t_s, 0.0);
@@ -109,7 +109,7 @@ TEST(TraceReaderCsv, TimeUnitsAndColumnOrder) {
     TraceReader r;
     ASSERT_EQ(r.open(path), Status::ok) << c.name << ": " << r.error().to_string();
     std::vector<TraceSample> s;
-    ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace) << c.name << ": " << r.error().to_string();
+    ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace) << c.name << ": " << r.error().to_string();
     ASSERT_EQ(s.size(), 2u);
     EXPECT_NEAR(s[1].t_s, c.dt_s, 1e-15) << c.name;
     EXPECT_EQ(s[1].rate_rad_s.x, 6.0) << c.name;
@@ -124,7 +124,7 @@ TEST(TraceReaderCsv, RatesInDegreesPerSecond) {
   TraceReader r;
   ASSERT_EQ(r.open(path), Status::ok) << r.error().to_string();
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace);
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace);
   EXPECT_DOUBLE_EQ(s[0].rate_rad_s.x, 90 * kDeg);
   EXPECT_DOUBLE_EQ(s[0].rate_rad_s.y, -180 * kDeg);
   EXPECT_DOUBLE_EQ(s[0].rate_rad_s.z, 45 * kDeg);
@@ -145,7 +145,7 @@ TEST(TraceReaderEuroc, ReadsIntegerNanosecondsWithoutLosingPrecision) {
   ASSERT_EQ(r.open(path), Status::ok) << r.error().to_string();
   EXPECT_EQ(r.format(), TraceFormat::euroc);
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace) << r.error().to_string();
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace) << r.error().to_string();
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[1].t_s, 5000192e-9);
   EXPECT_NEAR(r.start_time_s(), 1403636579.758555392, 1e-6);
@@ -163,7 +163,7 @@ TEST(TraceReaderXio, ReadsDegreesPerSecondAndIgnoresOtherSensors) {
   ASSERT_EQ(r.open(path), Status::ok) << r.error().to_string();
   EXPECT_EQ(r.format(), TraceFormat::xio);
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace);
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_DOUBLE_EQ(s[1].rate_rad_s.y, -0.7108852 * kDeg);
   EXPECT_EQ(s[1].t_s, 0.007531643);
@@ -283,7 +283,7 @@ TEST(TraceReaderDuplicates, IdenticalRowsAreDroppedAndCounted) {
   TraceReader r;
   ASSERT_EQ(r.open(path), Status::ok);
   std::vector<TraceSample> s;
-  ASSERT_EQ(read_all(r, s), ReadResult::end_of_trace) << r.error().to_string();
+  ASSERT_EQ(read_all(r, s), TraceRead::end_of_trace) << r.error().to_string();
   ASSERT_EQ(s.size(), 3u);
   EXPECT_EQ(r.stats().data_rows, 5u);
   EXPECT_EQ(r.stats().duplicate_rows, 2u);
@@ -304,7 +304,7 @@ TEST(TraceReader, CrlfByteOrderMarkAndTrailingBlankLines) {
   TraceReader r;
   ASSERT_EQ(r.open(path), Status::ok) << r.error().to_string();
   std::vector<TraceSample> s;
-  EXPECT_EQ(read_all(r, s), ReadResult::end_of_trace) << r.error().to_string();
+  EXPECT_EQ(read_all(r, s), TraceRead::end_of_trace) << r.error().to_string();
   EXPECT_EQ(s.size(), 2u);
   EXPECT_DOUBLE_EQ(r.progress(), 1.0);
 }
@@ -321,10 +321,10 @@ TEST(TraceReaderShared, XioShortWalkDuplicatesAreCounted) {
   ASSERT_EQ(r.open(path), Status::ok) << r.error().to_string();
   EXPECT_EQ(r.format(), TraceFormat::xio);
   TraceSample s;
-  ReadResult res;
-  while ((res = r.next(s)) == ReadResult::sample) {
+  TraceRead res;
+  while ((res = r.next(s)) == TraceRead::sample) {
   }
-  ASSERT_EQ(res, ReadResult::end_of_trace) << r.error().to_string();
+  ASSERT_EQ(res, TraceRead::end_of_trace) << r.error().to_string();
   EXPECT_EQ(r.stats().duplicate_rows, 205u);
   EXPECT_EQ(r.stats().samples + 205u, r.stats().data_rows);
   EXPECT_GT(r.stats().min_dt_s, 0.0);

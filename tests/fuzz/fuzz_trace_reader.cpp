@@ -37,7 +37,7 @@ namespace {
 
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceFormat;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
@@ -76,7 +76,7 @@ void write_file(const std::string& text) {
 
 struct Outcome {
   bool opened = false;
-  ReadResult last = ReadResult::end_of_trace;
+  TraceRead last = TraceRead::end_of_trace;
   std::vector<TraceSample> samples;
 };
 
@@ -107,19 +107,19 @@ Outcome read_all(const std::string& text, TraceFormat format, DuplicatePolicy du
     // Every sample consumes at least one line after the header.
     SORA_FUZZ_CHECK(++calls <= lines + 1);
     TraceSample sample;
-    const ReadResult r = reader.next(sample);
-    SORA_FUZZ_CHECK(r == ReadResult::sample || r == ReadResult::end_of_trace || r == ReadResult::error);
-    if (r != ReadResult::sample) {
+    const TraceRead r = reader.next(sample);
+    SORA_FUZZ_CHECK(r == TraceRead::sample || r == TraceRead::end_of_trace || r == TraceRead::error);
+    if (r != TraceRead::sample) {
       out.last = r;
-      if (r == ReadResult::error) {
+      if (r == TraceRead::error) {
         SORA_FUZZ_CHECK(!reader.error().message.empty());
         SORA_FUZZ_CHECK(reader.error().line >= 1);
       }
       // A stopped stream stays stopped.
       TraceSample again;
-      const ReadResult r2 = reader.next(again);
-      SORA_FUZZ_CHECK(r2 == r || r2 == ReadResult::end_of_trace || r2 == ReadResult::error);
-      SORA_FUZZ_CHECK(r2 != ReadResult::sample);
+      const TraceRead r2 = reader.next(again);
+      SORA_FUZZ_CHECK(r2 == r || r2 == TraceRead::end_of_trace || r2 == TraceRead::error);
+      SORA_FUZZ_CHECK(r2 != TraceRead::sample);
       break;
     }
     SORA_FUZZ_CHECK(std::isfinite(sample.t_s));
@@ -154,10 +154,10 @@ void check_resampled(const Outcome& direct, TraceFormat format, DuplicatePolicy 
   double previous_t = -1.0;
   for (int i = 0; i < kMaxResampled; ++i) {
     TraceSample s;
-    const ReadResult r = resampled.next(s);
-    if (r != ReadResult::sample) {
+    const TraceRead r = resampled.next(s);
+    if (r != TraceRead::sample) {
       // The resampler stops where its source stops, with the same outcome.
-      if (r == ReadResult::error) SORA_FUZZ_CHECK(direct.last == ReadResult::error);
+      if (r == TraceRead::error) SORA_FUZZ_CHECK(direct.last == TraceRead::error);
       break;
     }
     SORA_FUZZ_CHECK(std::isfinite(s.t_s) && finite3(s.rate_rad_s));
@@ -172,7 +172,7 @@ void check_resampled(const Outcome& direct, TraceFormat format, DuplicatePolicy 
 bool nul_is_text(const Outcome& with_nul, const Outcome& without_nul) {
   const Outcome& a = with_nul;
   const Outcome& b = without_nul;
-  const bool refused = !a.opened || a.last == ReadResult::error;
+  const bool refused = !a.opened || a.last == TraceRead::error;
   if (a.samples.size() > b.samples.size()) return false;
   if (!refused && (a.opened != b.opened || a.last != b.last || a.samples.size() != b.samples.size())) {
     return false;

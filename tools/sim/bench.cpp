@@ -49,10 +49,10 @@ void print_rate(const char* what, std::uint64_t n, double wall_s, double cpu_s) 
 class MemorySource final : public TraceSource {
  public:
   explicit MemorySource(std::vector<TraceSample> samples) : samples_(std::move(samples)) {}
-  ReadResult next(TraceSample& out) override {
-    if (i_ >= samples_.size()) return ReadResult::end_of_trace;
+  TraceRead next(TraceSample& out) override {
+    if (i_ >= samples_.size()) return TraceRead::end_of_trace;
     out = samples_[i_++];
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return true; }
@@ -85,7 +85,7 @@ int bench_memory_chip_path() {
     std::vector<TraceSample> samples;
     samples.reserve(1000000);
     TraceSample s;
-    while (generator.next(s) == ReadResult::sample) samples.push_back(s);
+    while (generator.next(s) == TraceRead::sample) samples.push_back(s);
     for (int lanes = 0; lanes < 2; ++lanes) {
       MemorySource memory(samples);
       std::unique_ptr<ChipGyroPath> gyro = icm_path();
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
     const std::clock_t c0 = std::clock();
     TraceSample s;
     std::uint64_t n = 0;
-    while (reader.next(s) == ReadResult::sample) ++n;
+    while (reader.next(s) == TraceRead::sample) ++n;
     print_rate("reader only", n, seconds_since(t0), cpu_seconds_since(c0));
   }
   const char* names[] = {"fixed", "float", "fixed + float + double"};

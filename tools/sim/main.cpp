@@ -612,12 +612,12 @@ int run_trace(Args a) {
     }
     TraceSample s;
     while (true) {
-      const ReadResult r = scan.next(s);
-      if (r == ReadResult::error) {
+      const TraceRead r = scan.next(s);
+      if (r == TraceRead::error) {
         std::fprintf(stderr, "sora-sim: %s\n", scan.error().to_string().c_str());
         return exit_data;
       }
-      if (r == ReadResult::end_of_trace) break;
+      if (r == TraceRead::end_of_trace) break;
     }
     recorded = scan.stats();
     const double median = recorded.spacing.median_s();

@@ -417,9 +417,9 @@ Status write_trace_csv(TraceSource& source, const std::string& path, std::uint64
   std::fputs(truth ? "t_s,gx,gy,gz,qw,qx,qy,qz\n" : "t_s,gx,gy,gz\n", f);
   TraceSample s;
   while (true) {
-    const ReadResult r = source.next(s);
-    if (r == ReadResult::end_of_trace) break;
-    if (r == ReadResult::error) {
+    const TraceRead r = source.next(s);
+    if (r == TraceRead::end_of_trace) break;
+    if (r == TraceRead::error) {
       why = source.error().to_string();
       return Status::invalid_argument;  // `out` removes the partial file
     }

@@ -88,22 +88,22 @@ std::string QuantizerPath::description() const {
 
 // ---------------------------------------------------------------------------
 
-ReadResult ResampledSource::fail(const std::string& message) {
+TraceRead ResampledSource::fail(const std::string& message) {
   error_ = source_.where();
   error_.message = message;
   ended_ = true;
-  return ReadResult::error;
+  return TraceRead::error;
 }
 
-ReadResult ResampledSource::next(TraceSample& out) {
-  if (ended_) return ReadResult::end_of_trace;
+TraceRead ResampledSource::next(TraceSample& out) {
+  if (ended_) return TraceRead::end_of_trace;
   if (!(odr_hz_ > 0.0) || !std::isfinite(odr_hz_)) {
     error_ = {"", 0, 0, "output data rate must be finite and > 0"};
-    return ReadResult::error;
+    return TraceRead::error;
   }
   auto pull = [&](TraceSample& s) {
-    const ReadResult r = source_.next(s);
-    if (r == ReadResult::error) error_ = source_.error();
+    const TraceRead r = source_.next(s);
+    if (r == TraceRead::error) error_ = source_.error();
     return r;
   };
   // Checked where a sample is about to be returned, so that a stream of
@@ -118,29 +118,29 @@ ReadResult ResampledSource::next(TraceSample& out) {
   };
   if (!started_) {
     started_ = true;
-    ReadResult r = pull(a_);
-    if (r != ReadResult::sample) {
+    TraceRead r = pull(a_);
+    if (r != TraceRead::sample) {
       ended_ = true;
       return r;
     }
     t0_ = a_.t_s;
     r = pull(b_);
-    if (r == ReadResult::error) return r;
-    if (r == ReadResult::end_of_trace) {
+    if (r == TraceRead::error) return r;
+    if (r == TraceRead::end_of_trace) {
       ended_ = true;  // a single sample: it is its own resampling
       if (over_cap()) return fail_cap();
       out = a_;
       ++returned_;
-      return ReadResult::sample;
+      return TraceRead::sample;
     }
   }
   // By index from the grid's start, never accumulated.
   double t = t0_ + static_cast<double>(n_) / odr_hz_;
   while (t > b_.t_s) {
     a_ = b_;
-    const ReadResult r = pull(b_);
-    if (r == ReadResult::error) return r;
-    if (r == ReadResult::end_of_trace) {
+    const TraceRead r = pull(b_);
+    if (r == TraceRead::error) return r;
+    if (r == TraceRead::end_of_trace) {
       ended_ = true;
       return r;
     }
@@ -153,7 +153,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
     out = b_;
     last_t_s_ = b_.t_s;
     ++returned_;
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
   if (returned_ != 0 && !(t > last_t_s_)) {
     char buf[160];
@@ -173,7 +173,7 @@ ReadResult ResampledSource::next(TraceSample& out) {
   last_t_s_ = t;
   ++n_;
   ++returned_;
-  return ReadResult::sample;
+  return TraceRead::sample;
 }
 
 std::string ResampledSource::description() const {
@@ -207,12 +207,12 @@ Status estimate_rest_bias(TraceSource& source, GyroPath& gyro, double rest_s,
   const double k = gyro.rad_s_per_lsb();
   TraceSample s;
   while (true) {
-    const ReadResult r = source.next(s);
-    if (r == ReadResult::error) {
+    const TraceRead r = source.next(s);
+    if (r == TraceRead::error) {
       error = source.error();
       return Status::invalid_argument;
     }
-    if (r == ReadResult::end_of_trace) break;
+    if (r == TraceRead::end_of_trace) break;
     GyroReading reading;
     const Status st = gyro.read(s, reading);
     if (st != Status::ok && st != Status::data_loss) {
@@ -394,12 +394,12 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
   };
 
   while (true) {
-    const ReadResult r = source.next(s);
-    if (r == ReadResult::error) {
+    const TraceRead r = source.next(s);
+    if (r == TraceRead::error) {
       report.error = source.error();
       return Status::invalid_argument;
     }
-    if (r == ReadResult::end_of_trace) break;
+    if (r == TraceRead::end_of_trace) break;
     ++report.samples;
     if (hooks.on_progress && hooks.progress_every != 0 &&
         report.samples % hooks.progress_every == 0) {

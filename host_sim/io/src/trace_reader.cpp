@@ -270,10 +270,10 @@ Status TraceReader::fail_header(std::uint32_t column, const std::string& message
   return Status::invalid_argument;
 }
 
-ReadResult TraceReader::fail_row(std::uint32_t column, const std::string& message) {
+TraceRead TraceReader::fail_row(std::uint32_t column, const std::string& message) {
   error_ = {path_, line_no_, column, message};
   failed_ = true;
-  return ReadResult::error;
+  return TraceRead::error;
 }
 
 Status TraceReader::open(const std::string& path, TraceFormat format, DuplicatePolicy duplicates,
@@ -439,10 +439,10 @@ Status TraceReader::parse_header(const std::string& line) {
   return Status::ok;
 }
 
-ReadResult TraceReader::read_row(TraceSample& row) {
+TraceRead TraceReader::read_row(TraceSample& row) {
   std::uint64_t blank_line = 0;
   while (true) {
-    if (!std::getline(*in_, line_)) return ReadResult::end_of_trace;
+    if (!std::getline(*in_, line_)) return TraceRead::end_of_trace;
     ++line_no_;
     bytes_read_ += line_.size() + 1;
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
@@ -468,14 +468,14 @@ ReadResult TraceReader::read_row(TraceSample& row) {
       ++stats_.duplicate_rows;
       continue;
     }
-    const ReadResult r = parse_row(row);
-    if (r == ReadResult::sample) previous_line_.swap(line_);
+    const TraceRead r = parse_row(row);
+    if (r == TraceRead::sample) previous_line_.swap(line_);
     return r;
   }
 }
 
-ReadResult TraceReader::next(TraceSample& out) {
-  if (failed_) return ReadResult::error;
+TraceRead TraceReader::next(TraceSample& out) {
+  if (failed_) return TraceRead::error;
   if (!in_) return fail_row(0, "trace not opened");
   const bool lookahead =
       repeated_ == RepeatedTimePolicy::keep_last || repeated_ == RepeatedTimePolicy::average;
@@ -485,19 +485,19 @@ ReadResult TraceReader::next(TraceSample& out) {
   const bool direct = repeated_ == RepeatedTimePolicy::error;
   TraceSample& row = direct ? out : row_;
   while (true) {
-    const ReadResult r = read_row(row);
-    if (r == ReadResult::error) return r;
-    if (r == ReadResult::end_of_trace) {
+    const TraceRead r = read_row(row);
+    if (r == TraceRead::error) return r;
+    if (r == TraceRead::end_of_trace) {
       if (have_pending_) {
         have_pending_ = false;
         emit(out);
-        return ReadResult::sample;
+        return TraceRead::sample;
       }
       if (stats_.samples == 0) {
         line_no_ = 2;  // where the first row should have been
         return fail_row(0, "no data: the trace has a header and no rows");
       }
-      return ReadResult::end_of_trace;
+      return TraceRead::end_of_trace;
     }
     const auto time_column = static_cast<std::uint32_t>(time_col_ + 1);
     if (stats_.samples != 0) {
@@ -523,7 +523,7 @@ ReadResult TraceReader::next(TraceSample& out) {
     if (!lookahead) {
       if (!direct) out = row;
       count_returned(out, line_no_);
-      return ReadResult::sample;
+      return TraceRead::sample;
     }
     const bool had = have_pending_;
     if (had) emit(out);  // the previous time is complete: no more rows for it
@@ -535,7 +535,7 @@ ReadResult TraceReader::next(TraceSample& out) {
     truth_sum_ = row.has_truth ? row.truth : Quatd{0.0, 0.0, 0.0, 0.0};
     have_pending_ = true;
     if (!had) continue;
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
 }
 
@@ -620,7 +620,7 @@ void TraceReader::count_returned(const TraceSample& s, std::uint64_t line) {
   returned_line_ = line;
 }
 
-ReadResult TraceReader::parse_row(TraceSample& out) {
+TraceRead TraceReader::parse_row(TraceSample& out) {
   std::size_t count = 0;
   split(line_, fields_, count);
   if (count != columns_) {
@@ -720,7 +720,7 @@ ReadResult TraceReader::parse_row(TraceSample& out) {
   out.has_truth = has_truth;
   out.truth = has_truth ? truth : Quatd::identity();
   out.after_gap = false;
-  return ReadResult::sample;
+  return TraceRead::sample;
 }
 
 double TraceReader::progress() const {

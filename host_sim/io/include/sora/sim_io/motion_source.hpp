@@ -24,8 +24,8 @@ class MotionSource final : public TraceSource {
         truth_(stream_.initial_attitude()),
         label_(std::move(label)) {}
 
-  ReadResult next(TraceSample& out) override {
-    if (k_ >= samples_) return ReadResult::end_of_trace;
+  TraceRead next(TraceSample& out) override {
+    if (k_ >= samples_) return TraceRead::end_of_trace;
     const sim::MotionStep step = stream_.next();
     out.t_s = step.t_s;
     out.rate_rad_s = step.rate_rad_s;
@@ -33,7 +33,7 @@ class MotionSource final : public TraceSource {
     out.truth = truth_;
     truth_ = step.attitude_end;
     ++k_;
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return true; }

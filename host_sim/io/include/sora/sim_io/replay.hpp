@@ -139,7 +139,7 @@ class ResampledSource final : public TraceSource {
                   std::uint64_t max_samples = default_max_samples)
       : source_(source), odr_hz_(odr_hz), gaps_(gaps), max_samples_(max_samples) {}
 
-  ReadResult next(TraceSample& out) override;
+  TraceRead next(TraceSample& out) override;
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return source_.has_truth_columns(); }
   double start_time_s() const override { return source_.start_time_s(); }
@@ -148,7 +148,7 @@ class ResampledSource final : public TraceSource {
   std::string description() const override;
 
  private:
-  ReadResult fail(const std::string& message);
+  TraceRead fail(const std::string& message);
 
   TraceSource& source_;
   double odr_hz_;

@@ -44,7 +44,7 @@ struct TraceError {
   std::string to_string() const;
 };
 
-enum class [[nodiscard]] ReadResult : std::uint8_t{
+enum class [[nodiscard]] TraceRead : std::uint8_t{
     sample,        ///< the out-parameter holds the next sample
     end_of_trace,  ///< no more samples (the out-parameter is unchanged)
     error,         ///< malformed input: error() says where; the stream stops
@@ -55,8 +55,8 @@ enum class [[nodiscard]] ReadResult : std::uint8_t{
 class TraceSource {
  public:
   virtual ~TraceSource() = default;
-  virtual ReadResult next(TraceSample& out) = 0;
-  /// The error of the last next() that returned ReadResult::error.
+  virtual TraceRead next(TraceSample& out) = 0;
+  /// The error of the last next() that returned TraceRead::error.
   virtual const TraceError& error() const = 0;
   /// True when the source carries truth columns (individual samples may still
   /// lack truth: has_truth == false marks a gap).

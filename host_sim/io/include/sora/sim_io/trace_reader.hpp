@@ -131,7 +131,7 @@ class TraceReader final : public TraceSource {
   /// before the first next().
   void set_gap_threshold_s(double threshold_s) { gap_threshold_s_ = threshold_s; }
 
-  ReadResult next(TraceSample& out) override;
+  TraceRead next(TraceSample& out) override;
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return truth_col_[0] >= 0; }
   double start_time_s() const override { return start_time_s_; }
@@ -150,11 +150,11 @@ class TraceReader final : public TraceSource {
   enum class TimeUnit : std::uint8_t { s, ms, us, ns };
 
   Status fail_header(std::uint32_t column, const std::string& message);
-  ReadResult fail_row(std::uint32_t column, const std::string& message);
+  TraceRead fail_row(std::uint32_t column, const std::string& message);
   Status start(TraceFormat format, DuplicatePolicy duplicates, RepeatedTimePolicy repeated);
   Status parse_header(const std::string& line);
-  ReadResult read_row(TraceSample& row);
-  ReadResult parse_row(TraceSample& out);
+  TraceRead read_row(TraceSample& row);
+  TraceRead parse_row(TraceSample& out);
   void accept(TraceSample& row);
   void merge(const TraceSample& row);
   void emit(TraceSample& out);
