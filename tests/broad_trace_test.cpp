@@ -164,7 +164,10 @@ using sora::sim_io::ChipKind;
 using sora::sim_io::ChipPathConfig;
 using sora::sim_io::ResampledSource;
 
-ReplayReport replay_through(const BroadCase& c, sora::sim_io::GyroPath& gyro, double odr_hz) {
+// Gyro: a GyroPath (the bare-quantiser path: its counts straight into the
+// integrators) or a ChipGyroPath (the firmware path: GyroPipeline lanes).
+template <typename Gyro>
+ReplayReport replay_through(const BroadCase& c, Gyro& gyro, double odr_hz) {
   TraceReader reader;
   ReplayReport r;
   EXPECT_EQ(reader.open(trace_path(c)), Status::ok) << reader.error().to_string();
@@ -201,13 +204,14 @@ TEST(BroadTraceChip, BothTrialsThroughTheDefaultMockedChipReproduceTheReferenceE
     const std::unique_ptr<ChipGyroPath> path = chip_path(ChipKind::icm42688, 2000.0);
     ASSERT_TRUE(path);
     const ReplayReport r = replay_through(*c, *path, path->odr_hz());
-    EXPECT_EQ(path->stats().samples_read, r.samples - r.skipped_before_start)
-        << "one chip sample per resampled row from the start";
-    EXPECT_EQ(path->stats().samples_lost, 0u);
+    ASSERT_TRUE(r.firmware_path);
     for (const auto& lane : r.lanes) {
       if (!lane.active) continue;
       SCOPED_TRACE(to_string(lane.kind));
-      EXPECT_EQ(lane.failed_updates, 0u);
+      // One chip sample per resampled row from the start, all but the last
+      // (it has no interval) integrated by the lane's pipeline.
+      EXPECT_EQ(lane.pipeline.integrated, r.samples - r.skipped_before_start - 1);
+      EXPECT_EQ(lane.pipeline.skipped + lane.pipeline.lost, 0u);
       EXPECT_NEAR(lane.vs_truth.final_rad() * kRadToDeg, c->final_deg, kChipReferenceTolDeg);
       EXPECT_NEAR(lane.vs_truth.max_rad() * kRadToDeg, c->max_deg, kChipReferenceTolDeg);
       EXPECT_NEAR(lane.vs_truth.rms_rad() * kRadToDeg, c->rms_deg, kChipReferenceTolDeg);
@@ -218,8 +222,10 @@ TEST(BroadTraceChip, BothTrialsThroughTheDefaultMockedChipReproduceTheReferenceE
 }
 
 // Every chip gives exactly the counts of an ideal 16-bit quantiser at its
-// own sensitivity and ODR: the same replay through QuantizerPath ends on the
-// same attitudes, bit for bit. (Their errors against truth differ from the
+// own sensitivity and ODR: the same bare-quantiser replay over the chip's
+// counts (the chip path passed as a GyroPath: its driver's reads, no
+// pipeline) and through QuantizerPath ends on the same attitudes, bit for
+// bit. (Their errors against truth differ from the
 // README's by up to 0.33 deg for the 57.1 LSB/(deg/s) ST parts at 800 /
 // 833 Hz: re-quantising the recording's own 0.061 deg/s steps at 0.0175
 // deg/s biases the rounding; the same happens without any chip, with
@@ -233,8 +239,10 @@ TEST(BroadTraceChip, EveryChipMatchesAnIdealQuantiserAtItsOwnScaleAndRate) {
     ASSERT_TRUE(path);
     const double sensitivity = 1.0 / (path->rad_s_per_lsb() * kRadToDeg);
     QuantizerPath ideal(sensitivity);
-    const ReplayReport a = replay_through(k05, *path, path->odr_hz());
+    const ReplayReport a =
+        replay_through(k05, static_cast<sora::sim_io::GyroPath&>(*path), path->odr_hz());
     const ReplayReport b = replay_through(k05, ideal, path->odr_hz());
+    ASSERT_FALSE(a.firmware_path);
     ASSERT_EQ(a.steps, b.steps);
     EXPECT_EQ(a.lane(IntegratorKind::fixed).final_attitude, b.lane(IntegratorKind::fixed).final_attitude);
     EXPECT_EQ(a.lane(IntegratorKind::float32).final_attitude,

@@ -121,6 +121,33 @@ expect_run(2 "ODR 400 Hz is not one the chip has" run --trace "${WORK_DIR}/spin.
 expect_run(2 "no SPI" run --trace "${WORK_DIR}/spin.csv" --chip mpu6050 --bus spi)
 expect_run(2 "--sensitivity needs --chip none" run --trace "${WORK_DIR}/spin.csv" --sensitivity 100)
 expect_run(2 "need a chip" run --trace "${WORK_DIR}/spin.csv" --chip none --bus i2c)
+# Which path ran is in the summary. The default (a chip) is the firmware
+# path: every lane a GyroPipeline, whose counters the summary prints; --bias
+# goes to the pipeline's calibration, and stays on that path.
+expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" --start-from-truth --bias 0.001,-0.002,0.0005)
+if(NOT last_out MATCHES "path:  firmware: per lane sora::port::GyroPipeline \\(driver -> calibration -> integrator\\), poll\\(timestamp_ns\\)"
+   OR NOT last_out MATCHES "pipeline fixed  integrated 1000, skipped 0, lost 0, clipped 0, odr_dt_fallback 0"
+   OR NOT last_out MATCHES "pipeline float  integrated 1000, skipped 0, lost 0, clipped 0, odr_dt_fallback 0"
+   OR NOT last_out MATCHES "GyroPipeline\n")
+  message(FATAL_ERROR "the firmware path or its pipeline counters are not in the summary:\n${last_out}")
+endif()
+expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" --poll odr)
+if(NOT last_out MATCHES "poll\\(\\) at the driver's ODR dt")
+  message(FATAL_ERROR "--poll odr not reported:\n${last_out}")
+endif()
+# The bare-quantiser path, by its name or as --chip none: no pipeline.
+foreach(args "--path;quantizer" "--chip;none")
+  expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" ${args} --bias 0.001,-0.002,0.0005)
+  if(NOT last_out MATCHES "path:  bare quantiser: counts straight into the integrators"
+     OR last_out MATCHES "pipeline fixed")
+    message(FATAL_ERROR "${args}: not the bare-quantiser path:\n${last_out}")
+  endif()
+endforeach()
+expect_run(2 "--path needs firmware or quantizer" run --trace "${WORK_DIR}/spin.csv" --path chip)
+expect_run(2 "contradicts" run --trace "${WORK_DIR}/spin.csv" --path quantizer --chip lsm6dso)
+expect_run(2 "contradicts" run --trace "${WORK_DIR}/spin.csv" --chip none --path firmware)
+expect_run(2 "--poll needs timed or odr" run --trace "${WORK_DIR}/spin.csv" --poll sometimes)
+expect_run(2 "need a chip" run --trace "${WORK_DIR}/spin.csv" --path quantizer --poll odr)
 expect_run(0 "" run --trace "${WORK_DIR}/spin.csv" --chip-noise-dps 0.1 --chip-bias-dps 0.5,0,0
   --chip-scale-error 0.001,0,0 --chip-lag 2 --seed 9)
 # The varied scenario does not start at rest: the estimate is made, and a warning says so.

@@ -107,9 +107,15 @@ const char* const run_help =
     "  --start-from-truth      start at the first sample with truth, from that truth\n"
     "  --rest-bias SECONDS     remove the mean rate of the first SECONDS (opening rest)\n"
     "  --bias X,Y,Z            remove this bias (rad/s) instead, e.g. from a calibration\n"
+    "  --path firmware|quantizer  firmware (default): every lane is the firmware's\n"
+    "                          GyroPipeline (driver -> calibration -> integrator) over its\n"
+    "                          own mocked chip; quantizer: the bare-quantiser path, 16-bit\n"
+    "                          counts straight into the integrators (no chip, driver or\n"
+    "                          pipeline) at the trace's own rate (= --chip none)\n"
     "  --chip NAME             mocked chip the trace drives: icm42688 (default), lsm6dso,\n"
-    "                          bmi088, mpu6500, mpu6050, l3gd20h; or none (a bare 16-bit\n"
-    "                          quantiser at the trace's own rate)\n"
+    "                          bmi088, mpu6500, mpu6050, l3gd20h; or none (--path quantizer)\n"
+    "  --poll timed|odr        firmware path: GyroPipeline::poll(timestamp_ns) with the\n"
+    "                          virtual clock (default), or poll() at the driver's ODR dt\n"
     "  --bus spi|i2c           the chip's bus (default spi; mpu6050: i2c)\n"
     "  --no-fifo               read data-ready + output registers, not the FIFO\n"
     "  --odr HZ                chip: one of its output data rates (default: nearest 1 kHz);\n"
@@ -237,14 +243,14 @@ struct Checks {
   double lane_target_rad[integrator_kinds] = {-1.0, -1.0, -1.0};
 };
 
-// One summary line about the mocked chip's side of a run.
+// One summary line about the mocked chip's side of a run (the lanes'
+// pipelines count the samples: see the summary's "pipeline" lines).
 std::string chip_note(const ChipPathStats& cs) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "chip: %" PRIu64 " samples read, %" PRIu64 " lost, %" PRIu64
-                " bus transactions; start-up %.1f ms of virtual time",
-                cs.samples_read, cs.samples_lost, cs.bus_transactions,
-                static_cast<double>(cs.startup_ns) * 1e-6);
+                "chip: one per lane, each brought up by its driver (probe, reset, configure: %"
+                PRIu64 " bus transactions, %.1f ms of virtual time)",
+                cs.bus_transactions, static_cast<double>(cs.startup_ns) * 1e-6);
   return buf;
 }
 
@@ -397,6 +403,9 @@ int run_trace(Args a) {
   Checks checks;
   bool force_progress = false;
   bool use_chip = true;
+  bool chip_given = false;
+  bool path_given = false;
+  bool poll_given = false;
   bool bus_given = false;
   bool sensitivity_given = false;
   ChipPathConfig chip;
@@ -451,11 +460,34 @@ int run_trace(Args a) {
       }
     } else if (opt == "--chip") {
       if (!need("a chip name or none")) return exit_usage;
-      use_chip = std::string(v) != "none";
+      const bool none = std::string(v) == "none";
+      if (path_given && use_chip == none) {
+        return usage_error(std::string("--chip ") + v + " contradicts --path");
+      }
+      use_chip = !none;
+      chip_given = !none;
       if (use_chip && !parse_chip_kind(v, chip.chip)) {
         return usage_error(std::string("unknown chip '") + v +
                            "' (icm42688, lsm6dso, bmi088, mpu6500, mpu6050, l3gd20h, none)");
       }
+    } else if (opt == "--path") {
+      if (!need("firmware or quantizer")) return exit_usage;
+      const std::string path = v;
+      if (path != "firmware" && path != "quantizer") {
+        return usage_error("--path needs firmware or quantizer, not '" + path + "'");
+      }
+      const bool firmware = path == "firmware";
+      if ((chip_given && !firmware) || (!use_chip && firmware)) {
+        return usage_error("--path " + path + " contradicts --chip");
+      }
+      use_chip = firmware;
+      path_given = true;
+    } else if (opt == "--poll") {
+      if (!need("timed or odr")) return exit_usage;
+      if (!parse_poll_mode(v, config.poll_mode)) {
+        return usage_error(std::string("--poll needs timed or odr, not '") + v + "'");
+      }
+      poll_given = true;
     } else if (opt == "--bus") {
       if (!need("spi or i2c")) return exit_usage;
       const std::string b = v;
@@ -554,8 +586,10 @@ int run_trace(Args a) {
   if (bias_given && rest_bias_s > 0.0)
     return usage_error("--bias and --rest-bias exclude each other");
   if (use_chip && sensitivity_given) return usage_error("--sensitivity needs --chip none");
-  if (!use_chip && (bus_given || !chip.use_fifo)) {
-    return usage_error("--bus and --no-fifo need a chip (not --chip none)");
+  if (!use_chip && (bus_given || !chip.use_fifo || poll_given)) {
+    return usage_error(
+        "--bus, --no-fifo and --poll need a chip: the firmware path (not --chip none, --path "
+        "quantizer)");
   }
   {
     // Never destroy input: no output may be the trace or another output.
@@ -572,7 +606,9 @@ int run_trace(Args a) {
   // The gyro path: a mocked chip read by the firmware's driver, or the bare
   // quantiser. Built once per pass over the trace (the rest-bias pass gets
   // its own chip, so the measured pass starts from a fresh power-on).
-  auto make_gyro = [&](std::unique_ptr<GyroPath>& out) -> int {
+  // chip_path: the ChipGyroPath behind `out`, null for the quantiser.
+  auto make_gyro = [&](std::unique_ptr<GyroPath>& out, ChipGyroPath*& chip_path) -> int {
+    chip_path = nullptr;
     if (!use_chip) {
       out = std::make_unique<QuantizerPath>(sensitivity);
       return exit_ok;
@@ -586,11 +622,13 @@ int run_trace(Args a) {
       return exit_data;
     }
     odr_hz = path->odr_hz();  // the trace is resampled to the chip's own rate
+    chip_path = path.get();
     out = std::move(path);
     return exit_ok;
   };
   std::unique_ptr<GyroPath> gyro_holder;
-  if (const int code = make_gyro(gyro_holder); code != exit_ok) return code;
+  ChipGyroPath* chip_path = nullptr;
+  if (const int code = make_gyro(gyro_holder, chip_path); code != exit_ok) return code;
   const double full_scale_rad_s = 32768.0 * gyro_holder->rad_s_per_lsb();
   if (bias_given) {
     if (std::string why; check_bias(config.bias_rad_s, gyro_holder->rad_s_per_lsb(), config.run[0],
@@ -674,7 +712,8 @@ int run_trace(Args a) {
     RestBiasEstimator bias(rest_bias_s);
     TraceError error;
     std::unique_ptr<GyroPath> first_gyro;
-    if (const int code = make_gyro(first_gyro); code != exit_ok) return code;
+    ChipGyroPath* first_chip = nullptr;
+    if (const int code = make_gyro(first_gyro, first_chip); code != exit_ok) return code;
     if (estimate_rest_bias(*first.source, *first_gyro, rest_bias_s, bias, error) != Status::ok) {
       if (error.file.empty()) error.file = trace;
       std::fprintf(stderr, "sora-sim: --rest-bias: %s\n", error.to_string().c_str());
@@ -736,7 +775,10 @@ int run_trace(Args a) {
     };
   }
   ReplayReport report;
-  const Status st = run_replay(*pipeline.source, *gyro_holder, config, report, hooks);
+  // The firmware path through the chip's pipelines, or the bare quantiser.
+  const Status st = chip_path != nullptr
+                        ? run_replay(*pipeline.source, *chip_path, config, report, hooks)
+                        : run_replay(*pipeline.source, *gyro_holder, config, report, hooks);
   progress.done();
   if (st != Status::ok) {
     TraceError e = report.error;
@@ -760,10 +802,7 @@ int run_trace(Args a) {
     std::fprintf(stderr, "sora-sim: %s\n", why.c_str());
     return exit_output;
   }
-  if (use_chip) {
-    // gyro_holder is the ChipGyroPath make_gyro built for this pass.
-    notes.push_back("  " + chip_note(static_cast<const ChipGyroPath&>(*gyro_holder).stats()));
-  }
+  if (chip_path != nullptr) notes.push_back("  " + chip_note(chip_path->stats()));
   const TraceStats& stats = pipeline.reader.stats();
   {
     char buf[400];

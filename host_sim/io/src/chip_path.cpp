@@ -2,16 +2,21 @@
 // sora::sim_io — mocked-chip gyro paths: model + firmware bus + driver.
 #include "sora/sim_io/chip_path.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"  // is_clipped_sample: the rails the integrators count
 #include "sora/port/bus.hpp"
+#include "sora/port/calibration.hpp"
 #include "sora/port/drivers/bmi088_gyro.hpp"
 #include "sora/port/drivers/icm42688.hpp"
 #include "sora/port/drivers/l3gd20h.hpp"
 #include "sora/port/drivers/lsm6dso.hpp"
 #include "sora/port/drivers/mpu6xxx.hpp"
+#include "sora/port/pipeline.hpp"
 #include "sora/sim/chip/bmi088_gyro_model.hpp"
 #include "sora/sim/chip/icm42688_model.hpp"
 #include "sora/sim/chip/l3gd20h_model.hpp"
@@ -188,24 +193,32 @@ struct L3g {
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
 
+// One mocked chip as the firmware meets it: the model on its own virtual
+// clock, the firmware's bus to it, the delay the driver waits on, the driver.
 template <typename Chip>
-class ChipPathImpl final : public ChipGyroPath {
- public:
+struct Rig {
   template <typename... ModelArgs>
-  ChipPathImpl(const ChipPathConfig& config, ModelArgs... model_args)
-      : config_(config),
-        model_(clock_, rate_, model_args...),
-        spi_(model_, Chip::spi),
-        i2c_(model_, Chip::i2c_address, Chip::i2c),
-        delay_(clock_),
-        driver_(Chip::make_driver(bus(), delay_)) {
-    model_.set_imperfections(config.imperfections);
+  explicit Rig(const ChipPathConfig& c, ModelArgs... model_args)
+      : config(c),
+        model(clock, rate, model_args...),
+        spi(model, Chip::spi),
+        i2c(model, Chip::i2c_address, Chip::i2c),
+        delay(clock),
+        driver(Chip::make_driver(bus(), delay)) {
+    model.set_imperfections(c.imperfections);
+  }
+  Rig(const Rig&) = delete;
+  Rig& operator=(const Rig&) = delete;
+
+  port::RegisterBus& bus() {
+    return config.bus == BusKind::spi ? static_cast<port::RegisterBus&>(spi) : i2c;
   }
 
+  // Probe, reset and configure through the bus, as firmware starts the chip.
   Status start(std::string& why) {
     typename Chip::Config cfg{};
-    if (!Chip::config(config_, cfg, why)) return Status::invalid_argument;
-    const port::ProbeResult p = driver_.probe();
+    if (!Chip::config(config, cfg, why)) return Status::invalid_argument;
+    const port::ProbeResult p = driver.probe();
     if (p.status != Status::ok) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "probe: expected id 0x%02X, found 0x%02X (%s)", p.expected,
@@ -213,30 +226,106 @@ class ChipPathImpl final : public ChipGyroPath {
       why = buf;
       return p.status;
     }
-    Status s = driver_.reset();
+    Status s = driver.reset();
     if (s != Status::ok) {
       why = std::string("reset: ") + sora::to_string(s);
       return s;
     }
-    s = driver_.configure(cfg);
+    s = driver.configure(cfg);
     if (s != Status::ok) {
       why = std::string("configure: ") + sora::to_string(s);
       return s;
     }
-    startup_ns_ = clock_.now_ns();
+    startup_ns = clock.now_ns();
     return Status::ok;
   }
+
+  // The rate is the chip's input until the next call; the clock moves to the
+  // chip's next tick, where the chip samples it.
+  void sense(const Vec3d& rate_rad_s) {
+    rate.set(rate_rad_s);
+    clock.advance_to_ns(model.sensor().next_tick_ns());
+  }
+
+  ChipPathConfig config;
+  chip::VirtualClock clock;
+  chip::HeldRate rate;
+  typename Chip::Model model;
+  port::SpiRegisterBus spi;
+  port::I2cRegisterBus i2c;
+  chip::VirtualDelay delay;
+  typename Chip::Driver driver;
+  std::uint64_t startup_ns = 0;
+};
+
+// The driver as the pipeline sees it, plus a record of the counts it
+// returned, so that the replay's exact lane integrates exactly what the
+// pipeline read. Forwards every call unchanged.
+template <typename Driver>
+class Tap {
+ public:
+  explicit Tap(Driver& driver) : driver_(driver) {}
+  [[nodiscard]] Status read_available(port::Span<port::GyroSample> out, port::ReadResult& result) {
+    const Status s = driver_.read_available(out, result);
+    for (std::size_t i = 0; i < result.samples && i < out.size(); ++i) {
+      if (seen_ < LanePoll::capacity) {
+        const Vec3<std::int16_t>& raw = out[i].raw;
+        counts_[seen_] = {raw.x, raw.y, raw.z};
+      }
+      ++seen_;
+    }
+    return s;
+  }
+  auto scale() const { return driver_.scale(); }
+  bool configured() const { return driver_.configured(); }
+
+  /// Samples returned since the last take() (may exceed the capacity; only
+  /// the first LanePoll::capacity are recorded), and forgets them.
+  std::size_t take(std::array<sim::RawCounts, LanePoll::capacity>& out) {
+    out = counts_;
+    const std::size_t n = seen_;
+    seen_ = 0;
+    return n;
+  }
+
+ private:
+  Driver& driver_;
+  std::array<sim::RawCounts, LanePoll::capacity> counts_{};
+  std::size_t seen_ = 0;
+};
+
+// One firmware lane: its own chip rig, the driver behind a Tap, the
+// integrator and sora::port::GyroPipeline, the firmware's glue.
+template <typename Chip, typename Integrator>
+struct Lane {
+  explicit Lane(std::unique_ptr<Rig<Chip>> r)
+      : rig(std::move(r)), tap(rig->driver), pipeline(tap, integrator) {}
+  Lane(const Lane&) = delete;
+  Lane& operator=(const Lane&) = delete;
+
+  std::unique_ptr<Rig<Chip>> rig;
+  Tap<typename Chip::Driver> tap;
+  Integrator integrator;
+  port::GyroPipeline<Tap<typename Chip::Driver>, Integrator> pipeline;
+};
+
+template <typename Chip>
+class ChipPathImpl final : public ChipGyroPath {
+ public:
+  using MakeRig = std::function<std::unique_ptr<Rig<Chip>>()>;
+  explicit ChipPathImpl(MakeRig make_rig) : make_rig_(std::move(make_rig)), rig_(make_rig_()) {}
+
+  Status start(std::string& why) { return rig_->start(why); }
 
   Status read(const TraceSample& sample, GyroReading& out) override {
     const Vec3d& w = sample.rate_rad_s;
     if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
       return Status::invalid_argument;
     }
-    rate_.set(w);
-    clock_.advance_to_ns(model_.sensor().next_tick_ns());
+    rig_->sense(w);
     port::GyroSample g[1] = {};
     port::ReadResult r{};
-    const Status s = driver_.read_available(port::Span<port::GyroSample>(g), r);
+    const Status s = rig_->driver.read_available(port::Span<port::GyroSample>(g), r);
     lost_ += r.lost;
     invalid_ += r.invalid;
     if (s != Status::ok && s != Status::data_loss) return s;
@@ -249,52 +338,149 @@ class ChipPathImpl final : public ChipGyroPath {
     return clipped ? Status::data_loss : Status::ok;
   }
 
-  double rad_s_per_lsb() const override { return driver_.scale().rad_s_per_lsb(); }
+  Status start_lanes(const std::array<bool, integrator_kinds>& run, const Quatd& q0,
+                     const Vec3<float>& bias_rad_s, PollMode poll, std::string& why) override {
+    fixed_.reset();
+    float_.reset();
+    double_.reset();
+    poll_ = poll;
+    port::GyroCalibration calibration;
+    calibration.bias_rad_s = bias_rad_s;
+    if (run[0]) SORA_TRY(start_lane(fixed_, q0, calibration, why));
+    if (run[1]) SORA_TRY(start_lane(float_, q0, calibration, why));
+    if (run[2]) SORA_TRY(start_lane(double_, q0, calibration, why));
+    return Status::ok;
+  }
+
+  Status sense(const TraceSample& sample) override {
+    const Vec3d& w = sample.rate_rad_s;
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
+      return Status::invalid_argument;
+    }
+    if (fixed_) fixed_->rig->sense(w);
+    if (float_) float_->rig->sense(w);
+    if (double_) double_->rig->sense(w);
+    return Status::ok;
+  }
+
+  Status poll(LanePoll& out) override {
+    out = LanePoll{};
+    bool first = true;
+    bool same = true;
+    auto poll_lane = [&](auto& lane, IntegratorKind kind) {
+      if (!lane) return;
+      auto& rig = *lane->rig;
+      const Status s =
+          poll_ == PollMode::timed ? lane->pipeline.poll(rig.clock.now_ns()) : lane->pipeline.poll();
+      if (s != Status::ok && (out.status == Status::ok || out.status == Status::data_loss) &&
+          (s != Status::data_loss || out.status == Status::ok)) {
+        out.status = s;
+        out.failed_lane = kind;
+      }
+      std::array<sim::RawCounts, LanePoll::capacity> counts{};
+      const std::size_t n = lane->tap.take(counts);
+      if (first) {
+        out.samples = n;
+        out.counts = counts;
+        out.dt_s = static_cast<double>(rig.model.sensor().period_ns()) * 1e-9;
+        first = false;
+      } else if (n != out.samples || counts != out.counts) {
+        same = false;
+      }
+    };
+    poll_lane(fixed_, IntegratorKind::fixed);
+    poll_lane(float_, IntegratorKind::float32);
+    poll_lane(double_, IntegratorKind::float64);
+    // More samples in one poll than are recorded: the exact lane could not
+    // follow (one poll per chip tick reads one sample).
+    if (first || !same || out.samples > LanePoll::capacity) return Status::failed_precondition;
+    return Status::ok;
+  }
+
+  Quatd attitude(IntegratorKind lane) const override {
+    switch (lane) {
+      case IntegratorKind::fixed:
+        return fixed_ ? fixed_->integrator.template orientation_as<double>() : Quatd::identity();
+      case IntegratorKind::float32:
+        return float_ ? float_->integrator.template orientation_as<double>() : Quatd::identity();
+      case IntegratorKind::float64:
+        return double_ ? double_->integrator.template orientation_as<double>() : Quatd::identity();
+    }
+    return Quatd::identity();
+  }
+
+  PipelineCounts counters(IntegratorKind lane) const override {
+    switch (lane) {
+      case IntegratorKind::fixed: return widened(fixed_);
+      case IntegratorKind::float32: return widened(float_);
+      case IntegratorKind::float64: return widened(double_);
+    }
+    return {};
+  }
+
+  double rad_s_per_lsb() const override { return rig_->driver.scale().rad_s_per_lsb(); }
   double odr_hz() const override {
-    const std::uint32_t ns = driver_.scale().odr_dt_ns;
+    const std::uint32_t ns = rig_->driver.scale().odr_dt_ns;
     return ns > 0 ? 1e9 / static_cast<double>(ns) : 0.0;
   }
   ChipPathStats stats() const override {
-    return {model_.transactions(), read_, lost_, invalid_, startup_ns_};
+    return {rig_->model.transactions(), read_, lost_, invalid_, rig_->startup_ns};
   }
   std::string description() const override {
     char buf[160];
     std::snprintf(buf, sizeof buf, "mocked %s over %s, driver sora::port, %g LSB/(deg/s) at %g Hz%s",
-                  to_string(config_.chip), to_string(config_.bus),
-                  driver_.scale().lsb_per_dps(), odr_hz(),
-                  reads_fifo() ? ", FIFO" : "");
+                  to_string(rig_->config.chip), to_string(rig_->config.bus),
+                  rig_->driver.scale().lsb_per_dps(), odr_hz(), reads_fifo() ? ", FIFO" : "");
     return buf;
   }
 
  private:
+  template <typename Integrator>
+  Status start_lane(std::unique_ptr<Lane<Chip, Integrator>>& lane, const Quatd& q0,
+                    const port::GyroCalibration& calibration, std::string& why) {
+    auto l = std::make_unique<Lane<Chip, Integrator>>(make_rig_());
+    SORA_TRY(l->rig->start(why));
+    l->integrator.reset_to(q0);
+    if (const Status s = l->pipeline.start(calibration); s != Status::ok) {
+      why = std::string("pipeline start: ") + sora::to_string(s) +
+            (s == Status::invalid_argument ? " (bias beyond +-32768 LSB?)" : "");
+      return s;
+    }
+    lane = std::move(l);
+    return Status::ok;
+  }
+
+  template <typename L>
+  static PipelineCounts widened(const std::unique_ptr<L>& lane) {
+    if (!lane) return {};
+    const port::PipelineCounters& c = lane->pipeline.counters();
+    return {c.integrated, c.skipped, c.lost, c.clipped, c.odr_dt_fallback};
+  }
+
   // The ICM-42688-P and LSM6DSO drivers drain the FIFO when asked to; the
   // BMI088 gyro driver always does (its data-ready cannot be polled safely).
   bool reads_fifo() const {
-    return config_.chip == ChipKind::bmi088 ||
-           (config_.use_fifo && (config_.chip == ChipKind::icm42688 || config_.chip == ChipKind::lsm6dso));
-  }
-  port::RegisterBus& bus() {
-    return config_.bus == BusKind::spi ? static_cast<port::RegisterBus&>(spi_) : i2c_;
+    const ChipPathConfig& c = rig_->config;
+    return c.chip == ChipKind::bmi088 ||
+           (c.use_fifo && (c.chip == ChipKind::icm42688 || c.chip == ChipKind::lsm6dso));
   }
 
-  ChipPathConfig config_;
-  chip::VirtualClock clock_;
-  chip::HeldRate rate_;
-  typename Chip::Model model_;
-  port::SpiRegisterBus spi_;
-  port::I2cRegisterBus i2c_;
-  chip::VirtualDelay delay_;
-  typename Chip::Driver driver_;
+  MakeRig make_rig_;
+  std::unique_ptr<Rig<Chip>> rig_;  // read() and the path's description
+  std::unique_ptr<Lane<Chip, SoraIntegratorFixed>> fixed_;
+  std::unique_ptr<Lane<Chip, SoraIntegrator<float>>> float_;
+  std::unique_ptr<Lane<Chip, SoraIntegrator<double>>> double_;
+  PollMode poll_ = PollMode::timed;
   std::uint64_t read_ = 0;
   std::uint64_t lost_ = 0;
   std::uint64_t invalid_ = 0;
-  std::uint64_t startup_ns_ = 0;
 };
 
 template <typename Chip, typename... ModelArgs>
 Status build(const ChipPathConfig& config, std::unique_ptr<ChipGyroPath>& out, std::string& why,
              ModelArgs... model_args) {
-  auto path = std::make_unique<ChipPathImpl<Chip>>(config, model_args...);
+  auto path = std::make_unique<ChipPathImpl<Chip>>(
+      [config, model_args...] { return std::make_unique<Rig<Chip>>(config, model_args...); });
   const Status s = path->start(why);
   if (s != Status::ok) return s;
   out = std::move(path);

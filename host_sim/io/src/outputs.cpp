@@ -308,6 +308,15 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
   };
   s += "trace: " + r.source + "\n";
   s += "gyro:  " + r.gyro + "\n";
+  if (r.firmware_path) {
+    s += std::string("path:  firmware: per lane sora::port::GyroPipeline (driver -> calibration -> "
+                     "integrator), ") +
+         (r.poll_mode == PollMode::timed ? "poll(timestamp_ns) on the virtual clock"
+                                         : "poll() at the driver's ODR dt") +
+         "\n";
+  } else {
+    s += "path:  bare quantiser: counts straight into the integrators (no driver, no pipeline)\n";
+  }
   for (const std::string& n : notes) s += n + "\n";
   line("samples %" PRIu64 ", integrated %" PRIu64 " steps over %.3f s (t = %.4f .. %.4f s)",
        r.samples, r.steps, r.t_end_s - r.t_start_s, r.t_start_s, r.t_end_s);
@@ -324,7 +333,11 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
       "%" PRIu64,
       r.nominal_dt_s * 1e3, r.min_dt_s * 1e3, r.max_dt_s * 1e3, r.peak_rate_rad_s * rad_to_deg,
       r.rotation_rad * rad_to_deg, r.clipped_samples);
-  if (r.gap_steps != 0) {
+  if (r.gap_steps != 0 && r.firmware_path) {
+    line("  gaps held: %" PRIu64 " steps over %.6g s (the chip saw no hole: the sample before each "
+         "integrated over one ODR period, the rest held)",
+         r.gap_steps, r.gap_time_s);
+  } else if (r.gap_steps != 0) {
     line("  gaps held: %" PRIu64 " steps over %.6g s not integrated (attitude kept across them)",
          r.gap_steps, r.gap_time_s);
   }
@@ -350,7 +363,9 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
     s += buf;
     std::snprintf(buf, sizeof buf, "   %10.3e %10.3e %10.3e   %s", l.vs_exact.final_rad(),
                   l.vs_exact.max_rad(), l.vs_exact.rms_rad(),
-                  l.rate_steps == 0 ? "raw counts" : (l.raw_steps == 0 ? "rate, dt" : "mixed"));
+                  l.through_pipeline ? "GyroPipeline"
+                  : l.rate_steps == 0 ? "raw counts"
+                                      : (l.raw_steps == 0 ? "rate, dt" : "mixed"));
     s += buf;
     if (l.failed_updates != 0) {
       std::snprintf(buf, sizeof buf, "  %" PRIu64 " updates FAILED (%s)", l.failed_updates,
@@ -368,6 +383,13 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
          " steps (final at t = %.4f s, max at t = %.4f s)",
          r.exact_vs_truth.count(), r.steps, r.exact_vs_truth.final_t_s(),
          r.exact_vs_truth.max_t_s());
+  }
+  for (const LaneReport& l : r.lanes) {
+    if (!l.active || !l.through_pipeline) continue;
+    const PipelineCounts& c = l.pipeline;
+    line("pipeline %-6s integrated %" PRIu64 ", skipped %" PRIu64 ", lost %" PRIu64
+         ", clipped %" PRIu64 ", odr_dt_fallback %" PRIu64,
+         to_string(l.kind), c.integrated, c.skipped, c.lost, c.clipped, c.odr_dt_fallback);
   }
   // Error checkpoints of the exact lane vs truth, or of the first lane vs
   // exact, at most 10 per line.

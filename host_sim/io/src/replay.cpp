@@ -9,6 +9,7 @@
 
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/integrator.hpp"
+#include "sora/port/calibration.hpp"
 #include "sora/sim/reference.hpp"
 
 namespace sora::sim_io {
@@ -60,6 +61,18 @@ bool parse_gap_policy(const std::string& name, GapPolicy& out) {
   for (const GapPolicy p : {GapPolicy::hold, GapPolicy::interpolate}) {
     if (name == to_string(p)) {
       out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* to_string(PollMode mode) { return mode == PollMode::timed ? "timed" : "odr"; }
+
+bool parse_poll_mode(const std::string& name, PollMode& out) {
+  for (const PollMode m : {PollMode::timed, PollMode::odr}) {
+    if (name == to_string(m)) {
+      out = m;
       return true;
     }
   }
@@ -327,6 +340,11 @@ std::vector<std::string> replay_failures(const ReplayReport& r) {
                     sora::to_string(l.first_failure));
       out.emplace_back(buf);
     }
+    if (l.through_pipeline && l.pipeline.skipped != 0) {
+      std::snprintf(buf, sizeof buf, "%s: the pipeline skipped %llu samples", name,
+                    static_cast<unsigned long long>(l.pipeline.skipped));
+      out.emplace_back(buf);
+    }
     const Quatd& q = l.final_attitude;
     const bool finite_q =
         std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
@@ -342,17 +360,224 @@ std::vector<std::string> replay_failures(const ReplayReport& r) {
   return out;
 }
 
-Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
-                  ReplayReport& report, const ReplayHooks& hooks) {
-  report = ReplayReport{};
+namespace {
+
+// A step's samples for the exact lane: the rates the lanes integrated (after
+// bias, in double) and the dt each was held for.
+struct Applied {
+  std::size_t n = 0;
+  std::array<Vec3d, LanePoll::capacity> rate_rad_s{};
+  double dt_s = 0.0;
+};
+
+// The bare-quantiser path: the gyro path's counts straight into the
+// integrators (update_raw, or update(rate, dt) with a bias or a varying dt).
+class QuantizerFeed {
+ public:
+  QuantizerFeed(GyroPath& gyro, const ReplayConfig& config)
+      : gyro_(gyro),
+        config_(config),
+        lsb_(gyro.rad_s_per_lsb()),
+        has_bias_(!(config.bias_rad_s == Vec3d{})) {}
+
+  double rad_s_per_lsb() const { return lsb_; }
+  const Vec3d& bias_rad_s() const { return config_.bias_rad_s; }
+  const Vec3d& held_rate() const { return pending_rate_; }
+
+  Status begin(const std::array<bool, integrator_kinds>& /*run*/, const Quatd& q0,
+               std::string& /*why*/) {
+    fixed_.reset_to(q0);
+    f32_.reset_to(q0);
+    f64_.reset_to(q0);
+    return Status::ok;
+  }
+
+  // Reads the sample's counts now; they are applied at the next step.
+  Status sense(const TraceSample& s, ReplayReport& report, std::string& why) {
+    const Status st = gyro_.read(s, reading_);
+    if (st == Status::data_loss) {
+      ++report.clipped_samples;
+    } else if (st != Status::ok) {
+      why = std::string("gyro path failed: ") + sora::to_string(st);
+      return st;
+    }
+    pending_rate_ = Vec3d{lsb_ * reading_.counts[0], lsb_ * reading_.counts[1],
+                          lsb_ * reading_.counts[2]} -
+                    config_.bias_rad_s;
+    const double rate_norm = host_norm(pending_rate_);
+    if (rate_norm > report.peak_rate_rad_s) report.peak_rate_rad_s = rate_norm;
+    return Status::ok;
+  }
+
+  Status step(double dt, bool hold, ReplayReport& report, Applied& out, std::string& why) {
+    out.n = 0;
+    if (hold) return Status::ok;  // every lane keeps its attitude across the gap
+    if (report.steps == 0) {
+      const double k = lsb_ * dt;
+      // k > 0 and finite for any valid path: these cannot fail then.
+      const bool scales_ok =
+          fixed_.set_raw_scale(SoraIntegratorFixed::make_raw_scale(k)) == Status::ok &&
+          f32_.set_raw_scale(SoraIntegrator<float>::make_raw_scale(k)) == Status::ok &&
+          f64_.set_raw_scale(SoraIntegrator<double>::make_raw_scale(k)) == Status::ok;
+      if (!scales_ok) {
+        why = "gyro scale * dt is not a valid raw scale";
+        return Status::failed_precondition;
+      }
+    }
+    const bool raw_path = !has_bias_ && std::fabs(dt - report.nominal_dt_s) <=
+                                            config_.dt_tolerance * report.nominal_dt_s;
+    auto run_lane = [&](std::size_t i, auto& integ) {
+      if (!config_.run[i]) return;
+      LaneReport& lane = report.lanes[i];
+      const Status st = feed(integ, reading_, pending_rate_, dt, raw_path);
+      ++(raw_path ? lane.raw_steps : lane.rate_steps);
+      if (st != Status::ok && st != Status::data_loss) {
+        if (lane.failed_updates == 0) lane.first_failure = st;
+        ++lane.failed_updates;
+      }
+    };
+    run_lane(0, fixed_);
+    run_lane(1, f32_);
+    run_lane(2, f64_);
+    out.n = 1;
+    out.rate_rad_s[0] = pending_rate_;
+    out.dt_s = dt;
+    return Status::ok;
+  }
+
+  Quatd attitude(std::size_t i) const {
+    if (i == 0) return fixed_.orientation_as<double>();
+    if (i == 1) return f32_.orientation_as<double>();
+    return f64_.orientation_as<double>();
+  }
+
+  void finish(ReplayReport& /*report*/) const {}
+
+ private:
+  GyroPath& gyro_;
+  const ReplayConfig& config_;
+  double lsb_;
+  bool has_bias_;
+  SoraIntegratorFixed fixed_;
+  SoraIntegrator<float> f32_;
+  SoraIntegrator<double> f64_;
+  GyroReading reading_;
+  Vec3d pending_rate_{};
+};
+
+// The firmware path: every lane is a GyroPipeline over its own mocked chip;
+// the exact lane integrates the counts the pipelines read.
+class PipelineFeed {
+ public:
+  PipelineFeed(FirmwarePath& path, const ReplayConfig& config)
+      : path_(path),
+        config_(config),
+        lsb_(path.rad_s_per_lsb()),
+        // GyroCalibration holds the bias as a float (round to nearest).
+        bias_f_{static_cast<float>(config.bias_rad_s.x), static_cast<float>(config.bias_rad_s.y),
+                static_cast<float>(config.bias_rad_s.z)} {
+    // The pipeline removes it in whole 1/256 LSB (BiasRemover; the rounding
+    // is up to 2e-6 rad/s at 16.4 LSB/(deg/s), 4e-4 rad over 200 s): the
+    // exact lane removes that same bias, so that its comparison with the
+    // lanes stays their numerical error, and the rounding of the bias shows
+    // against truth, where it belongs. An unrepresentable bias is left to
+    // start_lanes to refuse.
+    port::BiasRemover held;
+    if (held.set_bias(bias_f_, lsb_) == Status::ok) {
+      const Vec3<std::int32_t>& q8 = held.bias_q8();
+      const double per_q8 = lsb_ / port::BiasRemover::q;
+      bias_ = {per_q8 * q8.x, per_q8 * q8.y, per_q8 * q8.z};
+    }
+  }
+
+  double rad_s_per_lsb() const { return lsb_; }
+  const Vec3d& bias_rad_s() const { return config_.bias_rad_s; }
+  const Vec3d& held_rate() const { return last_rate_; }
+
+  Status begin(const std::array<bool, integrator_kinds>& run, const Quatd& q0, std::string& why) {
+    return path_.start_lanes(run, q0, bias_f_, config_.poll_mode, why);
+  }
+
+  // The chips sample the rate at their next tick; the pipelines read it at
+  // the next step.
+  Status sense(const TraceSample& s, ReplayReport& /*report*/, std::string& why) {
+    const Status st = path_.sense(s);
+    if (st != Status::ok) why = std::string("gyro path failed: ") + sora::to_string(st);
+    return st;
+  }
+
+  // A held gap is integrated too: the chip saw no hole (see replay.hpp).
+  Status step(double /*dt*/, bool /*hold*/, ReplayReport& report, Applied& out,
+              std::string& why) {
+    out.n = 0;
+    LanePoll p;
+    if (const Status st = path_.poll(p); st != Status::ok) {
+      why = std::string("firmware lanes: ") + sora::to_string(st) +
+            " (no lane started, or the lanes' chips read different counts)";
+      return st;
+    }
+    if (p.status != Status::ok && p.status != Status::data_loss) {
+      why = std::string("gyro path failed: ") + to_string(p.failed_lane) +
+            " lane's pipeline: " + sora::to_string(p.status);
+      return p.status;
+    }
+    if (p.samples == 0) {
+      why = "gyro path failed: no sample at the chip's tick (unavailable)";
+      return Status::unavailable;
+    }
+    for (std::size_t i = 0; i < p.samples; ++i) {
+      const sim::RawCounts& c = p.counts[i];
+      last_rate_ = Vec3d{lsb_ * c[0], lsb_ * c[1], lsb_ * c[2]} - bias_;
+      out.rate_rad_s[i] = last_rate_;
+      const double rate_norm = host_norm(last_rate_);
+      if (rate_norm > report.peak_rate_rad_s) report.peak_rate_rad_s = rate_norm;
+    }
+    out.n = p.samples;
+    out.dt_s = p.dt_s;
+    return Status::ok;
+  }
+
+  Quatd attitude(std::size_t i) const { return path_.attitude(static_cast<IntegratorKind>(i)); }
+
+  void finish(ReplayReport& report) const {
+    report.firmware_path = true;
+    report.poll_mode = config_.poll_mode;
+    bool first = true;
+    for (std::size_t i = 0; i < integrator_kinds; ++i) {
+      LaneReport& lane = report.lanes[i];
+      if (!lane.active) continue;
+      lane.through_pipeline = true;
+      lane.pipeline = path_.counters(lane.kind);
+      lane.raw_steps = lane.pipeline.integrated;  // the pipeline only calls update_raw
+      if (first) report.clipped_samples = lane.pipeline.clipped;
+      first = false;
+    }
+  }
+
+ private:
+  FirmwarePath& path_;
+  const ReplayConfig& config_;
+  double lsb_;
+  Vec3<float> bias_f_;
+  Vec3d bias_{};
+  Vec3d last_rate_{};
+};
+
+// Outside the template: GCC 12 stops with an internal compiler error
+// (check_noexcept_r) on `report = ReplayReport{}` inside it.
+void clear(ReplayReport& report) { report = ReplayReport{}; }
+
+template <typename Feed>
+Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const ReplayConfig& config,
+                   ReplayReport& report, const ReplayHooks& hooks) {
+  clear(report);
   report.plot = PlotSeries(config.plot_points);
   report.source = source.description();
   report.gyro = gyro.description();
   report.has_truth = source.has_truth_columns();
   report.bias_rad_s = config.bias_rad_s;
-  const bool has_bias = !(config.bias_rad_s == Vec3d{});
-  const double lsb = gyro.rad_s_per_lsb();
-  if (std::string why; check_bias(config.bias_rad_s, lsb, config.run[0], why) != Status::ok) {
+  if (std::string why; check_bias(config.bias_rad_s, feed.rad_s_per_lsb(), config.run[0], why) !=
+                       Status::ok) {
     report.error = {"", 0, 0, why};
     return Status::invalid_argument;
   }
@@ -361,9 +586,6 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     report.error.message = message;
   };
 
-  SoraIntegratorFixed fixed;
-  SoraIntegrator<float> f32;
-  SoraIntegrator<double> f64;
   ExactLane exact;
   std::array<Quatd, integrator_kinds> attitudes{};
   std::array<bool, integrator_kinds> active = config.run;
@@ -375,12 +597,11 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
   bool started = false;
   TraceSample s;
   TraceSample pending;
-  GyroReading pending_reading;
-  Vec3d pending_rate{};
+  std::string why;
   auto read_attitudes = [&] {  // only the lanes that run: each costs a conversion per step
-    if (active[0]) attitudes[0] = fixed.orientation_as<double>();
-    if (active[1]) attitudes[1] = f32.orientation_as<double>();
-    if (active[2]) attitudes[2] = f64.orientation_as<double>();
+    for (std::size_t i = 0; i < integrator_kinds; ++i) {
+      if (active[i]) attitudes[i] = feed.attitude(i);
+    }
   };
   auto emit = [&](double t_s) {
     if (!hooks.on_step) return;
@@ -416,9 +637,10 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
       report.start_time_s = source.start_time_s();
       report.started_from_truth = config.start_from_truth;
       const Quatd q0 = config.start_from_truth ? s.truth : Quatd::identity();
-      fixed.reset_to(q0);
-      f32.reset_to(q0);
-      f64.reset_to(q0);
+      if (const Status st = feed.begin(active, q0, why); st != Status::ok) {
+        report.error = {"", 0, 0, why};
+        return st;
+      }
       exact = ExactLane(q0);
       report.t_start_s = s.t_s;
       report.t_end_s = s.t_s;
@@ -440,50 +662,30 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
         ++report.gap_steps;
         report.gap_time_s += dt;
       }
-      if (!hold && report.steps == 0) {
+      if (!hold && report.nominal_dt_s == 0.0) {
         report.nominal_dt_s = dt;
         report.min_dt_s = dt;
-        const double k = lsb * dt;
-        // k > 0 and finite for any valid path: these cannot fail then.
-        const bool scales_ok =
-            fixed.set_raw_scale(SoraIntegratorFixed::make_raw_scale(k)) == Status::ok &&
-            f32.set_raw_scale(SoraIntegrator<float>::make_raw_scale(k)) == Status::ok &&
-            f64.set_raw_scale(SoraIntegrator<double>::make_raw_scale(k)) == Status::ok;
-        if (!scales_ok) {
-          report.error = {"", 0, 0, "gyro scale * dt is not a valid raw scale"};
-          return Status::failed_precondition;
-        }
       }
       if (!hold && dt < report.min_dt_s) report.min_dt_s = dt;
       if (!hold && dt > report.max_dt_s) report.max_dt_s = dt;
-      const bool raw_path = !has_bias && std::fabs(dt - report.nominal_dt_s) <=
-                                             config.dt_tolerance * report.nominal_dt_s;
 
-      auto run_lane = [&](std::size_t i, auto& integ) {
-        if (!active[i]) return;
-        LaneReport& lane = report.lanes[i];
-        const Status st = feed(integ, pending_reading, pending_rate, dt, raw_path);
-        ++(raw_path ? lane.raw_steps : lane.rate_steps);
-        if (st != Status::ok && st != Status::data_loss) {
-          if (lane.failed_updates == 0) lane.first_failure = st;
-          ++lane.failed_updates;
-        }
-      };
-      if (!hold) {  // across a held gap every lane, and the exact one, keeps its attitude
-        run_lane(0, fixed);
-        run_lane(1, f32);
-        run_lane(2, f64);
-        if (exact.update(pending_rate, dt) == Status::ok) {
-          report.rotation_rad += dt * host_norm(pending_rate);
+      Applied applied;
+      if (const Status st = feed.step(dt, hold, report, applied, why); st != Status::ok) {
+        fail_at(why);
+        return st;
+      }
+      for (std::size_t i = 0; i < applied.n; ++i) {
+        if (exact.update(applied.rate_rad_s[i], applied.dt_s) == Status::ok) {
+          report.rotation_rad += applied.dt_s * host_norm(applied.rate_rad_s[i]);
         }
         ++report.steps;
-        read_attitudes();
       }
+      if (applied.n != 0) read_attitudes();
       report.t_end_s = s.t_s;
 
       PlotPoint p;
       p.t_s = s.t_s;
-      for (int a = 0; a < 3; ++a) p.rate_dps[a] = pending_rate[a] * rad_to_deg;
+      for (int a = 0; a < 3; ++a) p.rate_dps[a] = feed.held_rate()[a] * rad_to_deg;
       const Quatd& qe = exact.orientation();
       for (std::size_t i = 0; i < integrator_kinds; ++i) {
         p.truth_error_deg[i] = nan_v;
@@ -510,22 +712,15 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
 
     // This sample becomes the one held over the next interval.
     pending = s;
-    const Status st = gyro.read(s, pending_reading);
-    if (st == Status::data_loss) {
-      ++report.clipped_samples;
-    } else if (st != Status::ok) {
-      fail_at(std::string("gyro path failed: ") + sora::to_string(st));
+    if (const Status st = feed.sense(s, report, why); st != Status::ok) {
+      fail_at(why);
       return st;
     }
-    pending_rate = Vec3d{lsb * pending_reading.counts[0], lsb * pending_reading.counts[1],
-                         lsb * pending_reading.counts[2]} -
-                   config.bias_rad_s;
-    const double rate_norm = host_norm(pending_rate);
-    if (rate_norm > report.peak_rate_rad_s) report.peak_rate_rad_s = rate_norm;
   }
 
   for (std::size_t i = 0; i < integrator_kinds; ++i) report.lanes[i].final_attitude = attitudes[i];
   report.exact_final = exact.orientation();
+  if (started) feed.finish(report);
   if (!started) {
     report.error = {
         "", 0, 0,
@@ -537,6 +732,20 @@ Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& confi
     return Status::failed_precondition;
   }
   return Status::ok;
+}
+
+}  // namespace
+
+Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
+                  ReplayReport& report, const ReplayHooks& hooks) {
+  QuantizerFeed feed(gyro, config);
+  return replay_loop(source, gyro, feed, config, report, hooks);
+}
+
+Status run_replay(TraceSource& source, FirmwarePath& gyro, const ReplayConfig& config,
+                  ReplayReport& report, const ReplayHooks& hooks) {
+  PipelineFeed feed(gyro, config);
+  return replay_loop(source, gyro, feed, config, report, hooks);
 }
 
 }  // namespace sora::sim_io

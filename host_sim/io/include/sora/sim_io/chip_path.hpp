@@ -13,6 +13,13 @@
 // therefore run at the chip's ODR: sora-sim resamples a trace to odr_hz()
 // (ResampledSource) before it reaches this path.
 //
+// The replay's firmware lanes (FirmwarePath, replay.hpp): start_lanes()
+// builds, per integrator lane, one more model + bus + driver of the same
+// configuration, brought up the same way, behind a
+// sora::port::GyroPipeline<Driver, Integrator> with the replay's bias as its
+// calibration; sense() feeds every lane's chip the same rate and poll()
+// polls every pipeline (poll(virtual clock ns) or poll()).
+//
 // Start-up (make_chip_path): the chip model powers on, and the driver
 // probes, resets and configures it through the bus, waiting on a
 // VirtualDelay that advances the virtual clock (so reset and start-up times
@@ -63,7 +70,10 @@ struct ChipPathStats {
   std::uint64_t startup_ns = 0;        ///< virtual time probe + reset + configure took
 };
 
-class ChipGyroPath : public GyroPath {
+/// A mocked chip path. As a GyroPath (read()), one chip read by its driver;
+/// as a FirmwarePath, run_replay's firmware lanes: one more chip of the same
+/// configuration per lane, each drained by a sora::port::GyroPipeline.
+class ChipGyroPath : public FirmwarePath {
  public:
   /// The chip's output data rate, Hz (1e9 / its period in ns).
   virtual double odr_hz() const = 0;

@@ -2,6 +2,27 @@
 // sora::sim_io — replay a trace through the gyro path into the integrators,
 // with metrics against truth and against an exact double integration.
 //
+// Two paths, one replay loop (run_replay has an overload for each):
+//
+// * The firmware path (FirmwarePath, a mocked chip: sora/sim_io/chip_path.hpp).
+//   Every integrator lane is the firmware's own code: a
+//   sora::port::GyroPipeline<Driver, Integrator> over its own mocked chip,
+//   bus and driver (identical chips fed identical rates: the lanes read the
+//   same counts, which the replay checks), started with the bias as its
+//   GyroCalibration, so bias removal is the pipeline's integer BiasRemover
+//   and every update is update_raw with the pipeline's integer scale.
+//   Per sample k: the rate becomes the chips' input and their virtual clocks
+//   advance to the next output-data-rate tick (the chips sample it there);
+//   when sample k+1 arrives every lane's pipeline is polled once (it reads
+//   and integrates sample k). PollMode::timed (default) calls
+//   poll(timestamp_ns) with the virtual clock at the read, the firmware's
+//   own clock, which follows the trace's timestamps (resampled to the
+//   chip's ODR); PollMode::odr calls poll(), the driver's ODR dt. The
+//   pipelines' counters are the lanes' accounting (LaneReport::pipeline).
+// * The bare-quantiser path (any other GyroPath, e.g. QuantizerPath): no
+//   chip, no driver, no pipeline; quantised counts go straight to the
+//   integrators, as described below.
+//
 // Per sample k of the source (times t_k since the trace's start):
 //   counts_k  = gyro path(rate_k)            16-bit counts (see GyroPath)
 //   rate'_k   = counts_k * rad/s per LSB - bias          (double)
@@ -16,14 +37,17 @@
 // Integrator lanes, each fed as firmware would be:
 //   fixed   SoraIntegratorFixed (Q2.30)   float   SoraIntegrator<float>
 //   double  SoraIntegrator<double>
-// When there is no bias to remove and dt_k equals the nominal dt (the first
-// step's, within ReplayConfig::dt_tolerance relative), a lane takes its
-// update_raw fast path with k = rad/s per LSB * nominal dt; otherwise (a
-// varying dt, or a bias that is not a whole number of counts) it takes
-// update(rate, dt) with the rate and dt in its own types (fixed: rate in
-// Q8.24 rad/s, dt as FixedScale::from_double). The exact lane applies
-// rate'_k dt exactly in double (exp map per sample with the host's libm
-// sin/cos/sqrt, renormalised), independent of the core's implementation.
+// Bare-quantiser path: when there is no bias to remove and dt_k equals the
+// nominal dt (the first step's, within ReplayConfig::dt_tolerance
+// relative), a lane takes its update_raw fast path with k = rad/s per LSB *
+// nominal dt; otherwise (a varying dt, or a bias that is not a whole number
+// of counts) it takes update(rate, dt) with the rate and dt in its own types
+// (fixed: rate in Q8.24 rad/s, dt as FixedScale::from_double). The exact
+// lane applies rate'_k dt exactly in double (exp map per sample with the
+// host's libm sin/cos/sqrt, renormalised), independent of the core's
+// implementation. On the firmware path rate'_k removes the bias as the
+// pipeline holds it (GyroCalibration's float, rounded to BiasRemover's
+// 1/256 LSB) and dt is the chip's sample period on the virtual clock.
 //
 // Start: at the first sample, from the identity; or, with start_from_truth,
 // at the first sample that has truth, from that truth (earlier samples are
@@ -33,7 +57,11 @@
 // across a hole in the recording. GapPolicy::hold (default) does not
 // integrate it: every lane keeps its attitude across the gap, as
 // ConingIntegrator::mark_gap does, and the step is counted in
-// ReplayReport::gap_steps / gap_time_s, not in steps. GapPolicy::interpolate
+// ReplayReport::gap_steps / gap_time_s, not in steps. On the firmware path
+// the chip never sees the hole (its clock advances one tick per sample), so
+// the sample before the gap is integrated over one ODR period, as the
+// firmware integrates every sample it reads, and the rest of the gap is
+// held; that step is counted in gap_steps and in steps. GapPolicy::interpolate
 // integrates it like any step (the held rate over the whole gap, or, after
 // ResampledSource, the interpolated rates).
 #pragma once
@@ -64,6 +92,15 @@ inline constexpr std::size_t integrator_kinds = 3;
 /// "fixed", "float", "double".
 const char* to_string(IntegratorKind kind);
 
+/// How the firmware path polls its pipelines (see above).
+enum class PollMode : std::uint8_t {
+  timed,  ///< GyroPipeline::poll(timestamp_ns), the virtual clock at the read
+  odr,    ///< GyroPipeline::poll(): every sample over the driver's ODR dt
+};
+/// "timed", "odr".
+const char* to_string(PollMode mode);
+bool parse_poll_mode(const std::string& name, PollMode& out);
+
 // ---------------------------------------------------------------------------
 // The gyro path: physical rate in, what the firmware reads out
 // ---------------------------------------------------------------------------
@@ -73,15 +110,11 @@ struct GyroReading {
   sim::RawCounts counts{};  ///< x, y, z output registers (LSB)
 };
 
-/// SEAM (issue 4, chip models + drivers): the one place where a sample's
-/// physical rate becomes what the firmware reads. Today QuantizerPath rounds
-/// the rate to 16-bit counts directly. The mocked-chip path plugs in here as
-/// another GyroPath: read() sets the chip model's physical input to
-/// sample.rate_rad_s at sample.t_s, advances the model's virtual clock, lets
-/// the driver read the output registers through the bus, and returns those
-/// counts; rad_s_per_lsb() is the driver's configured sensitivity. (A chip
-/// running at its own ODR produces samples on its own clock: that path will
-/// pair with ResampledSource at the chip's ODR.)
+/// Where a sample's physical rate becomes what the firmware reads: read()
+/// returns one sample's counts. QuantizerPath rounds the rate to 16-bit
+/// counts directly; a mocked chip (FirmwarePath, chip_path.hpp) sets its
+/// model's input, advances its virtual clock to the next ODR tick and lets
+/// the driver read the sample through the firmware's bus.
 class GyroPath {
  public:
   virtual ~GyroPath() = default;
@@ -109,6 +142,63 @@ class QuantizerPath final : public GyroPath {
 
  private:
   sim::GyroQuantizer gyro_;
+};
+
+// ---------------------------------------------------------------------------
+// The firmware path: one sora::port::GyroPipeline per lane
+// ---------------------------------------------------------------------------
+
+/// A lane's sora::port::PipelineCounters (32-bit, wrapping) widened to 64 bits.
+struct PipelineCounts {
+  std::uint64_t integrated = 0;
+  std::uint64_t skipped = 0;
+  std::uint64_t lost = 0;
+  std::uint64_t clipped = 0;
+  std::uint64_t odr_dt_fallback = 0;
+};
+
+/// What one poll of the firmware lanes read.
+struct LanePoll {
+  static constexpr std::size_t capacity = 16;  ///< the pipelines' batch size
+  /// Samples the lanes' drivers returned (the same on every lane).
+  std::size_t samples = 0;
+  /// Their counts in sensor axes, before calibration (the first `samples`).
+  std::array<sim::RawCounts, capacity> counts{};
+  /// Virtual time per sample, s: the chip's own sample period.
+  double dt_s = 0.0;
+  /// The worst poll status over the lanes: ok, data_loss (the chip lost
+  /// samples; counted), or the failure of `failed_lane`.
+  Status status = Status::ok;
+  IntegratorKind failed_lane = IntegratorKind::fixed;
+};
+
+/// A gyro path whose integrator lanes are the firmware's own: a mocked chip
+/// (read() gives its counts directly, for estimate_rest_bias), and for the
+/// replay one sora::port::GyroPipeline per lane over a chip of its own.
+class FirmwarePath : public GyroPath {
+ public:
+  /// Brings up, for every lane in `run`, a fresh chip + bus + driver from
+  /// power-on (probe, reset, configure), resets the lane's integrator to q0
+  /// and starts its pipeline with `bias_rad_s` as its GyroCalibration
+  /// (identity mounting). Returns ok; invalid_argument (the pipeline refused
+  /// the bias: beyond +-32768 LSB); or the failing step's status, with `why`.
+  [[nodiscard]] virtual Status start_lanes(const std::array<bool, integrator_kinds>& run,
+                                           const Quatd& q0, const Vec3<float>& bias_rad_s,
+                                           PollMode poll, std::string& why) = 0;
+  /// The sample's rate becomes every lane's chip input, and the lanes'
+  /// virtual clocks advance to their chips' next output-data-rate tick,
+  /// where the chips sample it. Returns ok, or invalid_argument for a
+  /// non-finite rate (nothing changed).
+  [[nodiscard]] virtual Status sense(const TraceSample& sample) = 0;
+  /// Polls every lane's pipeline once. Returns ok (out.status says how the
+  /// polls went), or failed_precondition when no lane was started or the
+  /// lanes' drivers returned different counts (identical chips: a broken
+  /// harness, not a firmware result).
+  [[nodiscard]] virtual Status poll(LanePoll& out) = 0;
+  /// A started lane's attitude (identity for one not started).
+  virtual Quatd attitude(IntegratorKind lane) const = 0;
+  /// A started lane's pipeline counters (zeros for one not started).
+  virtual PipelineCounts counters(IntegratorKind lane) const = 0;
 };
 
 // ---------------------------------------------------------------------------
@@ -209,6 +299,7 @@ struct ReplayConfig {
   std::size_t plot_points = 2048;
   double dt_tolerance = 1e-6;  ///< relative: |dt - nominal| within this takes the raw path
   GapPolicy gap_policy = GapPolicy::hold;  ///< steps ending at an after_gap sample
+  PollMode poll_mode = PollMode::timed;    ///< firmware path only
 };
 
 struct LaneReport {
@@ -216,6 +307,10 @@ struct LaneReport {
   bool active = false;
   ErrorTrack vs_truth;
   ErrorTrack vs_exact;
+  /// The lane ran through a sora::port::GyroPipeline (the firmware path):
+  /// `pipeline` holds its counters, raw_steps its integrated samples.
+  bool through_pipeline = false;
+  PipelineCounts pipeline{};
   std::uint64_t raw_steps = 0;       ///< steps through update_raw
   std::uint64_t rate_steps = 0;      ///< steps through update(rate, dt)
   std::uint64_t failed_updates = 0;  ///< updates that returned an error (not data_loss)
@@ -226,6 +321,8 @@ struct LaneReport {
 struct ReplayReport {
   std::string source;      ///< source description
   std::string gyro;        ///< gyro path description
+  bool firmware_path = false;  ///< lanes ran through GyroPipeline (run_replay's FirmwarePath overload)
+  PollMode poll_mode = PollMode::timed;  ///< how the firmware path polled (firmware_path only)
   bool has_truth = false;  ///< the source has truth columns
   bool started_from_truth = false;
   std::uint64_t samples = 0;               ///< samples read from the source
@@ -233,7 +330,7 @@ struct ReplayReport {
   std::uint64_t steps = 0;                 ///< samples integrated
   std::uint64_t gap_steps = 0;             ///< steps across a gap not integrated (GapPolicy::hold)
   double gap_time_s = 0.0;                 ///< their total length
-  std::uint64_t clipped_samples = 0;
+  std::uint64_t clipped_samples = 0;  ///< firmware path: the first lane's pipeline counted them
   double start_time_s = 0.0;  ///< absolute time of the source's first sample
   double t_start_s = 0.0;     ///< integration start (since the first sample)
   double t_end_s = 0.0;       ///< time of the last attitude
@@ -278,7 +375,18 @@ struct ReplayHooks {
 /// when nothing could be integrated (fewer than two samples from the start,
 /// or start_from_truth with no truth in the trace; report.error says which);
 /// or the gyro path's failure status (report.error names the source line).
+///
+/// This overload is the bare-quantiser path: counts straight into the
+/// integrators (for a FirmwarePath too, when it is passed as a GyroPath).
 [[nodiscard]] Status run_replay(TraceSource& source, GyroPath& gyro, const ReplayConfig& config,
+                                ReplayReport& report, const ReplayHooks& hooks = {});
+
+/// The firmware path: every lane through its own GyroPipeline (see the top
+/// of this header). Returns as the overload above, and also the lanes'
+/// start-up failure (report.error says which step), or a pipeline poll's
+/// failure (a bus error; report.error names the lane and the source line).
+/// config.poll_mode picks poll(timestamp_ns) or poll().
+[[nodiscard]] Status run_replay(TraceSource& source, FirmwarePath& gyro, const ReplayConfig& config,
                                 ReplayReport& report, const ReplayHooks& hooks = {});
 
 /// Checks that a bias can be removed on every lane: each |bias component|
@@ -290,8 +398,9 @@ struct ReplayHooks {
                                 std::string& why);
 
 /// Every reason a finished replay's lanes cannot be trusted, one message
-/// each ("fixed: 3 updates failed (...)", "float: non-finite attitude (NaN)
-/// from t = 2.5 s"); empty when there is none. A lane whose attitude or
+/// each ("fixed: 3 updates failed (...)", "float: the pipeline skipped 2
+/// samples", "float: non-finite attitude (NaN) from t = 2.5 s"); empty when
+/// there is none. A lane whose attitude or
 /// error went NaN or infinite is a failure whatever the accuracy checks.
 std::vector<std::string> replay_failures(const ReplayReport& report);
 
