@@ -226,16 +226,13 @@ struct Rig {
       why = buf;
       return p.status;
     }
-    Status s = driver.reset();
-    if (s != Status::ok) {
-      why = std::string("reset: ") + sora::to_string(s);
+    // A failed step's status, named in `why`.
+    auto named = [&why](const char* step, Status s) {
+      if (s != Status::ok) why = std::string(step) + ": " + sora::to_string(s);
       return s;
-    }
-    s = driver.configure(cfg);
-    if (s != Status::ok) {
-      why = std::string("configure: ") + sora::to_string(s);
-      return s;
-    }
+    };
+    SORA_TRY(named("reset", driver.reset()));
+    SORA_TRY(named("configure", driver.configure(cfg)));
     startup_ns = clock.now_ns();
     return Status::ok;
   }
@@ -481,8 +478,7 @@ Status build(const ChipPathConfig& config, std::unique_ptr<ChipGyroPath>& out, s
              ModelArgs... model_args) {
   auto path = std::make_unique<ChipPathImpl<Chip>>(
       [config, model_args...] { return std::make_unique<Rig<Chip>>(config, model_args...); });
-  const Status s = path->start(why);
-  if (s != Status::ok) return s;
+  SORA_TRY(path->start(why));
   out = std::move(path);
   return Status::ok;
 }
