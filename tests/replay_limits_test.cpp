@@ -33,8 +33,11 @@ using sora::sim_io::ReplayHooks;
 using sora::sim_io::ReplayReport;
 using sora::sim_io::ReplayStep;
 using sora::sim_io::ResampledSource;
+using sora::sim_io::TraceError;
+using sora::sim_io::TraceField;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
+using sora::sim_io::TraceSource;
 using sora::sim_io::Vec3d;
 using sora::sim_io::test::ListSource;
 using sora::sim_io::test::temp_path;
@@ -174,15 +177,48 @@ class FailingPath final : public sora::sim_io::GyroPath {
   int reads_ = 0;
 };
 
+// A source whose third sample repeats the second's time, reading its time
+// from column 5 of "clock.csv".
+class StuckClockSource final : public TraceSource {
+ public:
+  TraceRead next(TraceSample& out) override {
+    if (n_ == 3) return TraceRead::end_of_trace;
+    out = TraceSample{};
+    out.t_s = n_ == 0 ? 0.0 : 0.001;
+    ++n_;
+    return TraceRead::sample;
+  }
+  const TraceError& error() const override { return error_; }
+  bool has_truth_columns() const override { return false; }
+  TraceError where() const override { return {"clock.csv", n_ + 1, 0, ""}; }
+  std::uint32_t column_of(TraceField field) const override {
+    return field == TraceField::time ? 5 : 2;
+  }
+  std::string description() const override { return "stuck clock"; }
+
+ private:
+  std::uint64_t n_ = 0;
+  TraceError error_;
+};
+
+TEST(ReplayErrors, ATimeThatDoesNotAdvanceNamesTheTimeColumn) {
+  StuckClockSource source;
+  QuantizerPath gyro;
+  ReplayReport r;
+  EXPECT_EQ(run_replay(source, gyro, ReplayConfig{}, r), Status::invalid_argument);
+  EXPECT_EQ(r.error.to_string(), "clock.csv:4:5: samples not increasing in time");
+}
+
 TEST(ReplayErrors, GyroPathFailureNamesTheTraceLine) {
   TraceReader reader;
-  ASSERT_EQ(reader.open_buffer("t_s,gx,gy,gz\n0,0,0,0\n0.001,0,0,0\n0.002,0,0,0\n0.003,0,0,0\n",
+  // gx in column 3: the error points at the sample's rate columns.
+  ASSERT_EQ(reader.open_buffer("t_s,gz,gx,gy\n0,0,0,0\n0.001,0,0,0\n0.002,0,0,0\n0.003,0,0,0\n",
                                "mem.csv"),
             Status::ok);
   FailingPath gyro(3);
   ReplayReport r;
   EXPECT_EQ(run_replay(reader, gyro, ReplayConfig{}, r), Status::unavailable);
-  EXPECT_EQ(r.error.to_string(), "mem.csv:4: gyro path failed: unavailable");
+  EXPECT_EQ(r.error.to_string(), "mem.csv:4:3: gyro path failed: unavailable");
 }
 
 TEST(ReplayBias, BiasBeyondTheFixedLanesRangeIsRefused) {

@@ -581,8 +581,10 @@ Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const Replay
     report.error = {"", 0, 0, why};
     return Status::invalid_argument;
   }
-  auto fail_at = [&](const std::string& message) {
+  // Where the source is, at the column of the field the message is about.
+  auto fail_at = [&](const std::string& message, TraceField field) {
     report.error = source.where();
+    report.error.column = source.column_of(field);
     report.error.message = message;
   };
 
@@ -654,7 +656,7 @@ Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const Replay
     } else {
       const double dt = s.t_s - pending.t_s;
       if (!(dt > 0.0) || !std::isfinite(dt)) {
-        fail_at("samples not increasing in time");
+        fail_at("samples not increasing in time", TraceField::time);
         return Status::invalid_argument;
       }
       const bool hold = s.after_gap && config.gap_policy == GapPolicy::hold;
@@ -671,7 +673,7 @@ Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const Replay
 
       Applied applied;
       if (const Status st = feed.step(dt, hold, report, applied, why); st != Status::ok) {
-        fail_at(why);
+        fail_at(why, TraceField::rate);
         return st;
       }
       for (std::size_t i = 0; i < applied.n; ++i) {
@@ -713,7 +715,7 @@ Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const Replay
     // This sample becomes the one held over the next interval.
     pending = s;
     if (const Status st = feed.sense(s, report, why); st != Status::ok) {
-      fail_at(why);
+      fail_at(why, TraceField::rate);
       return st;
     }
   }

@@ -235,6 +235,7 @@ class ResampledSource final : public TraceSource {
   double start_time_s() const override { return source_.start_time_s(); }
   double progress() const override { return source_.progress(); }
   TraceError where() const override { return source_.where(); }
+  std::uint32_t column_of(TraceField field) const override { return source_.column_of(field); }
   std::string description() const override;
 
  private:

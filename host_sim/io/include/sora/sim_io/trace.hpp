@@ -50,6 +50,9 @@ enum class [[nodiscard]] TraceRead : std::uint8_t{
     error,         ///< malformed input: error() says where; the stream stops
 };
 
+/// The fields of a sample, for TraceSource::column_of.
+enum class TraceField : std::uint8_t { time, rate };
+
 /// A stream of samples: a file reader, or a generator (sora-sim's default
 /// scenario). Single pass; a source cannot be rewound.
 class TraceSource {
@@ -68,6 +71,10 @@ class TraceSource {
   /// (message empty), for errors found downstream of the reader (a gyro
   /// path failure, a resampling limit). Empty for a generator.
   virtual TraceError where() const { return {}; }
+  /// The 1-based column a field is read from, for where() messages about
+  /// that field (a time that does not advance, a rate the gyro path could
+  /// not take); 0 when unknown (a generator).
+  virtual std::uint32_t column_of(TraceField /*field*/) const { return 0; }
   /// Fraction of the input consumed, in [0, 1]; negative when unknown.
   virtual double progress() const { return -1.0; }
   /// Short description for summaries ("file.csv (csv)").

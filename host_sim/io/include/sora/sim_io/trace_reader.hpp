@@ -136,6 +136,11 @@ class TraceReader final : public TraceSource {
   bool has_truth_columns() const override { return truth_col_[0] >= 0; }
   double start_time_s() const override { return start_time_s_; }
   TraceError where() const override { return {path_, returned_line_, 0, ""}; }
+  /// The time column, or the first rate column (gx): 0 before open().
+  std::uint32_t column_of(TraceField field) const override {
+    const int col = field == TraceField::time ? time_col_ : rate_col_[0];
+    return col >= 0 ? static_cast<std::uint32_t>(col + 1) : 0;
+  }
   double progress() const override;
   std::string description() const override;
 
