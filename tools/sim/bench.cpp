@@ -98,10 +98,23 @@ int bench_memory_chip_path() {
       const Clock::time_point t0 = Clock::now();
       const std::clock_t c0 = std::clock();
       if (run_replay(memory, *gyro, config, report) != sora::Status::ok) return 1;
-      print_rate(lanes == 0 ? "memory + chip + driver + fixed + metrics"
-                            : "memory + chip + driver + fixed + float + metrics",
+      print_rate(lanes == 0 ? "memory + firmware path (chip, driver, GyroPipeline): fixed + metrics"
+                            : "memory + firmware path, a chip per lane: fixed + float + metrics",
                  report.samples, seconds_since(t0), cpu_seconds_since(c0));
     }
+    // The same samples on the bare-quantiser path: what the chip, bus,
+    // driver and pipeline cost on top.
+    MemorySource memory(samples);
+    QuantizerPath gyro;
+    ReplayConfig config;
+    config.run = {{true, false, false}};
+    config.start_from_truth = true;
+    ReplayReport report;
+    const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
+    if (run_replay(memory, gyro, config, report) != sora::Status::ok) return 1;
+    print_rate("memory + bare-quantiser path: fixed + metrics", report.samples, seconds_since(t0),
+               cpu_seconds_since(c0));
   }
   return 0;
 }
