@@ -2,9 +2,10 @@
 // sora-sim: the host simulator's command line.
 //
 //   sora-sim                 the default scenario: 180 s of the project's
-//                            varied motion at 1 kHz, fixed and float side by
-//                            side, against exact truth and the exact double
-//                            integration of the same samples
+//                            varied motion at 1 kHz through the firmware
+//                            path (mocked chip, driver, GyroPipeline), fixed
+//                            and float side by side, against exact truth and
+//                            the exact double integration of the same samples
 //   sora-sim run --trace FILE [options]   replay a recorded trace
 //   sora-sim gen --motion KIND [options] --out FILE   write a synthetic trace
 //   sora-sim [run|gen] --help
@@ -92,9 +93,9 @@ const char* const main_help =
     "\n"
     "With no arguments: 180 s of varied motion (spins to 2000 deg/s, coning, smooth\n"
     "random) through a mocked ICM-42688-P (1 kHz, +-2000 deg/s, FIFO) read by the\n"
-    "firmware's own driver over SPI, fixed and float integrators side by side,\n"
-    "compared with exact truth and with an exact double integration of the same\n"
-    "samples; fails (exit 4) if either misses its target.\n"
+    "firmware's own driver over SPI into the firmware's GyroPipeline, fixed and\n"
+    "float lanes side by side, compared with exact truth and with an exact double\n"
+    "integration of the same samples; fails (exit 4) if either misses its target.\n"
     "\n"
     "exit status: 0 ok, 1 output not written, 2 bad usage, 3 bad input data,\n"
     "             4 accuracy check failed or a lane went non-finite (NaN)\n";
