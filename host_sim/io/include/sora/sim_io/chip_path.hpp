@@ -61,7 +61,9 @@ struct ChipPathConfig {
   sim::chip::Imperfections imperfections{};
 };
 
-/// What the path saw, beyond the counts.
+/// What the path's own chip saw, beyond the counts: the chip read() uses
+/// (and start-up). The firmware lanes' chips are counted by their
+/// pipelines (LaneReport::pipeline).
 struct ChipPathStats {
   std::uint64_t bus_transactions = 0;  ///< at the chip model, start-up included
   std::uint64_t samples_read = 0;      ///< samples the driver returned
