@@ -27,14 +27,17 @@ using sora::sim_io::IntegratorKind;
 using sora::sim_io::PlotPoint;
 using sora::sim_io::QuantizerPath;
 using sora::sim_io::Quatd;
-using sora::sim_io::ReadResult;
+using sora::sim_io::TraceRead;
 using sora::sim_io::ReplayConfig;
 using sora::sim_io::ReplayHooks;
 using sora::sim_io::ReplayReport;
 using sora::sim_io::ReplayStep;
 using sora::sim_io::ResampledSource;
+using sora::sim_io::TraceError;
+using sora::sim_io::TraceField;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
+using sora::sim_io::TraceSource;
 using sora::sim_io::Vec3d;
 using sora::sim_io::test::ListSource;
 using sora::sim_io::test::temp_path;
@@ -108,7 +111,7 @@ TEST(ResampledSourceGaps, HoldInventsNoSampleInsideAGap) {
     ResampledSource rs(list, 1000.0, GapPolicy::hold);
     std::vector<TraceSample> out;
     TraceSample x;
-    while (rs.next(x) == ReadResult::sample) out.push_back(x);
+    while (rs.next(x) == TraceRead::sample) out.push_back(x);
     ASSERT_EQ(out.size(), 5u);
     EXPECT_EQ(out[3].t_s, 5.0);
     EXPECT_TRUE(out[3].after_gap);
@@ -121,7 +124,7 @@ TEST(ResampledSourceGaps, HoldInventsNoSampleInsideAGap) {
     ResampledSource rs(list, 1000.0, GapPolicy::interpolate);
     std::uint64_t n = 0;
     TraceSample x;
-    while (rs.next(x) == ReadResult::sample) ++n;
+    while (rs.next(x) == TraceRead::sample) ++n;
     EXPECT_EQ(n, 5002u) << "0 .. 5.001 s at 1 kHz";
   }
 }
@@ -130,8 +133,8 @@ TEST(ResampledSourceLimits, SampleCapIsAnErrorWithItsLocation) {
   ListSource list({at(0.0, {}), at(1.0, {})}, false);
   ResampledSource rs(list, 1000.0, GapPolicy::hold, 10);
   TraceSample x;
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(rs.next(x), ReadResult::sample) << i;
-  ASSERT_EQ(rs.next(x), ReadResult::error);
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(rs.next(x), TraceRead::sample) << i;
+  ASSERT_EQ(rs.next(x), TraceRead::error);
   EXPECT_NE(rs.error().message.find("more than 10 samples"), std::string::npos)
       << rs.error().to_string();
   EXPECT_EQ(rs.error().file, "list.csv");
@@ -139,9 +142,9 @@ TEST(ResampledSourceLimits, SampleCapIsAnErrorWithItsLocation) {
   ListSource exact({at(0.0, {}), at(0.009, {})}, false);
   ResampledSource capped(exact, 1000.0, GapPolicy::hold, 10);
   std::uint64_t n = 0;
-  ReadResult res;
-  while ((res = capped.next(x)) == ReadResult::sample) ++n;
-  EXPECT_EQ(res, ReadResult::end_of_trace) << capped.error().to_string();
+  TraceRead res;
+  while ((res = capped.next(x)) == TraceRead::sample) ++n;
+  EXPECT_EQ(res, TraceRead::end_of_trace) << capped.error().to_string();
   EXPECT_EQ(n, 10u);
 }
 
@@ -151,8 +154,8 @@ TEST(ResampledSourceLimits, TimeThatNoLongerAdvancesIsAnError) {
   ListSource list({at(1e17, {}), at(1e17 + 64.0, {})}, false);
   ResampledSource rs(list, 1000.0);
   TraceSample x;
-  ASSERT_EQ(rs.next(x), ReadResult::sample);
-  ASSERT_EQ(rs.next(x), ReadResult::error);
+  ASSERT_EQ(rs.next(x), TraceRead::sample);
+  ASSERT_EQ(rs.next(x), TraceRead::error);
   EXPECT_NE(rs.error().message.find("no longer advances"), std::string::npos)
       << rs.error().to_string();
 }
@@ -174,15 +177,48 @@ class FailingPath final : public sora::sim_io::GyroPath {
   int reads_ = 0;
 };
 
+// A source whose third sample repeats the second's time, reading its time
+// from column 5 of "clock.csv".
+class StuckClockSource final : public TraceSource {
+ public:
+  TraceRead next(TraceSample& out) override {
+    if (n_ == 3) return TraceRead::end_of_trace;
+    out = TraceSample{};
+    out.t_s = n_ == 0 ? 0.0 : 0.001;
+    ++n_;
+    return TraceRead::sample;
+  }
+  const TraceError& error() const override { return error_; }
+  bool has_truth_columns() const override { return false; }
+  TraceError where() const override { return {"clock.csv", n_ + 1, 0, ""}; }
+  std::uint32_t column_of(TraceField field) const override {
+    return field == TraceField::time ? 5 : 2;
+  }
+  std::string description() const override { return "stuck clock"; }
+
+ private:
+  std::uint64_t n_ = 0;
+  TraceError error_;
+};
+
+TEST(ReplayErrors, ATimeThatDoesNotAdvanceNamesTheTimeColumn) {
+  StuckClockSource source;
+  QuantizerPath gyro;
+  ReplayReport r;
+  EXPECT_EQ(run_replay(source, gyro, ReplayConfig{}, r), Status::invalid_argument);
+  EXPECT_EQ(r.error.to_string(), "clock.csv:4:5: samples not increasing in time");
+}
+
 TEST(ReplayErrors, GyroPathFailureNamesTheTraceLine) {
   TraceReader reader;
-  ASSERT_EQ(reader.open_buffer("t_s,gx,gy,gz\n0,0,0,0\n0.001,0,0,0\n0.002,0,0,0\n0.003,0,0,0\n",
+  // gx in column 3: the error points at the sample's rate columns.
+  ASSERT_EQ(reader.open_buffer("t_s,gz,gx,gy\n0,0,0,0\n0.001,0,0,0\n0.002,0,0,0\n0.003,0,0,0\n",
                                "mem.csv"),
             Status::ok);
   FailingPath gyro(3);
   ReplayReport r;
   EXPECT_EQ(run_replay(reader, gyro, ReplayConfig{}, r), Status::unavailable);
-  EXPECT_EQ(r.error.to_string(), "mem.csv:4: gyro path failed: unavailable");
+  EXPECT_EQ(r.error.to_string(), "mem.csv:4:3: gyro path failed: unavailable");
 }
 
 TEST(ReplayBias, BiasBeyondTheFixedLanesRangeIsRefused) {

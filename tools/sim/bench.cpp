@@ -49,10 +49,10 @@ void print_rate(const char* what, std::uint64_t n, double wall_s, double cpu_s) 
 class MemorySource final : public TraceSource {
  public:
   explicit MemorySource(std::vector<TraceSample> samples) : samples_(std::move(samples)) {}
-  ReadResult next(TraceSample& out) override {
-    if (i_ >= samples_.size()) return ReadResult::end_of_trace;
+  TraceRead next(TraceSample& out) override {
+    if (i_ >= samples_.size()) return TraceRead::end_of_trace;
     out = samples_[i_++];
-    return ReadResult::sample;
+    return TraceRead::sample;
   }
   const TraceError& error() const override { return error_; }
   bool has_truth_columns() const override { return true; }
@@ -85,7 +85,7 @@ int bench_memory_chip_path() {
     std::vector<TraceSample> samples;
     samples.reserve(1000000);
     TraceSample s;
-    while (generator.next(s) == ReadResult::sample) samples.push_back(s);
+    while (generator.next(s) == TraceRead::sample) samples.push_back(s);
     for (int lanes = 0; lanes < 2; ++lanes) {
       MemorySource memory(samples);
       std::unique_ptr<ChipGyroPath> gyro = icm_path();
@@ -98,10 +98,23 @@ int bench_memory_chip_path() {
       const Clock::time_point t0 = Clock::now();
       const std::clock_t c0 = std::clock();
       if (run_replay(memory, *gyro, config, report) != sora::Status::ok) return 1;
-      print_rate(lanes == 0 ? "memory + chip + driver + fixed + metrics"
-                            : "memory + chip + driver + fixed + float + metrics",
+      print_rate(lanes == 0 ? "memory + firmware path (chip, driver, GyroPipeline): fixed + metrics"
+                            : "memory + firmware path, a chip per lane: fixed + float + metrics",
                  report.samples, seconds_since(t0), cpu_seconds_since(c0));
     }
+    // The same samples on the bare-quantiser path: what the chip, bus,
+    // driver and pipeline cost on top.
+    MemorySource memory(samples);
+    QuantizerPath gyro;
+    ReplayConfig config;
+    config.run = {{true, false, false}};
+    config.start_from_truth = true;
+    ReplayReport report;
+    const Clock::time_point t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
+    if (run_replay(memory, gyro, config, report) != sora::Status::ok) return 1;
+    print_rate("memory + bare-quantiser path: fixed + metrics", report.samples, seconds_since(t0),
+               cpu_seconds_since(c0));
   }
   return 0;
 }
@@ -143,7 +156,7 @@ int main(int argc, char** argv) {
     const std::clock_t c0 = std::clock();
     TraceSample s;
     std::uint64_t n = 0;
-    while (reader.next(s) == ReadResult::sample) ++n;
+    while (reader.next(s) == TraceRead::sample) ++n;
     print_rate("reader only", n, seconds_since(t0), cpu_seconds_since(c0));
   }
   const char* names[] = {"fixed", "float", "fixed + float + double"};

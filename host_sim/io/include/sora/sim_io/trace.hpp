@@ -44,19 +44,22 @@ struct TraceError {
   std::string to_string() const;
 };
 
-enum class [[nodiscard]] ReadResult : std::uint8_t{
+enum class [[nodiscard]] TraceRead : std::uint8_t{
     sample,        ///< the out-parameter holds the next sample
     end_of_trace,  ///< no more samples (the out-parameter is unchanged)
     error,         ///< malformed input: error() says where; the stream stops
 };
+
+/// The fields of a sample, for TraceSource::column_of.
+enum class TraceField : std::uint8_t { time, rate };
 
 /// A stream of samples: a file reader, or a generator (sora-sim's default
 /// scenario). Single pass; a source cannot be rewound.
 class TraceSource {
  public:
   virtual ~TraceSource() = default;
-  virtual ReadResult next(TraceSample& out) = 0;
-  /// The error of the last next() that returned ReadResult::error.
+  virtual TraceRead next(TraceSample& out) = 0;
+  /// The error of the last next() that returned TraceRead::error.
   virtual const TraceError& error() const = 0;
   /// True when the source carries truth columns (individual samples may still
   /// lack truth: has_truth == false marks a gap).
@@ -68,6 +71,10 @@ class TraceSource {
   /// (message empty), for errors found downstream of the reader (a gyro
   /// path failure, a resampling limit). Empty for a generator.
   virtual TraceError where() const { return {}; }
+  /// The 1-based column a field is read from, for where() messages about
+  /// that field (a time that does not advance, a rate the gyro path could
+  /// not take); 0 when unknown (a generator).
+  virtual std::uint32_t column_of(TraceField /*field*/) const { return 0; }
   /// Fraction of the input consumed, in [0, 1]; negative when unknown.
   virtual double progress() const { return -1.0; }
   /// Short description for summaries ("file.csv (csv)").
