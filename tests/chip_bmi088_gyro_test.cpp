@@ -210,7 +210,9 @@ TEST_P(Bmi088GyroEndToEnd, DriverProbesResetsConfiguresAndReadsTheQuantisedRate)
   Bmi088GyroModel chip(clock, rate, t.i2c_address);
   VirtualDelay delay(clock);
   port::SpiRegisterBus spi(chip, port::spi_read_bit7);
-  port::I2cRegisterBus i2c(chip, t.i2c_address);
+  port::I2cAddress address = port::I2cAddress::seven_bit<port::I2cAddress::first_general>();
+  ASSERT_EQ(port::I2cAddress::from_seven_bit(t.i2c_address, address), Status::ok);
+  port::I2cRegisterBus i2c(chip, address);
   port::RegisterBus& bus = t.spi ? static_cast<port::RegisterBus&>(spi) : i2c;
   port::Bmi088Gyro d(bus, delay);
   ASSERT_EQ(d.probe().status, Status::ok);
@@ -362,7 +364,7 @@ TEST(Bmi088GyroModel, PollingFasterThanTheDrdyPulseNeverReadsASampleTwice) {
 TEST(Bmi088GyroModel, DriverReportsFifoOverrunAsALowerBoundOfTheLoss) {
   Rig r;
   VirtualDelay delay(r.clock);
-  port::I2cRegisterBus i2c(r.chip, 0x68);
+  port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x68>());
   port::Bmi088Gyro d(i2c, delay);
   ASSERT_EQ(d.reset(), Status::ok);
   ASSERT_EQ(d.configure({port::Bmi088GyroRange::dps1000, port::Bmi088GyroBandwidth::odr1000_bw116}),

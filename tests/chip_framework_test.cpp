@@ -114,8 +114,8 @@ TEST(ChipFramework, SpiBurstReadsConsecutiveRegistersThroughTheFirmwareBus) {
 
 TEST(ChipFramework, I2cAnswersOnlyItsAddress) {
   Rig r;
-  port::I2cRegisterBus right(r.chip, 0x68);
-  port::I2cRegisterBus wrong(r.chip, 0x69);
+  port::I2cRegisterBus right(r.chip, port::I2cAddress::seven_bit<0x68>());
+  port::I2cRegisterBus wrong(r.chip, port::I2cAddress::seven_bit<0x69>());
   std::uint8_t v = 0;
   EXPECT_EQ(wrong.write_u8(0x10, 0x01), Status::unavailable);
   EXPECT_EQ(r.chip.nacks(), 1u);
@@ -132,18 +132,18 @@ TEST(ChipFramework, MultiByteBitClearMeansTheAddressStays) {
   ToyChip chip(clock, rate, WireFormat{0x80, 0x40, 0, 0x6B, 0x80});
   port::SpiDevice& dev = chip;
   // Write 0x11..0x12 with MS set, then read with MS clear: the same register twice.
-  const std::uint8_t w[3] = {0x11 | 0x40, 0x5A, 0x3C};
-  std::uint8_t wr[3] = {};
-  ASSERT_EQ(dev.transfer(w, wr), Status::ok);
-  const std::uint8_t rd_same[3] = {0x11 | 0x80, 0, 0};
-  std::uint8_t rx[3] = {};
-  ASSERT_EQ(dev.transfer(rd_same, rx), Status::ok);
+  const std::uint8_t w_header[1] = {0x11 | 0x40};
+  const std::uint8_t w[2] = {0x5A, 0x3C};
+  ASSERT_EQ(dev.transact(w_header, w, {}), Status::ok);
+  const std::uint8_t rd_same[1] = {0x11 | 0x80};
+  std::uint8_t rx[2] = {};
+  ASSERT_EQ(dev.transact(rd_same, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x5A);
   EXPECT_EQ(rx[1], 0x5A);
-  EXPECT_EQ(rx[2], 0x5A);
-  const std::uint8_t rd_inc[3] = {0x11 | 0x80 | 0x40, 0, 0};
-  ASSERT_EQ(dev.transfer(rd_inc, rx), Status::ok);
-  EXPECT_EQ(rx[1], 0x5A);
-  EXPECT_EQ(rx[2], 0x3C);
+  const std::uint8_t rd_inc[1] = {0x11 | 0x80 | 0x40};
+  ASSERT_EQ(dev.transact(rd_inc, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x5A);
+  EXPECT_EQ(rx[1], 0x3C);
   // I2C: SUB MSb is the auto-increment bit.
   port::I2cDevice& i2c = chip;
   const std::uint8_t sub[1] = {0x11};
@@ -296,12 +296,117 @@ TEST(ChipFramework, FaultInjectorFailsNacksCorruptsAndResets) {
 TEST(ChipFramework, FaultInjectorCorruptsWritesOverI2c) {
   Rig r;
   FaultInjector faults(r.chip);
-  port::I2cRegisterBus bus(faults, 0x68);
+  port::I2cRegisterBus bus(faults, port::I2cAddress::seven_bit<0x68>());
   ASSERT_TRUE(faults.corrupt_byte(0, 1, 0xFF));
   const std::uint8_t data[2] = {0x01, 0x02};
   ASSERT_EQ(bus.write(0x12, data), Status::ok);
   std::uint8_t back[2] = {};
   ASSERT_EQ(bus.read(0x12, back), Status::ok);
+  EXPECT_EQ(back[0], 0x01);
+  EXPECT_EQ(back[1], 0x02 ^ 0xFF);
+}
+
+// The model decodes an SPI transaction as the wire carries it, one
+// chip-select period of header bytes then payload bytes, not by the split
+// SpiRegisterBus happens to use: a driver (or a vendor's) that puts a
+// don't-care byte into the header or reads with a dummy byte sees what a
+// real chip would do.
+TEST(ChipFramework, SpiTransactionIsDecodedAsOneStreamWhateverTheSplit) {
+  Rig r;
+  const std::uint8_t regs[3] = {0x01, 0x02, 0x03};
+  ASSERT_EQ(r.chip.write_registers(0x12, regs), Status::ok);
+  port::SpiDevice& dev = r.chip;
+  // Read, one-byte header: the payload is registers 0x12.. .
+  const std::uint8_t read_12[1] = {0x80 | 0x12};
+  std::uint8_t rx[3] = {};
+  ASSERT_EQ(dev.transact(read_12, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x01);
+  EXPECT_EQ(rx[2], 0x03);
+  // Read, two-byte header: the chip shifts 0x12 out under the header's
+  // second byte (lost), so the payload starts at 0x13.
+  const std::uint8_t read_12_long[2] = {0x80 | 0x12, 0x00};
+  std::uint8_t rx2[2] = {};
+  ASSERT_EQ(dev.transact(read_12_long, {}, rx2), Status::ok);
+  EXPECT_EQ(rx2[0], 0x02);
+  EXPECT_EQ(rx2[1], 0x03);
+  // Write, data split between header and payload: one burst from 0x12.
+  const std::uint8_t write_12[2] = {0x12, 0xAA};
+  const std::uint8_t more[1] = {0xBB};
+  ASSERT_EQ(dev.transact(write_12, more, {}), Status::ok);
+  std::uint8_t back[2] = {};
+  ASSERT_EQ(r.chip.read_registers(0x12, back), Status::ok);
+  EXPECT_EQ(back[0], 0xAA);
+  EXPECT_EQ(back[1], 0xBB);
+  // A write frame whose payload is received: MOSI is unknown there, the
+  // model writes nothing and answers 0x00.
+  std::uint8_t rx3[2] = {0x55, 0x55};
+  ASSERT_EQ(dev.transact(write_12, {}, rx3), Status::ok);  // header writes 0xAA to 0x12 again
+  EXPECT_EQ(rx3[0], 0x00);
+  ASSERT_EQ(r.chip.read_registers(0x13, port::ByteSpan(back, 1)), Status::ok);
+  EXPECT_EQ(back[0], 0xBB) << "nothing written under the rx payload";
+}
+
+TEST(ChipFramework, SpiDummyBytesReadAsZeroBeforeTheData) {
+  VirtualClock clock;
+  HeldRate rate;
+  ToyChip chip(clock, rate, WireFormat{0x80, 0x00, 1, 0x68, 0x00});
+  const std::uint8_t regs[2] = {0x21, 0x22};
+  ASSERT_EQ(chip.write_registers(0x12, regs), Status::ok);
+  port::SpiDevice& dev = chip;
+  const std::uint8_t header[1] = {0x80 | 0x12};
+  std::uint8_t rx[3] = {0x55, 0x55, 0x55};
+  ASSERT_EQ(dev.transact(header, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x00) << "the dummy byte";
+  EXPECT_EQ(rx[1], 0x21);
+  EXPECT_EQ(rx[2], 0x22);
+}
+
+// cut_short: the chip sees only the first n data bytes, the transaction
+// returns data_loss (what a platform reports for a burst cut short), and a
+// read leaves the rest of the caller's buffer as it was.
+TEST(ChipFramework, FaultInjectorCutsTransfersShortOnBothBuses) {
+  Rig r;
+  const std::uint8_t regs[3] = {0x01, 0x02, 0x03};
+  ASSERT_EQ(r.chip.write_registers(0x12, regs), Status::ok);
+  FaultInjector faults(r.chip);
+  port::SpiRegisterBus spi(faults);
+  port::I2cRegisterBus i2c(faults, port::I2cAddress::seven_bit<0x68>());
+  ASSERT_TRUE(faults.cut_short(0, 1));
+  ASSERT_TRUE(faults.cut_short(1, 2));
+  ASSERT_TRUE(faults.cut_short(2, 0));
+  ASSERT_TRUE(faults.cut_short(3, 1));
+  std::uint8_t out[3] = {0x55, 0x55, 0x55};
+  EXPECT_EQ(spi.read(0x12, out), Status::data_loss);  // 0
+  EXPECT_EQ(out[0], 0x01);
+  EXPECT_EQ(out[1], 0x55) << "bytes past the cut are not received";
+  const std::uint8_t data[3] = {0xA1, 0xA2, 0xA3};
+  EXPECT_EQ(i2c.write(0x12, data), Status::data_loss);  // 1: two of three written
+  const std::uint64_t seen = r.chip.transactions();
+  EXPECT_EQ(spi.write(0x12, data), Status::data_loss);  // 2: cut after the header
+  EXPECT_EQ(r.chip.transactions(), seen) << "a cut at 0 data bytes never reaches the chip";
+  std::uint8_t in[3] = {0x55, 0x55, 0x55};
+  EXPECT_EQ(i2c.read(0x12, in), Status::data_loss);  // 3
+  EXPECT_EQ(in[0], 0xA1);
+  EXPECT_EQ(in[1], 0x55);
+  std::uint8_t back[3] = {};
+  ASSERT_EQ(r.chip.read_registers(0x12, back), Status::ok);
+  EXPECT_EQ(back[0], 0xA1);
+  EXPECT_EQ(back[1], 0xA2);
+  EXPECT_EQ(back[2], 0x03) << "the byte after the cut never reached the chip";
+}
+
+// A corrupted SPI write reaches the chip corrupted while the caller's
+// buffer (a const span the bus hands down uncopied) stays as it was.
+TEST(ChipFramework, FaultInjectorCorruptsSpiWritesOnACopy) {
+  Rig r;
+  FaultInjector faults(r.chip);
+  port::SpiRegisterBus bus(faults);
+  ASSERT_TRUE(faults.corrupt_byte(0, 1, 0xFF));
+  const std::uint8_t data[2] = {0x01, 0x02};
+  ASSERT_EQ(bus.write(0x12, data), Status::ok);
+  EXPECT_EQ(data[1], 0x02);
+  std::uint8_t back[2] = {};
+  ASSERT_EQ(r.chip.read_registers(0x12, back), Status::ok);
   EXPECT_EQ(back[0], 0x01);
   EXPECT_EQ(back[1], 0x02 ^ 0xFF);
 }

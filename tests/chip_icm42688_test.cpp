@@ -534,14 +534,14 @@ TEST(Icm42688Model, AnswersTheI2cAddressItsApAd0PinSelects) {
   VirtualClock clock;
   HeldRate rate;
   Icm42688Model high(clock, rate, 0x69);  // AP_AD0 high
-  port::I2cRegisterBus at68(high, 0x68);
-  port::I2cRegisterBus at69(high, 0x69);
+  port::I2cRegisterBus at68(high, port::I2cAddress::seven_bit<0x68>());
+  port::I2cRegisterBus at69(high, port::I2cAddress::seven_bit<0x69>());
   std::uint8_t id = 0;
   EXPECT_EQ(at68.read_u8(kWhoAmI, id), Status::unavailable);
   ASSERT_EQ(at69.read_u8(kWhoAmI, id), Status::ok);
   EXPECT_EQ(id, 0x47);
   Icm42688Model low(clock, rate);
-  port::I2cRegisterBus low68(low, 0x68);
+  port::I2cRegisterBus low68(low, port::I2cAddress::seven_bit<0x68>());
   ASSERT_EQ(low68.read_u8(kWhoAmI, id), Status::ok);
   EXPECT_EQ(id, 0x47) << "AP_AD0 low (0x68) is the default";
 }
@@ -556,7 +556,7 @@ struct E2e {
   Icm42688Model chip;
   FaultInjector faults{chip};
   port::SpiRegisterBus spi{faults};
-  port::I2cRegisterBus i2c{faults, 0x68};
+  port::I2cRegisterBus i2c{faults, port::I2cAddress::seven_bit<0x68>()};
   VirtualDelay delay{clock};
   port::Icm42688 driver;
 

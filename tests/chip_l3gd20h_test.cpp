@@ -132,21 +132,21 @@ TEST(L3gd20hModel, SpiMsBitDecidesWhetherTheAddressAdvances) {
   wr(r.chip, kCtrl3, 0x22);
   wr(r.chip, kCtrl4, 0x33);
   port::SpiDevice& dev = r.chip;
-  const std::uint8_t no_ms[4] = {0x80 | kCtrl2, 0, 0, 0};
-  std::uint8_t rx[4] = {};
-  ASSERT_EQ(dev.transfer(no_ms, rx), Status::ok);
-  EXPECT_EQ(rx[1], 0x11);
-  EXPECT_EQ(rx[2], 0x11) << "MS = 0: the address stays";
-  EXPECT_EQ(rx[3], 0x11);
-  const std::uint8_t ms[4] = {0x80 | 0x40 | kCtrl2, 0, 0, 0};
-  ASSERT_EQ(dev.transfer(ms, rx), Status::ok);
-  EXPECT_EQ(rx[1], 0x11);
-  EXPECT_EQ(rx[2], 0x22);
-  EXPECT_EQ(rx[3], 0x33);
+  const std::uint8_t no_ms[1] = {0x80 | kCtrl2};
+  std::uint8_t rx[3] = {};
+  ASSERT_EQ(dev.transact(no_ms, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x11);
+  EXPECT_EQ(rx[1], 0x11) << "MS = 0: the address stays";
+  EXPECT_EQ(rx[2], 0x11);
+  const std::uint8_t ms[1] = {0x80 | 0x40 | kCtrl2};
+  ASSERT_EQ(dev.transact(ms, {}, rx), Status::ok);
+  EXPECT_EQ(rx[0], 0x11);
+  EXPECT_EQ(rx[1], 0x22);
+  EXPECT_EQ(rx[2], 0x33);
   // A write without MS lands every byte on the first register.
-  const std::uint8_t w[3] = {kCtrl2, 0x5A, 0x6B};
-  std::uint8_t wrx[3] = {};
-  ASSERT_EQ(dev.transfer(w, wrx), Status::ok);
+  const std::uint8_t w_header[1] = {kCtrl2};
+  const std::uint8_t w[2] = {0x5A, 0x6B};
+  ASSERT_EQ(dev.transact(w_header, w, {}), Status::ok);
   EXPECT_EQ(rd(r.chip, kCtrl2), 0x6B);
   EXPECT_EQ(rd(r.chip, kCtrl3), 0x22);
 }
@@ -168,7 +168,7 @@ TEST(L3gd20hModel, I2cSubMsbDecidesWhetherTheAddressAdvances) {
 
 TEST(L3gd20hModel, I2cDisTurnsI2cOff) {
   Rig r;
-  port::I2cRegisterBus i2c(r.chip, 0x6B, port::i2c_st_sub_msb);
+  port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x6B>(), port::i2c_st_sub_msb);
   ASSERT_EQ(i2c.write_u8(kLowOdr, 0x08), Status::ok);
   std::uint8_t v = 0;
   EXPECT_EQ(i2c.read_u8(kWhoAmI, v), Status::unavailable);
@@ -270,7 +270,9 @@ TEST_P(L3gd20hEndToEnd, DriverProbesResetsConfiguresAndReadsTheQuantisedRate) {
   L3gd20hModel chip(clock, rate, t.i2c_address);
   VirtualDelay delay(clock);
   port::SpiRegisterBus spi(chip, port::spi_st_ms_bit6);
-  port::I2cRegisterBus i2c(chip, t.i2c_address, port::i2c_st_sub_msb);
+  port::I2cAddress address = port::I2cAddress::seven_bit<port::I2cAddress::first_general>();
+  ASSERT_EQ(port::I2cAddress::from_seven_bit(t.i2c_address, address), Status::ok);
+  port::I2cRegisterBus i2c(chip, address, port::i2c_st_sub_msb);
   port::RegisterBus& bus = t.spi ? static_cast<port::RegisterBus&>(spi) : i2c;
   port::L3gd20h d(bus, delay);
   ASSERT_EQ(d.probe().status, Status::ok);
@@ -325,7 +327,7 @@ TEST(L3gd20hModel, FaultsGiveClearDriverErrorsAndKeepTheAccounting) {
   Rig r;
   FaultInjector faults(r.chip);
   VirtualDelay delay(r.clock);
-  port::I2cRegisterBus bus(faults, 0x6B, port::i2c_st_sub_msb);
+  port::I2cRegisterBus bus(faults, port::I2cAddress::seven_bit<0x6B>(), port::i2c_st_sub_msb);
   port::L3gd20h d(bus, delay);
 
   ASSERT_TRUE(faults.corrupt_byte(0, 0, 0x80));

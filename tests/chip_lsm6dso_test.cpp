@@ -146,7 +146,10 @@ TEST(Lsm6dsoModel, I2cAddressFollowsSa0) {
   Lsm6dsoModel low(clock, rate);
   Lsm6dsoModel high(clock, rate, Lsm6dsoSa0::high);
   std::uint8_t v = 0;
-  port::I2cRegisterBus at6a_low(low, 0x6A), at6b_low(low, 0x6B), at6a_high(high, 0x6A), at6b_high(high, 0x6B);
+  port::I2cRegisterBus at6a_low(low, port::I2cAddress::seven_bit<0x6A>()),
+      at6b_low(low, port::I2cAddress::seven_bit<0x6B>()),
+      at6a_high(high, port::I2cAddress::seven_bit<0x6A>()),
+      at6b_high(high, port::I2cAddress::seven_bit<0x6B>());
   EXPECT_EQ(at6a_low.read_u8(kWhoAmI, v), Status::ok);
   EXPECT_EQ(v, 0x6C);
   EXPECT_EQ(at6b_low.read_u8(kWhoAmI, v), Status::unavailable);
@@ -448,7 +451,7 @@ struct DriverRig {
   Lsm6dsoModel chip{clock, rate};
   FaultInjector faults{chip};
   port::SpiRegisterBus spi{faults, port::spi_read_bit7};
-  port::I2cRegisterBus i2c{faults, 0x6A, port::i2c_plain};
+  port::I2cRegisterBus i2c{faults, port::I2cAddress::seven_bit<0x6A>(), port::i2c_plain};
   port::Lsm6dso driver;
 
   /// A ramp x = base + step * n deg/s (step 0: a constant rate).

@@ -248,7 +248,7 @@ TEST(Mpu6xxxModel, ABurstIsOneSampleButSeparateReadsAreNotLocked) {
 TEST(Mpu6xxxModel, The6050HasNoSpiSoTheDriverProbeFailsAndNothingLands) {
   Rig r(Mpu6xxxPart::mpu6050);
   port::SpiRegisterBus spi(r.chip, port::spi_read_bit7);
-  port::I2cRegisterBus i2c(r.chip, 0x68);
+  port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x68>());
   VirtualDelay delay(r.clock);
   port::Mpu6xxx over_spi(spi, delay, port::Mpu6xxxVariant::mpu6050);
   const port::ProbeResult p = over_spi.probe();
@@ -266,8 +266,8 @@ TEST(Mpu6xxxModel, The6050HasNoSpiSoTheDriverProbeFailsAndNothingLands) {
 TEST(Mpu6xxxModel, I2cIfDisTurnsI2cOffOnTheSpiPartsOnly) {
   for (const Mpu6xxxPart p : {Mpu6xxxPart::mpu6000, Mpu6xxxPart::mpu6500, Mpu6xxxPart::mpu6050}) {
     Rig r(p);
-    port::I2cRegisterBus i2c(r.chip, 0x68);
-    port::I2cRegisterBus other(r.chip, 0x69);
+    port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x68>());
+    port::I2cRegisterBus other(r.chip, port::I2cAddress::seven_bit<0x69>());
     std::uint8_t v = 0;
     EXPECT_EQ(other.read_u8(kWhoAmI, v), Status::unavailable) << "AD0 low: 0x69 is not us";
     ASSERT_EQ(i2c.write_u8(kUserCtrl, 0x10), Status::ok);
@@ -287,7 +287,7 @@ TEST(Mpu6xxxModel, AnswersAtTheAd0HighAddress) {
   VirtualClock clock;
   HeldRate rate;
   Mpu6xxxModel chip(clock, rate, Mpu6xxxPart::mpu6050, 0x69);
-  port::I2cRegisterBus i2c(chip, 0x69);
+  port::I2cRegisterBus i2c(chip, port::I2cAddress::seven_bit<0x69>());
   std::uint8_t v = 0;
   ASSERT_EQ(i2c.read_u8(kWhoAmI, v), Status::ok);
   EXPECT_EQ(v, 0x68) << "WHO_AM_I does not reflect AD0 (RM60 reg 117)";
@@ -308,7 +308,7 @@ TEST_P(Mpu6xxxEndToEnd, DriverProbesResetsConfiguresAndReadsTheQuantisedRate) {
   Rig r(t.part);
   VirtualDelay delay(r.clock);
   port::SpiRegisterBus spi(r.chip, port::spi_read_bit7);
-  port::I2cRegisterBus i2c(r.chip, 0x68);
+  port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x68>());
   port::RegisterBus& bus = t.spi ? static_cast<port::RegisterBus&>(spi) : i2c;
   port::Mpu6xxx d(bus, delay, t.driver_variant);
   ASSERT_EQ(d.probe().status, Status::ok);
@@ -385,7 +385,7 @@ TEST(Mpu6xxxModel, DriverScaleMatchesTheChipRateWithTheDlpfOff) {
                        Case{Mpu6xxxPart::mpu6500, port::Mpu6xxxVariant::mpu6500, 125000}}) {
     Rig r(c.part);
     VirtualDelay delay(r.clock);
-    port::I2cRegisterBus i2c(r.chip, 0x68);
+    port::I2cRegisterBus i2c(r.chip, port::I2cAddress::seven_bit<0x68>());
     port::Mpu6xxx d(i2c, delay, c.variant);
     ASSERT_EQ(d.reset(), Status::ok);
     ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps250, 0, 3}), Status::ok);
@@ -426,7 +426,7 @@ TEST(Mpu6xxxModel, FaultsGiveClearDriverErrorsAndKeepTheAccounting) {
   Rig r(Mpu6xxxPart::mpu6050);
   FaultInjector faults(r.chip);
   VirtualDelay delay(r.clock);
-  port::I2cRegisterBus bus(faults, 0x68);
+  port::I2cRegisterBus bus(faults, port::I2cAddress::seven_bit<0x68>());
   port::Mpu6xxx d(bus, delay, port::Mpu6xxxVariant::mpu6050);
 
   // A corrupted WHO_AM_I byte: the probe names what it found.

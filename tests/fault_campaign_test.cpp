@@ -293,9 +293,10 @@ enum class Bus { spi, i2c };
 /// One chip on one bus, the firmware's bus over the fault injector.
 /// make(bus, delay) builds the driver; make_model(clock, rate) the chip.
 template <typename MakeModel, typename MakeDriver, typename Config>
-void campaign(const char* name, Bus which, std::uint8_t i2c_address, port::SpiConventions spi_conv,
-              port::I2cConventions i2c_conv, const Config& config, std::uint64_t transactions,
-              std::uint64_t seed, MakeModel make_model, MakeDriver make) {
+void campaign(const char* name, Bus which, port::I2cAddress i2c_address,
+              port::SpiConventions spi_conv, port::I2cConventions i2c_conv, const Config& config,
+              std::uint64_t transactions, std::uint64_t seed, MakeModel make_model,
+              MakeDriver make) {
   VirtualClock clock;
   WavyRate rate;
   auto chip = make_model(clock, rate);
@@ -316,57 +317,68 @@ constexpr std::uint64_t kHalf = kTransactionsPerChip / 2;
 
 TEST(FaultCampaign, Icm42688) {
   for (const Bus b : {Bus::spi, Bus::i2c}) {
-    campaign(b == Bus::spi ? "icm42688/spi" : "icm42688/i2c", b, 0x68, port::spi_read_bit7,
-             port::i2c_plain, port::Icm42688Config{}, kHalf, 0x1C4268u + static_cast<int>(b),
-             [](VirtualClock& c, RateInput& in) { return Icm42688Model(c, in); },
-             [](port::RegisterBus& bus, port::Delay& d) { return port::Icm42688(bus, d); });
+    campaign(
+        b == Bus::spi ? "icm42688/spi" : "icm42688/i2c", b, port::I2cAddress::seven_bit<0x68>(),
+        port::spi_read_bit7, port::i2c_plain, port::Icm42688Config{}, kHalf,
+        0x1C4268u + static_cast<int>(b),
+        [](VirtualClock& c, RateInput& in) { return Icm42688Model(c, in); },
+        [](port::RegisterBus& bus, port::Delay& d) { return port::Icm42688(bus, d); });
   }
 }
 
 TEST(FaultCampaign, Lsm6dso) {
   for (const Bus b : {Bus::spi, Bus::i2c}) {
-    campaign(b == Bus::spi ? "lsm6dso/spi" : "lsm6dso/i2c", b, 0x6A, port::spi_read_bit7,
-             port::i2c_plain, port::Lsm6dsoConfig{}, kHalf, 0x6D50u + static_cast<int>(b),
-             [](VirtualClock& c, RateInput& in) { return Lsm6dsoModel(c, in); },
-             [](port::RegisterBus& bus, port::Delay& d) { return port::Lsm6dso(bus, d); });
+    campaign(
+        b == Bus::spi ? "lsm6dso/spi" : "lsm6dso/i2c", b, port::I2cAddress::seven_bit<0x6A>(),
+        port::spi_read_bit7, port::i2c_plain, port::Lsm6dsoConfig{}, kHalf,
+        0x6D50u + static_cast<int>(b),
+        [](VirtualClock& c, RateInput& in) { return Lsm6dsoModel(c, in); },
+        [](port::RegisterBus& bus, port::Delay& d) { return port::Lsm6dso(bus, d); });
   }
 }
 
 TEST(FaultCampaign, Bmi088Gyro) {
   for (const Bus b : {Bus::spi, Bus::i2c}) {
-    campaign(b == Bus::spi ? "bmi088/spi" : "bmi088/i2c", b, 0x68, port::spi_read_bit7,
-             port::i2c_plain, port::Bmi088GyroConfig{}, kHalf, 0xB088u + static_cast<int>(b),
-             [](VirtualClock& c, RateInput& in) { return Bmi088GyroModel(c, in); },
-             [](port::RegisterBus& bus, port::Delay& d) { return port::Bmi088Gyro(bus, d); });
+    campaign(
+        b == Bus::spi ? "bmi088/spi" : "bmi088/i2c", b, port::I2cAddress::seven_bit<0x68>(),
+        port::spi_read_bit7, port::i2c_plain, port::Bmi088GyroConfig{}, kHalf,
+        0xB088u + static_cast<int>(b),
+        [](VirtualClock& c, RateInput& in) { return Bmi088GyroModel(c, in); },
+        [](port::RegisterBus& bus, port::Delay& d) { return port::Bmi088Gyro(bus, d); });
   }
 }
 
 TEST(FaultCampaign, Mpu6500) {
   for (const Bus b : {Bus::spi, Bus::i2c}) {
-    campaign(b == Bus::spi ? "mpu6500/spi" : "mpu6500/i2c", b, 0x68, port::spi_read_bit7,
-             port::i2c_plain, port::Mpu6xxxConfig{}, kHalf, 0x6500u + static_cast<int>(b),
-             [](VirtualClock& c, RateInput& in) { return Mpu6xxxModel(c, in, Mpu6xxxPart::mpu6500); },
-             [](port::RegisterBus& bus, port::Delay& d) {
-               return port::Mpu6xxx(bus, d, port::Mpu6xxxVariant::mpu6500);
-             });
+    campaign(
+        b == Bus::spi ? "mpu6500/spi" : "mpu6500/i2c", b, port::I2cAddress::seven_bit<0x68>(),
+        port::spi_read_bit7, port::i2c_plain, port::Mpu6xxxConfig{}, kHalf,
+        0x6500u + static_cast<int>(b),
+        [](VirtualClock& c, RateInput& in) { return Mpu6xxxModel(c, in, Mpu6xxxPart::mpu6500); },
+        [](port::RegisterBus& bus, port::Delay& d) {
+          return port::Mpu6xxx(bus, d, port::Mpu6xxxVariant::mpu6500);
+        });
   }
 }
 
 TEST(FaultCampaign, Mpu6050) {
-  campaign("mpu6050/i2c", Bus::i2c, 0x68, port::spi_read_bit7, port::i2c_plain, port::Mpu6xxxConfig{},
-           kTransactionsPerChip, 0x6050u,
-           [](VirtualClock& c, RateInput& in) { return Mpu6xxxModel(c, in, Mpu6xxxPart::mpu6050); },
-           [](port::RegisterBus& bus, port::Delay& d) {
-             return port::Mpu6xxx(bus, d, port::Mpu6xxxVariant::mpu6050);
-           });
+  campaign(
+      "mpu6050/i2c", Bus::i2c, port::I2cAddress::seven_bit<0x68>(), port::spi_read_bit7,
+      port::i2c_plain, port::Mpu6xxxConfig{}, kTransactionsPerChip, 0x6050u,
+      [](VirtualClock& c, RateInput& in) { return Mpu6xxxModel(c, in, Mpu6xxxPart::mpu6050); },
+      [](port::RegisterBus& bus, port::Delay& d) {
+        return port::Mpu6xxx(bus, d, port::Mpu6xxxVariant::mpu6050);
+      });
 }
 
 TEST(FaultCampaign, L3gd20h) {
   for (const Bus b : {Bus::spi, Bus::i2c}) {
-    campaign(b == Bus::spi ? "l3gd20h/spi" : "l3gd20h/i2c", b, 0x6B, port::spi_st_ms_bit6,
-             port::i2c_st_sub_msb, port::L3gd20hConfig{}, kHalf, 0x3D20u + static_cast<int>(b),
-             [](VirtualClock& c, RateInput& in) { return L3gd20hModel(c, in); },
-             [](port::RegisterBus& bus, port::Delay& d) { return port::L3gd20h(bus, d); });
+    campaign(
+        b == Bus::spi ? "l3gd20h/spi" : "l3gd20h/i2c", b, port::I2cAddress::seven_bit<0x6B>(),
+        port::spi_st_ms_bit6, port::i2c_st_sub_msb, port::L3gd20hConfig{}, kHalf,
+        0x3D20u + static_cast<int>(b),
+        [](VirtualClock& c, RateInput& in) { return L3gd20hModel(c, in); },
+        [](port::RegisterBus& bus, port::Delay& d) { return port::L3gd20h(bus, d); });
   }
 }
 

@@ -3,6 +3,7 @@
 // the C platform structs.
 #include <climits>
 #include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -21,16 +22,29 @@ using test::rd;
 using test::ScriptedWire;
 using test::wr;
 
-// Raw frame recorder: what the transports put on the wire.
+// Raw transaction recorder: what the transports put on the wire, one
+// entry per chip-select period (one do_transact call is one assertion of
+// chip select, held across header and payload).
 class RecordingSpi final : public SpiDevice {
  public:
-  Bytes last_tx;
-  Bytes reply;  // clocked back, byte for byte
+  struct Transaction {
+    Bytes header;
+    Bytes tx;                     // the tx payload's bytes
+    const std::uint8_t* tx_data;  // where the device read them from
+    std::uint8_t* rx_data;        // where it clocked the rx payload to
+    std::size_t rx_size;
+  };
+  std::vector<Transaction> log;
+  Bytes reply;  // clocked into the rx payload, byte for byte
   Status status = Status::ok;
 
+  Bytes last_header() const { return log.empty() ? Bytes{} : log.back().header; }
+  Bytes last_tx() const { return log.empty() ? Bytes{} : log.back().tx; }
+
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
-    last_tx.assign(tx.begin(), tx.end());
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override {
+    log.push_back({Bytes(header.begin(), header.end()), Bytes(tx.begin(), tx.end()), tx.data(),
+                   rx.data(), rx.size()});
     for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = i < reply.size() ? reply[i] : 0xEE;
     return status;
   }
@@ -82,23 +96,41 @@ TEST(PortEndian, BigAndLittleEndianTwosComplement) {
   static_assert(period_ns_from_mhz(833000) == 1200480);  // 1 / 833 Hz, rounded
 }
 
-// SPI, InvenSense/Bosch convention: a read is [reg | 0x80, dummies...], data
-// in the bytes clocked back after the address (ICM-42688-P DS-000347 §9.3).
-TEST(PortSpiBus, ReadFrameHasReadBitAndDataAfterAddressByte) {
+// SPI, InvenSense/Bosch convention: a read is the header [reg | 0x80], then
+// the data clocked in (ICM-42688-P DS-000347 §9.3). Regression (issue 17):
+// the old seam sent one equal-length full-duplex frame [0xA5, 0, 0, 0] from
+// a zeroed stack copy and copied rx[1..] out; now the header goes alone and
+// the payload is clocked straight into the caller's span, in the same
+// chip-select period.
+TEST(PortSpiBus, ReadSendsTheHeaderThenClocksThePayloadIntoTheCallersSpan) {
   RecordingSpi spi;
-  spi.reply = {0x00, 0x11, 0x22, 0x33};
+  spi.reply = {0x11, 0x22, 0x33};
   SpiRegisterBus bus(spi, spi_read_bit7);
   std::uint8_t out[3] = {};
   ASSERT_EQ(bus.read(0x25, out), Status::ok);
-  EXPECT_EQ(spi.last_tx, (Bytes{0xA5, 0x00, 0x00, 0x00}));
+  ASSERT_EQ(spi.log.size(), 1u) << "one chip-select period per register access";
+  EXPECT_EQ(spi.log[0].header, (Bytes{0xA5}));
+  EXPECT_TRUE(spi.log[0].tx.empty()) << "nothing sent after the header";
+  EXPECT_EQ(spi.log[0].rx_data, out) << "no receive frame: the payload is the caller's buffer";
+  EXPECT_EQ(spi.log[0].rx_size, 3u);
   EXPECT_EQ(Bytes(out, out + 3), (Bytes{0x11, 0x22, 0x33}));
 }
 
-TEST(PortSpiBus, WriteFrameHasNoReadBit) {
+// A write is the header [reg] then the caller's bytes, not a copy of them.
+TEST(PortSpiBus, WriteSendsTheHeaderThenTheCallersBytesUncopied) {
   RecordingSpi spi;
   SpiRegisterBus bus(spi, spi_read_bit7);
-  ASSERT_EQ(bus.write_u8(0x4E, 0x0C), Status::ok);
-  EXPECT_EQ(spi.last_tx, (Bytes{0x4E, 0x0C}));
+  const std::uint8_t data[3] = {0x0C, 0x1F, 0x77};
+  ASSERT_EQ(bus.write(0x4E, ConstByteSpan(data)), Status::ok);
+  ASSERT_EQ(spi.log.size(), 1u);
+  EXPECT_EQ(spi.log[0].header, (Bytes{0x4E}));
+  EXPECT_EQ(spi.log[0].tx, (Bytes{0x0C, 0x1F, 0x77}));
+  EXPECT_EQ(spi.log[0].tx_data, data) << "the payload is the caller's span itself";
+  EXPECT_EQ(spi.log[0].rx_size, 0u) << "nothing received on a write";
+  ASSERT_EQ(bus.write_u8(0x4F, 0x01), Status::ok);
+  EXPECT_EQ(spi.log.size(), 2u);
+  EXPECT_EQ(spi.last_header(), (Bytes{0x4F}));
+  EXPECT_EQ(spi.last_tx(), (Bytes{0x01}));
 }
 
 // ST L3GD20H: bit 7 read, bit 6 MS only on multi-byte transfers (§5.2).
@@ -107,13 +139,15 @@ TEST(PortSpiBus, StMultiByteBitOnlyOnBursts) {
   SpiRegisterBus bus(spi, spi_st_ms_bit6);
   std::uint8_t six[6] = {};
   ASSERT_EQ(bus.read(0x28, six), Status::ok);
-  EXPECT_EQ(spi.last_tx[0], 0xE8);
+  EXPECT_EQ(spi.last_header(), (Bytes{0xE8}));
   std::uint8_t one = 0;
   ASSERT_EQ(bus.read_u8(0x0F, one), Status::ok);
-  EXPECT_EQ(spi.last_tx, (Bytes{0x8F, 0x00}));
+  EXPECT_EQ(spi.last_header(), (Bytes{0x8F}));
+  EXPECT_EQ(spi.log.back().rx_size, 1u);
   const std::uint8_t two[2] = {1, 2};
   ASSERT_EQ(bus.write(0x20, ConstByteSpan(two)), Status::ok);
-  EXPECT_EQ(spi.last_tx, (Bytes{0x60, 1, 2}));
+  EXPECT_EQ(spi.last_header(), (Bytes{0x60}));
+  EXPECT_EQ(spi.last_tx(), (Bytes{1, 2}));
 }
 
 TEST(PortSpiBus, RejectsAddressesThatCollideWithConventionBitsAndOverlongBursts) {
@@ -126,7 +160,25 @@ TEST(PortSpiBus, RejectsAddressesThatCollideWithConventionBitsAndOverlongBursts)
   std::uint8_t big[SpiRegisterBus::max_burst_bytes + 1] = {};
   EXPECT_EQ(plain.read(0x30, big), Status::invalid_argument);
   EXPECT_EQ(plain.read(0x30, ByteSpan()), Status::invalid_argument);
-  EXPECT_TRUE(spi.last_tx.empty()) << "nothing may reach the wire";
+  EXPECT_TRUE(spi.log.empty()) << "nothing may reach the wire";
+}
+
+// The seam's own argument check: a header and exactly one payload, else
+// invalid_argument before the platform is called.
+TEST(PortSpiDevice, TransactRefusesMalformedCallsWithNothingClocked) {
+  RecordingSpi spi;
+  SpiDevice& dev = spi;
+  const std::uint8_t header[1] = {0x80};
+  const std::uint8_t tx[1] = {0};
+  std::uint8_t rx[1] = {};
+  EXPECT_EQ(dev.transact(ConstByteSpan(), tx, {}), Status::invalid_argument);
+  EXPECT_EQ(dev.transact(ConstByteSpan(), {}, rx), Status::invalid_argument);
+  EXPECT_EQ(dev.transact(header, {}, {}), Status::invalid_argument);
+  EXPECT_EQ(dev.transact(header, tx, rx), Status::invalid_argument);
+  EXPECT_TRUE(spi.log.empty());
+  EXPECT_EQ(dev.transact(header, {}, rx), Status::ok);
+  EXPECT_EQ(dev.transact(header, tx, {}), Status::ok);
+  EXPECT_EQ(spi.log.size(), 2u);
 }
 
 TEST(PortSpiBus, PassesPlatformErrorsThrough) {
@@ -143,7 +195,7 @@ TEST(PortSpiBus, PassesPlatformErrorsThrough) {
 TEST(PortI2cBus, ReadIsWriteOfSubAddressThenRead) {
   RecordingI2c i2c;
   i2c.reply = {0x47};
-  I2cRegisterBus bus(i2c, 0x68);
+  I2cRegisterBus bus(i2c, I2cAddress::seven_bit<0x68>());
   std::uint8_t v = 0;
   ASSERT_EQ(bus.read_u8(0x75, v), Status::ok);
   EXPECT_EQ(v, 0x47);
@@ -159,7 +211,7 @@ TEST(PortI2cBus, ReadIsWriteOfSubAddressThenRead) {
 // L3GD20H I2C: the SUB MSb asks for auto-increment (§5.1.1).
 TEST(PortI2cBus, StSubAddressMsbOnBursts) {
   RecordingI2c i2c;
-  I2cRegisterBus bus(i2c, 0x6B, i2c_st_sub_msb);
+  I2cRegisterBus bus(i2c, I2cAddress::seven_bit<0x6B>(), i2c_st_sub_msb);
   std::uint8_t six[6] = {};
   ASSERT_EQ(bus.read(0x28, six), Status::ok);
   EXPECT_EQ(i2c.last_tx, (Bytes{0xA8}));
@@ -175,8 +227,8 @@ TEST(PortBusFraming, BusesReportAutoIncrementAndMaxBurst) {
   RecordingI2c i2c;
   const SpiRegisterBus spi_plain(spi, spi_read_bit7);
   const SpiRegisterBus spi_st(spi, spi_st_ms_bit6);
-  const I2cRegisterBus i2c_p(i2c, 0x68, i2c_plain);
-  const I2cRegisterBus i2c_st(i2c, 0x6B, i2c_st_sub_msb);
+  const I2cRegisterBus i2c_p(i2c, I2cAddress::seven_bit<0x68>(), i2c_plain);
+  const I2cRegisterBus i2c_st(i2c, I2cAddress::seven_bit<0x6B>(), i2c_st_sub_msb);
   EXPECT_EQ(spi_plain.auto_increment(), AutoIncrement::by_chip);
   EXPECT_EQ(spi_st.auto_increment(), AutoIncrement::st_address_bit);
   EXPECT_EQ(i2c_p.auto_increment(), AutoIncrement::by_chip);
@@ -187,7 +239,7 @@ TEST(PortBusFraming, BusesReportAutoIncrementAndMaxBurst) {
   EXPECT_EQ(spi_plain.max_burst(), kDocumentedBurst);
   EXPECT_EQ(i2c_p.max_burst(), kDocumentedBurst);
   SpiRegisterBus spi_bus(spi, spi_read_bit7);
-  I2cRegisterBus i2c_bus(i2c, 0x68, i2c_plain);
+  I2cRegisterBus i2c_bus(i2c, I2cAddress::seven_bit<0x68>(), i2c_plain);
   std::uint8_t big[kDocumentedBurst + 1] = {};
   EXPECT_EQ(spi_bus.read(0x10, ByteSpan(big, kDocumentedBurst)), Status::ok);
   EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst)), Status::ok);
@@ -196,17 +248,70 @@ TEST(PortBusFraming, BusesReportAutoIncrementAndMaxBurst) {
   EXPECT_TRUE(i2c.last_tx.empty());
 }
 
-TEST(PortI2cBus, RejectsReservedAddressesAndNacksPassThrough) {
-  RecordingI2c i2c;
-  std::uint8_t v = 0;
-  for (std::uint8_t a : {std::uint8_t{0x00}, std::uint8_t{0x07}, std::uint8_t{0x78}, std::uint8_t{0xD0}}) {
-    I2cRegisterBus bus(i2c, a);
-    EXPECT_EQ(bus.read_u8(0x75, v), Status::invalid_argument) << int(a);
+// The address is checked once, when it is made. Constant addresses are
+// checked by the compiler: I2cAddress::seven_bit<0x78>() (or <0x07>) does not
+// compile ("static assertion failed: reserved I2C address (general 7-bit
+// addresses are 0x08..0x77)"); the limits that static_assert uses:
+static_assert(I2cAddress::seven_bit<0x08>().seven_bit_value() == 0x08);
+static_assert(I2cAddress::seven_bit<0x77>().seven_bit_value() == 0x77);
+static_assert(!I2cAddress::is_general(0x07) && !I2cAddress::is_general(0x78));
+static_assert(!I2cAddress::is_general(0x00) && !I2cAddress::is_general(0xFF));
+static_assert(!I2cAddress::is_general(0x168), "a wide constant is not taken modulo 256");
+
+// Run-time addresses (a config field, a command line) go through the
+// factory: reserved ones are invalid_argument and leave the output as it
+// was. (Regression, issue 17: I2cRegisterBus took any uint8_t and checked
+// it again on every transfer.)
+TEST(PortI2cAddress, FactoryRefusesReservedAddressesAndKeepsTheOutput) {
+  const I2cAddress before = I2cAddress::seven_bit<0x68>();
+  for (const std::uint8_t a :
+       {std::uint8_t{0x00}, std::uint8_t{0x07}, std::uint8_t{0x78}, std::uint8_t{0xFF}}) {
+    I2cAddress out = before;
+    EXPECT_EQ(I2cAddress::from_seven_bit(a, out), Status::invalid_argument) << int(a);
+    EXPECT_EQ(out, before);
   }
-  EXPECT_TRUE(i2c.last_tx.empty());
-  I2cRegisterBus bus(i2c, 0x69);
+  for (const std::uint8_t a : {std::uint8_t{0x08}, std::uint8_t{0x6B}, std::uint8_t{0x77}}) {
+    I2cAddress out = before;
+    EXPECT_EQ(I2cAddress::from_seven_bit(a, out), Status::ok) << int(a);
+    EXPECT_EQ(out.seven_bit_value(), a);
+  }
+}
+
+TEST(PortI2cBus, UsesTheAddressItWasBuiltWithAndPassesNacksThrough) {
+  RecordingI2c i2c;
+  I2cAddress a = I2cAddress::seven_bit<0x08>();
+  ASSERT_EQ(I2cAddress::from_seven_bit(0x69, a), Status::ok);
+  I2cRegisterBus bus(i2c, a);
   i2c.status = Status::unavailable;
   EXPECT_EQ(bus.write_u8(0x11, 1), Status::unavailable);
+  EXPECT_EQ(i2c.last_address, 0x69);
+}
+
+// max_burst() + 1 is refused with nothing sent, on both buses and in both
+// directions (RegisterBus::max_burst's contract; the I2C read used to take
+// any length, so a driver could work on I2C and fail on SPI).
+TEST(PortBusFraming, MaxBurstPlusOneIsRefusedWithNothingSent) {
+  RecordingSpi spi;
+  RecordingI2c i2c;
+  SpiRegisterBus sbus(spi);
+  I2cRegisterBus ibus(i2c, I2cAddress::seven_bit<0x68>());
+  std::uint8_t big[SpiRegisterBus::max_burst_bytes + 1] = {};
+  RegisterBus* buses[2] = {&sbus, &ibus};
+  for (RegisterBus* bus : buses) {
+    const std::size_t m = bus->max_burst();
+    ASSERT_LT(m, sizeof big);
+    EXPECT_EQ(bus->read(0x10, ByteSpan(big, m + 1)), Status::invalid_argument);
+    EXPECT_EQ(bus->write(0x10, ConstByteSpan(big, m + 1)), Status::invalid_argument);
+  }
+  EXPECT_TRUE(spi.log.empty());
+  EXPECT_TRUE(i2c.last_tx.empty());
+  for (RegisterBus* bus : buses) {
+    EXPECT_EQ(bus->read(0x10, ByteSpan(big, bus->max_burst())), Status::ok);
+    EXPECT_EQ(bus->write(0x10, ConstByteSpan(big, bus->max_burst())), Status::ok);
+  }
+  ASSERT_EQ(spi.log.size(), 2u);
+  EXPECT_EQ(spi.log[0].rx_size, SpiRegisterBus::max_burst_bytes);
+  EXPECT_EQ(spi.log[1].tx.size(), SpiRegisterBus::max_burst_bytes);
 }
 
 TEST(PortBankedBus, WritesBankSelectOnlyOnChangeAndAfterInvalidate) {
@@ -241,10 +346,22 @@ TEST(PortCPlatform, CStructsDriveTheTransports) {
   SpiRegisterBus sbus(spi);
   std::uint8_t out[2] = {};
   ASSERT_EQ(sbus.read(0x22, out), Status::ok);
+  // The C function gets the header, then the caller's own buffer as rx.
+  EXPECT_EQ(lb.last_header_len, 1u);
+  EXPECT_EQ(lb.last_header0, 0xA2);
+  EXPECT_EQ(lb.last_tx, nullptr);
+  EXPECT_EQ(lb.last_rx, out);
+  EXPECT_EQ(lb.last_len, 2u);
+  EXPECT_EQ(out[0], 0x5D);  // the loopback answers ~header + i: ~0xA2 = 0x5D
+  EXPECT_EQ(out[1], 0x5E);
+  const std::uint8_t data[3] = {1, 2, 3};
+  ASSERT_EQ(sbus.write(0x23, ConstByteSpan(data)), Status::ok);
+  EXPECT_EQ(lb.last_header0, 0x23);
+  EXPECT_EQ(lb.last_tx, data);
+  EXPECT_EQ(lb.last_rx, nullptr);
   EXPECT_EQ(lb.last_len, 3u);
-  EXPECT_EQ(out[0], 0xFF);  // the dummy 0x00 inverted by the C platform
   CI2cDevice i2c(c_loopback_i2c(&lb));
-  I2cRegisterBus ibus(i2c, 0x6A);
+  I2cRegisterBus ibus(i2c, I2cAddress::seven_bit<0x6A>());
   ASSERT_EQ(ibus.read(0x22, out), Status::ok);
   EXPECT_EQ(lb.last_address, 0x6A);
   EXPECT_EQ(out[1], 0x23);
@@ -279,7 +396,7 @@ TEST(PortCPlatform, UnknownCStatusCodesAreUnavailable) {
     CSpiDevice spi(c_loopback_spi(&lb));
     SpiRegisterBus sbus(spi);
     CI2cDevice i2c(c_loopback_i2c(&lb));
-    I2cRegisterBus ibus(i2c, 0x6A);
+    I2cRegisterBus ibus(i2c, I2cAddress::seven_bit<0x6A>());
     std::uint8_t out[2] = {0x5A, 0xA5};
     EXPECT_EQ(sbus.read(0x22, out), Status::unavailable) << code;
     EXPECT_EQ(ibus.read(0x22, out), Status::unavailable) << code;

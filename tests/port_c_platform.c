@@ -6,15 +6,21 @@
 
 #include "port_c_platform.h"
 
-static sora_port_status loopback_transfer(void* context, const uint8_t* tx, uint8_t* rx,
-                                          size_t len) {
+static sora_port_status loopback_transact(void* context, const uint8_t* header, size_t header_len,
+                                          const uint8_t* tx, uint8_t* rx, size_t len) {
   struct c_loopback* lb = (struct c_loopback*)context;
   size_t i;
   lb->calls++;
   if (lb->use_code) return lb->code;
   if (lb->fail) return SORA_PORT_UNAVAILABLE;
-  for (i = 0; i < len; ++i) rx[i] = (uint8_t)(tx[i] ^ 0xFFu); /* every byte inverted */
+  lb->last_header_len = header_len;
+  lb->last_header0 = header[0];
+  lb->last_tx = tx;
+  lb->last_rx = rx;
   lb->last_len = len;
+  if (rx != NULL) {
+    for (i = 0; i < len; ++i) rx[i] = (uint8_t)((header[0] ^ 0xFFu) + i); /* ~header + offset */
+  }
   return SORA_PORT_OK;
 }
 
@@ -39,7 +45,7 @@ static void count_delay(void* context, uint32_t microseconds) {
 sora_port_spi c_loopback_spi(struct c_loopback* lb) {
   sora_port_spi spi;
   spi.context = lb;
-  spi.transfer = loopback_transfer;
+  spi.transact = loopback_transact;
   return spi;
 }
 

@@ -14,6 +14,12 @@ struct c_loopback {
   int fail;
   uint8_t last_address;
   size_t last_len;
+  /* SPI: the last transaction's header and payload pointers as sora passed
+   * them (the payload must be the caller's own buffer, never a copy). */
+  size_t last_header_len;
+  uint8_t last_header0;
+  const uint8_t* last_tx;
+  uint8_t* last_rx;
   uint32_t delay_us_total;
   /* When use_code is set, the transfer functions return `code` as is, any
    * int a careless HAL might produce (sora must map it, never trust it). */

@@ -58,11 +58,15 @@ class ScriptedWire final : public SpiDevice, public I2cDevice {
   int transactions() const { return count_; }
 
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
+  // SpiRegisterBus's frame: a one-byte address header, then the data as the
+  // payload (rx for a read, tx for a write).
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override {
     ++count_;
-    const std::uint8_t a = tx[0];
+    EXPECT_EQ(header.size(), 1u) << "SPI header is the address byte alone";
+    const std::uint8_t a = header[0];
     const bool is_read = (a & rule_.spi_read_bit) != 0;
-    const std::size_t n = tx.size() - 1;
+    EXPECT_EQ(is_read, !rx.empty()) << "a read clocks data in, a write out, at " << hex(a);
+    const std::size_t n = tx.size() + rx.size();
     std::uint8_t reg = static_cast<std::uint8_t>(a & ~rule_.spi_read_bit);
     if (rule_.spi_multi_bit != 0) {
       const bool multi = (a & rule_.spi_multi_bit) != 0;
@@ -72,9 +76,9 @@ class ScriptedWire final : public SpiDevice, public I2cDevice {
     Txn t;
     if (!next(t, is_read, reg, n)) return Status::unavailable;
     if (is_read) {
-      for (std::size_t i = 0; i < n && i < t.data.size(); ++i) rx[1 + i] = t.data[i];
+      for (std::size_t i = 0; i < rx.size() && i < t.data.size(); ++i) rx[i] = t.data[i];
     } else {
-      EXPECT_EQ(Bytes(tx.begin() + 1, tx.end()), t.data) << "SPI write data at " << hex(reg);
+      EXPECT_EQ(Bytes(tx.begin(), tx.end()), t.data) << "SPI write data at " << hex(reg);
     }
     return t.status;
   }
@@ -141,15 +145,16 @@ class FakeChip final : public SpiDevice, public I2cDevice {
   int transactions = 0;
 
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
-    const std::uint8_t a = tx[0];
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override {
+    const std::uint8_t a = header[0];
     const bool is_read = (a & rule_.spi_read_bit) != 0;
     const auto reg = static_cast<std::uint8_t>(a & ~(rule_.spi_read_bit | rule_.spi_multi_bit));
     if (fail()) return Status::unavailable;
+    EXPECT_EQ(header.size(), 1u) << "SPI header is the address byte alone";
     if (is_read) {
-      read_burst(reg, rx.subspan(1));
+      read_burst(reg, rx);
     } else {
-      write_burst(reg, tx.subspan(1));
+      write_burst(reg, tx);
     }
     return Status::ok;
   }
@@ -204,12 +209,20 @@ class RecordingDelay final : public Delay {
   }
 };
 
+/// A test's I2C address as an I2cAddress; a reserved one fails the test.
+inline I2cAddress checked_i2c_address(std::uint8_t address_7bit) {
+  I2cAddress out = I2cAddress::seven_bit<I2cAddress::first_general>();
+  EXPECT_EQ(I2cAddress::from_seven_bit(address_7bit, out), Status::ok)
+      << "reserved I2C address " << hex(address_7bit) << " in a test";
+  return out;
+}
+
 /// The RegisterBus a driver test runs on, for either transport.
 class BusFor {
  public:
   template <typename Device>
   BusFor(Transport t, Device& dev, SpiConventions spi, std::uint8_t i2c_address, I2cConventions i2c)
-      : spi_(dev, spi), i2c_(dev, i2c_address, i2c), t_(t) {}
+      : spi_(dev, spi), i2c_(dev, checked_i2c_address(i2c_address), i2c), t_(t) {}
   RegisterBus& bus() { return t_ == Transport::spi ? static_cast<RegisterBus&>(spi_) : i2c_; }
 
  private:

@@ -415,7 +415,7 @@ TEST(Pipeline, RegisterPathReadsOnlyWhenDataReady) {
   const WireRule rule{0x80, 0x00, 0x68, 0x00};
   FakeChip chip(rule);
   chip.regs[0x75] = 0x68;  // MPU-6050 WHO_AM_I
-  I2cRegisterBus bus(chip, 0x68);
+  I2cRegisterBus bus(chip, I2cAddress::seven_bit<0x68>());
   RecordingDelay delay;
   Mpu6xxx gyro(bus, delay, Mpu6xxxVariant::mpu6050);
   // +-250 dps, DLPF 1 (1 kHz), SMPLRT_DIV 9: 100 Hz.
@@ -461,7 +461,7 @@ TEST(Pipeline, Bmi088ReadsEachFifoFrameOnce) {
     if (k == 5) --frames_left;
     return k == 4 ? std::uint8_t{0x06} : k == 5 ? std::uint8_t{0x01} : std::uint8_t{0x00};
   };
-  I2cRegisterBus bus(chip, 0x68);
+  I2cRegisterBus bus(chip, I2cAddress::seven_bit<0x68>());
   RecordingDelay delay;
   Bmi088Gyro gyro(bus, delay);
   ASSERT_EQ(gyro.configure({Bmi088GyroRange::dps125, Bmi088GyroBandwidth::odr100_bw32}), Status::ok);

@@ -30,7 +30,7 @@ using Pipeline = sora::port::GyroPipeline<sora::port::Icm42688, Integrator>;
 // The chain from your SPI function to the attitude. All of it is touched
 // by one context at a time: the main loop during bring-up, then either the
 // main loop (polling) or only the interrupt handler (EXAMPLE_DRAIN_IN_ISR).
-sora::port::CSpiDevice g_spi(sora_port_spi{nullptr, board_gyro_spi_transfer});
+sora::port::CSpiDevice g_spi(sora_port_spi{nullptr, board_gyro_spi_transact});
 sora::port::CDelay g_delay(sora_port_delay{nullptr, board_delay_us});
 sora::port::SpiRegisterBus g_bus(g_spi);  // ICM-42688-P: bit 7 = read (DS-000347 §9)
 sora::port::Icm42688 g_gyro(g_bus, g_delay);

@@ -43,7 +43,7 @@ int main(void) {
   sora_pipeline_config config = sora_pipeline_default_config();
   config.chip = SORA_CHIP_ICM42688;
   config.bus = SORA_BUS_SPI;
-  config.spi.transfer = board_gyro_spi_transfer; /* your SPI function */
+  config.spi.transact = board_gyro_spi_transact; /* your SPI function */
   config.delay.delay_us = board_delay_us;        /* your delay */
   config.fixed = attitude;                       /* full_scale_dps 0: +-2000 deg/s */
   if (!step_ok("pipeline", sora_pipeline_create(&g_pipeline_storage, sizeof g_pipeline_storage,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /* examples/common — what an example firmware needs from its board: a 1 kHz
- * tick, a delay, the gyro's SPI transfer and (optionally) the gyro's
+ * tick, a delay, the gyro's SPI transaction and (optionally) the gyro's
  * data-ready interrupt. Every function here is yours to write for your
  * MCU; board_template.c is the skeleton, board_qemu_sim.c the version that
  * runs in QEMU against a simulated chip, board_host_sim.c on a PC. */
@@ -26,10 +26,11 @@ uint32_t board_millis(void);
  * while the driver resets and configures the chip. */
 void board_delay_us(void* context, uint32_t us);
 
-/* A sora_port_spi function: chip select low, len bytes out of tx while len
- * bytes come into rx, chip select high. */
-sora_port_status board_gyro_spi_transfer(void* context, const uint8_t* tx, uint8_t* rx,
-                                         size_t len);
+/* A sora_port_spi function (its contract: sora_port.h): chip select low,
+ * header_len bytes out of header, then len bytes out of tx or (tx NULL)
+ * len bytes into rx, chip select high. */
+sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, size_t header_len,
+                                         const uint8_t* tx, uint8_t* rx, size_t len);
 
 /* Sleeps until the next interrupt (WFI). */
 void board_wait_for_interrupt(void);

@@ -16,11 +16,11 @@ void board_delay_us(void* context, uint32_t us) {
   sim_gyro_advance_ns((uint64_t)us * 1000u);
 }
 
-sora_port_status board_gyro_spi_transfer(void* context, const uint8_t* tx, uint8_t* rx,
-                                         size_t len) {
+sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, size_t header_len,
+                                         const uint8_t* tx, uint8_t* rx, size_t len) {
   (void)context;
   const sora_port_spi chip = sim_gyro_spi();
-  return chip.transfer(chip.context, tx, rx, len);
+  return chip.transact(chip.context, header, header_len, tx, rx, len);
 }
 
 void board_wait_for_interrupt(void) {

@@ -82,12 +82,12 @@ void board_delay_us(void* context, uint32_t us) {
   }
 }
 
-sora_port_status board_gyro_spi_transfer(void* context, const uint8_t* tx, uint8_t* rx,
-                                         size_t len) {
+sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, size_t header_len,
+                                         const uint8_t* tx, uint8_t* rx, size_t len) {
   (void)context;
   sim_gyro_advance_to_ns(board_time_ns()); /* the chip has run until now */
   const sora_port_spi chip = sim_gyro_spi();
-  return chip.transfer(chip.context, tx, rx, len);
+  return chip.transact(chip.context, header, header_len, tx, rx, len);
 }
 
 void board_wait_for_interrupt(void) { __asm__ volatile("wfi" ::: "memory"); }

@@ -37,12 +37,17 @@ void board_delay_us(void* context, uint32_t us) {
   }
 }
 
-sora_port_status board_gyro_spi_transfer(void* context, const uint8_t* tx, uint8_t* rx,
-                                         size_t len) {
+sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, size_t header_len,
+                                         const uint8_t* tx, uint8_t* rx, size_t len) {
   (void)context;
-  /* TODO: CS low; for each byte: write tx[i], wait RXNE, rx[i] = data; CS
-   * high. Return SORA_PORT_DEADLINE_EXCEEDED if the peripheral hangs,
+  /* TODO: CS low; for each header byte: write it, wait RXNE, drop the data
+   * register; then for each of len bytes: write tx[i] (or, tx NULL, any
+   * byte, e.g. 0x00), wait RXNE, read the data register into rx[i] (or, rx
+   * NULL, drop it); CS high (held low from the first byte to the last).
+   * Return SORA_PORT_DEADLINE_EXCEEDED if the peripheral hangs,
    * SORA_PORT_UNAVAILABLE on a bus error. */
+  (void)header;
+  (void)header_len;
   (void)tx;
   (void)rx;
   (void)len;

@@ -64,10 +64,14 @@ sora_port_status to_c(sora::Status s) {
   }
 }
 
-sora_port_status spi_transfer(void* /*context*/, const uint8_t* tx, uint8_t* rx, size_t len) {
+// A NULL payload pointer makes an empty span (Span drops the length), so
+// the one payload sora_port.h passes is the one the model sees.
+sora_port_status spi_transact(void* /*context*/, const uint8_t* header, size_t header_len,
+                              const uint8_t* tx, uint8_t* rx, size_t len) {
   if (g_board == nullptr) return SORA_PORT_UNAVAILABLE;
   sora::port::SpiDevice& dev = *g_board->model;
-  return to_c(dev.transfer(sora::port::ConstByteSpan(tx, len), sora::port::ByteSpan(rx, len)));
+  return to_c(dev.transact(sora::port::ConstByteSpan(header, header_len),
+                           sora::port::ConstByteSpan(tx, len), sora::port::ByteSpan(rx, len)));
 }
 
 sora_port_status i2c_write_read(void* /*context*/, uint8_t address, const uint8_t* tx,
@@ -107,7 +111,7 @@ void sim_gyro_set_rate_dps(const double rate_dps[3], uint32_t ticks) {
 
 uint32_t sim_gyro_rate_ticks_left(void) { return g_board != nullptr ? g_board->rate.left() : 0; }
 
-sora_port_spi sim_gyro_spi(void) { return {nullptr, spi_transfer}; }
+sora_port_spi sim_gyro_spi(void) { return {nullptr, spi_transact}; }
 sora_port_i2c sim_gyro_i2c(void) { return {nullptr, i2c_write_read}; }
 sora_port_delay sim_gyro_delay(void) { return {nullptr, delay_us}; }
 

@@ -41,23 +41,36 @@ Status ChipModel::write_registers(std::uint8_t reg, port::ConstByteSpan data) {
   return Status::ok;
 }
 
-Status ChipModel::do_transfer(port::ConstByteSpan tx, port::ByteSpan rx) {
-  const std::uint8_t a = tx[0];
+Status ChipModel::do_transact(port::ConstByteSpan header, port::ConstByteSpan tx_payload,
+                              port::ByteSpan rx_payload) {
+  // Positions count bytes of the one chip-select period: [0, h) the
+  // header, [h, total) the payload (see the header's "Wire framing").
+  const std::uint8_t a = header[0];
   const bool is_read = (a & wire_.spi_read_bit) != 0;
   const Increment inc = wire_.spi_multi_byte_bit == 0 || (a & wire_.spi_multi_byte_bit) != 0
                             ? Increment::requested
                             : Increment::not_requested;
   auto reg = static_cast<std::uint8_t>(a & ~(wire_.spi_read_bit | wire_.spi_multi_byte_bit));
+  const std::size_t h = header.size();
   start(reg, is_read);
-  rx[0] = 0x00;
-  const std::size_t first = 1u + (is_read ? wire_.spi_dummy_bytes : 0u);
-  for (std::size_t i = 1; i < first && i < rx.size(); ++i) rx[i] = 0x00;
-  if (first < tx.size()) {
-    if (is_read) {
-      read_burst(reg, inc, rx.data() + first, rx.size() - first);
-    } else {
-      burst_write(reg, inc, tx.data() + first, tx.size() - first);
+  if (is_read) {
+    const std::size_t first_data = 1u + wire_.spi_dummy_bytes;
+    const std::size_t total = h + tx_payload.size() + rx_payload.size();
+    const std::size_t rx_begin = rx_payload.empty() ? total : h;
+    // Data the chip shifts out while the caller is not receiving: read
+    // (side effects included) and lost.
+    for (std::size_t p = first_data; p < rx_begin; ++p) {
+      std::uint8_t lost = 0;
+      read_burst(reg, inc, &lost, 1);
+      reg = next_address(reg, inc);
     }
+    std::size_t i = 0;
+    for (; i < rx_payload.size() && h + i < first_data; ++i) rx_payload[i] = 0x00;  // dummies
+    if (i < rx_payload.size()) read_burst(reg, inc, rx_payload.data() + i, rx_payload.size() - i);
+  } else {
+    burst_write(reg, inc, header.data() + 1, h - 1);
+    burst_write(reg, inc, tx_payload.data(), tx_payload.size());
+    for (auto& b : rx_payload) b = 0x00;  // MOSI unknown here: nothing written
   }
   finish();
   return Status::ok;

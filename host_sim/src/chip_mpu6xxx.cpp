@@ -199,14 +199,15 @@ void Mpu6xxxModel::write_register(std::uint8_t r, std::uint8_t value) {
   }
 }
 
-Status Mpu6xxxModel::do_transfer(port::ConstByteSpan tx, port::ByteSpan rx) {
+Status Mpu6xxxModel::do_transact(port::ConstByteSpan header, port::ConstByteSpan tx_payload,
+                                 port::ByteSpan rx_payload) {
   if (part_ == Mpu6xxxPart::mpu6050) {
     // No SPI port: nothing drives MISO (see the header).
     ++spi_ignored_;
-    for (auto& b : rx) b = 0xFF;
+    for (auto& b : rx_payload) b = 0xFF;
     return Status::ok;
   }
-  return ChipModel::do_transfer(tx, rx);
+  return ChipModel::do_transact(header, tx_payload, rx_payload);
 }
 
 Status Mpu6xxxModel::do_write_read(std::uint8_t address_7bit, port::ConstByteSpan tx,

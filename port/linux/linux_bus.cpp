@@ -49,20 +49,32 @@ Status Spidev::open(const char* path, std::uint8_t mode, std::uint32_t speed_hz)
   return Status::ok;
 }
 
-Status Spidev::do_transfer(ConstByteSpan tx, ByteSpan rx) {
+// One SPI_IOC_MESSAGE(2): spidev keeps chip select asserted from the first
+// transfer of a message to the end of the last one unless a transfer sets
+// cs_change (Documentation/spi/spidev), so header and payload share one
+// chip-select period. A transfer with no tx_buf shifts out zeroes (spi.h:
+// "If the transmit buffer is null, zeroes will be shifted out"), which is
+// the rx payload's MOSI; one with no rx_buf discards what comes in.
+Status Spidev::do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) {
   if (fd_ < 0) return Status::unavailable;
-  spi_ioc_transfer t{};
-  t.tx_buf = reinterpret_cast<std::uintptr_t>(tx.data());
-  t.rx_buf = reinterpret_cast<std::uintptr_t>(rx.data());
-  t.len = static_cast<std::uint32_t>(tx.size());
-  t.speed_hz = speed_hz_;
-  t.bits_per_word = 8;
-  const int n = ::ioctl(fd_, SPI_IOC_MESSAGE(1), &t);
+  spi_ioc_transfer t[2]{};
+  t[0].tx_buf = reinterpret_cast<std::uintptr_t>(header.data());
+  t[0].len = static_cast<std::uint32_t>(header.size());
+  t[1].tx_buf = reinterpret_cast<std::uintptr_t>(tx.data());  // 0 when reading
+  t[1].rx_buf = reinterpret_cast<std::uintptr_t>(rx.data());  // 0 when writing
+  t[1].len = static_cast<std::uint32_t>(tx.size() + rx.size());
+  for (spi_ioc_transfer& x : t) {
+    x.speed_hz = speed_hz_;
+    x.bits_per_word = 8;
+  }
+  const int n = ::ioctl(fd_, SPI_IOC_MESSAGE(2), t);
   if (n < 0) {
     last_errno_ = errno;
     return from_errno(last_errno_);
   }
-  return static_cast<std::size_t>(n) == tx.size() ? Status::ok : Status::data_loss;
+  // The ioctl returns the bytes of the whole message.
+  return static_cast<std::size_t>(n) == t[0].len + std::size_t{t[1].len} ? Status::ok
+                                                                         : Status::data_loss;
 }
 
 I2cDev::~I2cDev() {

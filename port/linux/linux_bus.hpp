@@ -9,7 +9,9 @@
 
 namespace sora::port::linux_host {
 
-/// /dev/spidevB.C: one SPI device (the kernel drives its chip select).
+/// /dev/spidevB.C: one SPI device (the kernel drives its chip select). A
+/// transaction is one SPI_IOC_MESSAGE(2), header then payload, chip select
+/// held across both; MOSI is 0x00 during an rx payload.
 class Spidev final : public SpiDevice {
  public:
   Spidev() = default;
@@ -24,7 +26,7 @@ class Spidev final : public SpiDevice {
   int last_errno() const { return last_errno_; }
 
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override;
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override;
   int fd_ = -1;
   std::uint32_t speed_hz_ = 0;
   int last_errno_ = 0;

@@ -34,18 +34,23 @@ struct ChipInfo {
   const char* name;
   Chip chip;
   /// The address with the address pin low, from each driver's header
-  /// (datasheet sections cited there).
-  std::uint8_t default_i2c_address;
+  /// (datasheet sections cited there), checked at compile time.
+  I2cAddress default_i2c_address;
   const char* description;
 };
 
 constexpr ChipInfo kChips[] = {
-    {"icm42688", Chip::icm42688, icm42688::i2c_address_ad0_low, "TDK ICM-42688-P (FIFO)"},
-    {"lsm6dso", Chip::lsm6dso, lsm6dso::i2c_address_sa0_low, "ST LSM6DSO (FIFO)"},
-    {"bmi088", Chip::bmi088, bmi088_gyro::i2c_address_sdo2_low, "Bosch BMI088 gyro (FIFO)"},
-    {"mpu6050", Chip::mpu6050, mpu6xxx::i2c_address_ad0_low, "InvenSense MPU-6050 (I2C only)"},
-    {"mpu6500", Chip::mpu6500, mpu6xxx::i2c_address_ad0_low, "InvenSense MPU-6500"},
-    {"l3gd20h", Chip::l3gd20h, l3gd20h::i2c_address_sa0_low, "ST L3GD20H"},
+    {"icm42688", Chip::icm42688, I2cAddress::seven_bit<icm42688::i2c_address_ad0_low>(),
+     "TDK ICM-42688-P (FIFO)"},
+    {"lsm6dso", Chip::lsm6dso, I2cAddress::seven_bit<lsm6dso::i2c_address_sa0_low>(),
+     "ST LSM6DSO (FIFO)"},
+    {"bmi088", Chip::bmi088, I2cAddress::seven_bit<bmi088_gyro::i2c_address_sdo2_low>(),
+     "Bosch BMI088 gyro (FIFO)"},
+    {"mpu6050", Chip::mpu6050, I2cAddress::seven_bit<mpu6xxx::i2c_address_ad0_low>(),
+     "InvenSense MPU-6050 (I2C only)"},
+    {"mpu6500", Chip::mpu6500, I2cAddress::seven_bit<mpu6xxx::i2c_address_ad0_low>(),
+     "InvenSense MPU-6500"},
+    {"l3gd20h", Chip::l3gd20h, I2cAddress::seven_bit<l3gd20h::i2c_address_sa0_low>(), "ST L3GD20H"},
 };
 
 constexpr int kDefaultSeconds = 10;
@@ -64,7 +69,8 @@ void print_help(std::FILE* f) {
                "\n"
                "chips (default I2C address, address pin low):\n");
   for (const ChipInfo& c : kChips) {
-    std::fprintf(f, "  %-9s 0x%02X  %s\n", c.name, c.default_i2c_address, c.description);
+    std::fprintf(f, "  %-9s 0x%02X  %s\n", c.name, c.default_i2c_address.seven_bit_value(),
+                 c.description);
   }
   std::fprintf(f,
                "\n"
@@ -81,7 +87,7 @@ struct Options {
   const ChipInfo* chip = nullptr;
   bool spi = false;
   const char* device = nullptr;
-  std::uint8_t address = 0;
+  I2cAddress address = I2cAddress::seven_bit<0x68>();  // set from the chip by parse()
   int seconds = kDefaultSeconds;
 };
 
@@ -129,11 +135,11 @@ bool parse(int argc, char** argv, Options& o) {
   o.address = o.chip->default_i2c_address;
   if (!o.spi && argc > next) {
     long a = 0;
-    if (!parse_int(argv[next], 0x08, 0x77, a)) {
+    if (!parse_int(argv[next], 0, 0xFF, a) ||
+        I2cAddress::from_seven_bit(static_cast<std::uint8_t>(a), o.address) != Status::ok) {
       std::fprintf(stderr, "sora-linux-gyro: I2C address '%s' is not 0x08..0x77\n", argv[next]);
       return false;
     }
-    o.address = static_cast<std::uint8_t>(a);
     ++next;
   }
   if (argc > next) {

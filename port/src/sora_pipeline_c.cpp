@@ -40,17 +40,30 @@ constexpr std::uint32_t kPipelineMagic = 0x534F5250u;  // "SORP"
 struct Wire {
   port::SpiConventions spi;
   port::I2cConventions i2c;
-  std::uint8_t i2c_address;  ///< address-select pin low
+  /// The chip's usual address (address-select pin low); check_config puts
+  /// the caller's in when one is given.
+  port::I2cAddress i2c_address = port::I2cAddress::seven_bit<0x68>();
 };
 
 bool wire_of(sora_chip chip, Wire& out) {
+  using A = port::I2cAddress;
   switch (chip) {
-    case SORA_CHIP_ICM42688: out = {port::spi_read_bit7, port::i2c_plain, 0x68}; return true;
-    case SORA_CHIP_LSM6DSO: out = {port::spi_read_bit7, port::i2c_plain, 0x6A}; return true;
-    case SORA_CHIP_BMI088_GYRO: out = {port::spi_read_bit7, port::i2c_plain, 0x68}; return true;
+    case SORA_CHIP_ICM42688:
+      out = {port::spi_read_bit7, port::i2c_plain, A::seven_bit<0x68>()};
+      return true;
+    case SORA_CHIP_LSM6DSO:
+      out = {port::spi_read_bit7, port::i2c_plain, A::seven_bit<0x6A>()};
+      return true;
+    case SORA_CHIP_BMI088_GYRO:
+      out = {port::spi_read_bit7, port::i2c_plain, A::seven_bit<0x68>()};
+      return true;
     case SORA_CHIP_MPU6050:
-    case SORA_CHIP_MPU6500: out = {port::spi_read_bit7, port::i2c_plain, 0x68}; return true;
-    case SORA_CHIP_L3GD20H: out = {port::spi_st_ms_bit6, port::i2c_st_sub_msb, 0x6A}; return true;
+    case SORA_CHIP_MPU6500:
+      out = {port::spi_read_bit7, port::i2c_plain, A::seven_bit<0x68>()};
+      return true;
+    case SORA_CHIP_L3GD20H:
+      out = {port::spi_st_ms_bit6, port::i2c_st_sub_msb, A::seven_bit<0x6A>()};
+      return true;
     case SORA_CHIP_NONE: break;
   }
   return false;
@@ -137,8 +150,7 @@ class Transport {
       spi_ = new (&u_.spi) SpiPair(c.spi, w.spi);
       bus_ = &spi_->bus;
     } else {
-      const std::uint8_t a = c.i2c_address_7bit != 0 ? c.i2c_address_7bit : w.i2c_address;
-      i2c_ = new (&u_.i2c) I2cPair(c.i2c, a, w.i2c);
+      i2c_ = new (&u_.i2c) I2cPair(c.i2c, w.i2c_address, w.i2c);
       bus_ = &i2c_->bus;
     }
   }
@@ -155,7 +167,7 @@ class Transport {
     port::SpiRegisterBus bus;
   };
   struct I2cPair {
-    I2cPair(const sora_port_i2c& i, std::uint8_t address, port::I2cConventions conv)
+    I2cPair(const sora_port_i2c& i, port::I2cAddress address, port::I2cConventions conv)
         : device(i), bus(device, address, conv) {}
     port::CI2cDevice device;
     port::I2cRegisterBus bus;
@@ -312,10 +324,12 @@ sora_status check_config(const sora_pipeline_config& c, Wire& w) {
   if (!wire_of(c.chip, w)) return SORA_INVALID_ARGUMENT;
   if (c.delay.delay_us == nullptr) return SORA_INVALID_ARGUMENT;
   if (c.bus == SORA_BUS_SPI) {
-    if (c.spi.transfer == nullptr || c.chip == SORA_CHIP_MPU6050) return SORA_INVALID_ARGUMENT;
+    if (c.spi.transact == nullptr || c.chip == SORA_CHIP_MPU6050) return SORA_INVALID_ARGUMENT;
   } else if (c.bus == SORA_BUS_I2C) {
     if (c.i2c.write_read == nullptr) return SORA_INVALID_ARGUMENT;
-    if (c.i2c_address_7bit != 0 && !port::I2cRegisterBus::valid_address(c.i2c_address_7bit)) {
+    // The caller's address is checked here, once; 0 keeps the chip's own.
+    if (c.i2c_address_7bit != 0 &&
+        port::I2cAddress::from_seven_bit(c.i2c_address_7bit, w.i2c_address) != Status::ok) {
       return SORA_INVALID_ARGUMENT;
     }
   }

@@ -12,10 +12,16 @@
 
 namespace sora_lc {
 
+// Every byte sent reaches volatile memory (the header through the received
+// bytes, a write's payload through g_out), so no framing folds away.
 class VolatileSpi final : public sora::port::SpiDevice {
-  sora::Status do_transfer(sora::port::ConstByteSpan tx, sora::port::ByteSpan rx) override {
+  sora::Status do_transact(sora::port::ConstByteSpan header, sora::port::ConstByteSpan tx,
+                           sora::port::ByteSpan rx) override {
+    std::int32_t sent = header[0];
+    for (const std::uint8_t b : tx) sent ^= b;
+    if (!tx.empty()) g_out = sent;
     for (std::size_t i = 0; i < rx.size(); ++i) {
-      rx[i] = static_cast<std::uint8_t>(g_in[i & 7] ^ tx[i]);
+      rx[i] = static_cast<std::uint8_t>(g_in[i & 7] ^ sent);
     }
     return g_in[0] == 0 ? sora::Status::ok : sora::Status::unavailable;
   }

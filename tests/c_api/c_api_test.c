@@ -540,7 +540,7 @@ static void test_pipeline_create_refuses_bad_config(void) {
   c.bus = SORA_BUS_NONE;
   CHECK_STATUS(sora_pipeline_create(&pmem, sizeof pmem, &c, &p), SORA_INVALID_ARGUMENT);
   c = good;
-  c.spi.transfer = NULL;
+  c.spi.transact = NULL;
   CHECK_STATUS(sora_pipeline_create(&pmem, sizeof pmem, &c, &p), SORA_INVALID_ARGUMENT);
   c = good;
   c.delay.delay_us = NULL;

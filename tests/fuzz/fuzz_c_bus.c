@@ -15,11 +15,20 @@ static sora_port_status outcome(sora_fuzz_c_bus* b) {
   return (sora_port_status)(s - 0xE0u);
 }
 
-static sora_port_status spi_transfer(void* context, const uint8_t* tx, uint8_t* rx, size_t len) {
+/* A byte of input for every byte clocked (the header's and a write's are
+ * dropped), as the old full-duplex transfer took them, so the committed
+ * regression inputs replay the same paths. */
+static sora_port_status spi_transact(void* context, const uint8_t* header, size_t header_len,
+                                     const uint8_t* tx, uint8_t* rx, size_t len) {
   sora_fuzz_c_bus* b = (sora_fuzz_c_bus*)context;
   const sora_port_status s = outcome(b);
-  (void)tx;
-  for (size_t i = 0; i < len; ++i) rx[i] = take(b);
+  size_t i;
+  (void)header;
+  for (i = 0; i < header_len; ++i) (void)take(b);
+  for (i = 0; i < len; ++i) {
+    const uint8_t v = take(b);
+    if (tx == NULL) rx[i] = v;
+  }
   return s;
 }
 
@@ -42,7 +51,7 @@ static void delay_us(void* context, uint32_t microseconds) {
 void sora_fuzz_c_bus_platform(sora_fuzz_c_bus* bus, sora_port_spi* spi, sora_port_i2c* i2c,
                               sora_port_delay* delay) {
   spi->context = bus;
-  spi->transfer = spi_transfer;
+  spi->transact = spi_transact;
   i2c->context = bus;
   i2c->write_read = i2c_write_read;
   delay->context = bus;

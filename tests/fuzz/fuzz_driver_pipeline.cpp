@@ -84,8 +84,13 @@ class FuzzBus final : public port::SpiDevice, public port::I2cDevice, public por
     if (f == Status::invalid_argument) ++in_.invalid_argument_returned;
     return f;
   }
-  Status do_transfer(port::ConstByteSpan /*tx*/, port::ByteSpan rx) override {
+  // The stream supplies a byte for every byte clocked, the header's and a
+  // write's included (then dropped), as the old full-duplex seam took them,
+  // so the committed regression inputs still drive the same paths.
+  Status do_transact(port::ConstByteSpan header, port::ConstByteSpan tx,
+                     port::ByteSpan rx) override {
     const Status s = outcome();
+    for (std::size_t i = 0; i < header.size() + tx.size(); ++i) (void)take(in_);
     for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = take(in_);
     return s;
   }
@@ -207,7 +212,7 @@ E pick(std::uint8_t b, E fallback) {
 /// Builds the chosen bus over the stream and hands it to body(bus, delay).
 /// bus_kind: 0 C++ SPI, 1 C++ I2C, 2 C SPI, 3 C I2C (sora_port.h callbacks).
 template <typename Body>
-void with_bus(int bus_kind, std::uint8_t i2c_address, sora_fuzz_c_bus& in,
+void with_bus(int bus_kind, port::I2cAddress i2c_address, sora_fuzz_c_bus& in,
               port::SpiConventions spi_conv, port::I2cConventions i2c_conv, Body body) {
   FuzzBus cpp(in);
   sora_port_spi c_spi{};
@@ -238,7 +243,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cfg.full_scale = pick(c0, cfg.full_scale);
       cfg.odr = pick(c1, cfg.odr);
       cfg.use_fifo = (c2 & 1u) == 0;
-      with_bus(bus_kind, port::icm42688::i2c_address_ad0_low, in, port::spi_read_bit7, port::i2c_plain,
+      with_bus(bus_kind, port::I2cAddress::seven_bit<port::icm42688::i2c_address_ad0_low>(), in,
+               port::spi_read_bit7, port::i2c_plain,
                [&](port::RegisterBus& bus, port::Delay& delay) {
                  port::Icm42688 d(bus, delay);
                  run(d, cfg, in);
@@ -250,7 +256,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cfg.full_scale = pick(c0, cfg.full_scale);
       cfg.odr = pick(c1, cfg.odr);
       cfg.use_fifo = (c2 & 1u) == 0;
-      with_bus(bus_kind, port::lsm6dso::i2c_address_sa0_low, in, port::spi_read_bit7, port::i2c_plain,
+      with_bus(bus_kind, port::I2cAddress::seven_bit<port::lsm6dso::i2c_address_sa0_low>(), in,
+               port::spi_read_bit7, port::i2c_plain,
                [&](port::RegisterBus& bus, port::Delay& delay) {
                  port::Lsm6dso d(bus, delay);
                  run(d, cfg, in);
@@ -261,7 +268,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       port::Bmi088GyroConfig cfg;
       cfg.range = pick(c0, cfg.range);
       cfg.bandwidth = pick(c1, cfg.bandwidth);
-      with_bus(bus_kind, port::bmi088_gyro::i2c_address_sdo2_low, in, port::spi_read_bit7, port::i2c_plain,
+      with_bus(bus_kind, port::I2cAddress::seven_bit<port::bmi088_gyro::i2c_address_sdo2_low>(), in,
+               port::spi_read_bit7, port::i2c_plain,
                [&](port::RegisterBus& bus, port::Delay& delay) {
                  port::Bmi088Gyro d(bus, delay);
                  run(d, cfg, in);
@@ -275,7 +283,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if ((c1 & 0x80u) == 0) cfg.dlpf_cfg = c1;
       if ((c2 & 0x80u) == 0) cfg.smplrt_div = c2;
       const auto variant = head % 6 == 3 ? port::Mpu6xxxVariant::mpu6500 : port::Mpu6xxxVariant::mpu6050;
-      with_bus(bus_kind, port::mpu6xxx::i2c_address_ad0_low, in, port::spi_read_bit7, port::i2c_plain,
+      with_bus(bus_kind, port::I2cAddress::seven_bit<port::mpu6xxx::i2c_address_ad0_low>(), in,
+               port::spi_read_bit7, port::i2c_plain,
                [&](port::RegisterBus& bus, port::Delay& delay) {
                  port::Mpu6xxx d(bus, delay, variant);
                  run(d, cfg, in);
@@ -287,8 +296,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cfg.full_scale = pick(c0, cfg.full_scale);
       cfg.odr = pick(c1, cfg.odr);
       if ((c2 & 0x80u) == 0) cfg.bandwidth = c2;
-      with_bus(bus_kind, port::l3gd20h::i2c_address_sa0_high, in, port::spi_st_ms_bit6,
-               port::i2c_st_sub_msb, [&](port::RegisterBus& bus, port::Delay& delay) {
+      with_bus(bus_kind, port::I2cAddress::seven_bit<port::l3gd20h::i2c_address_sa0_high>(), in,
+               port::spi_st_ms_bit6, port::i2c_st_sub_msb,
+               [&](port::RegisterBus& bus, port::Delay& delay) {
                  port::L3gd20h d(bus, delay);
                  run(d, cfg, in);
                });

@@ -196,7 +196,7 @@ class ChipPathImpl final : public ChipGyroPath {
       : config_(config),
         model_(clock_, rate_, model_args...),
         spi_(model_, Chip::spi),
-        i2c_(model_, Chip::i2c_address, Chip::i2c),
+        i2c_(model_, port::I2cAddress::seven_bit<Chip::i2c_address>(), Chip::i2c),
         delay_(clock_),
         driver_(Chip::make_driver(bus(), delay_)) {
     model_.set_imperfections(config.imperfections);

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Sketch: sora on an STM32 with the Cube HAL. The platform code is the two
-// small classes below (SPI with a GPIO chip select, I2C via Mem_Read for the
-// repeated start); everything else is sora. Compiled in CI against
+// small classes below (SPI with a GPIO chip select held across a Transmit of
+// the header and a Transmit or Receive of the payload, I2C via Mem_Read for
+// the repeated start); everything else is sora. Compiled in CI against
 // stm32_hal_stub.h; on a board, include your family's HAL header.
 #include "stm32_hal_stub.h"
 
@@ -32,10 +33,22 @@ class HalSpi final : public SpiDevice {
       : spi_(spi), cs_port_(cs_port), cs_pin_(cs_pin) {}
 
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
+  // Chip select stays low from the header to the payload's last byte. The
+  // HAL's Transmit takes a non-const pointer but only reads it. Receive in
+  // full-duplex master mode clocks out the rx buffer's old contents as MOSI:
+  // allowed, MOSI is don't-care during read data (SpiDevice::transact).
+  // Payloads are at most 64 bytes (RegisterBus::max_burst), so the HAL's
+  // 16-bit sizes hold them.
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override {
     HAL_GPIO_WritePin(cs_port_, cs_pin_, GPIO_PIN_RESET);
-    const HAL_StatusTypeDef s = HAL_SPI_TransmitReceive(
-        spi_, tx.data(), rx.data(), static_cast<std::uint16_t>(tx.size()), kTimeoutMs);
+    HAL_StatusTypeDef s = HAL_SPI_Transmit(spi_, const_cast<std::uint8_t*>(header.data()),
+                                           static_cast<std::uint16_t>(header.size()), kTimeoutMs);
+    if (s == HAL_OK) {
+      s = rx.empty()
+              ? HAL_SPI_Transmit(spi_, const_cast<std::uint8_t*>(tx.data()),
+                                 static_cast<std::uint16_t>(tx.size()), kTimeoutMs)
+              : HAL_SPI_Receive(spi_, rx.data(), static_cast<std::uint16_t>(rx.size()), kTimeoutMs);
+    }
     HAL_GPIO_WritePin(cs_port_, cs_pin_, GPIO_PIN_SET);
     return from_hal(s);
   }
@@ -90,11 +103,11 @@ extern "C" int sora_sketch_main(SPI_HandleTypeDef* hspi1, GPIO_TypeDef* gpioa) {
 }
 
 // The I2C flavour is the same with: static HalI2c i2c(&hi2c1);
-// static I2cRegisterBus bus(i2c, 0x68);
+// static I2cRegisterBus bus(i2c, I2cAddress::seven_bit<0x68>());
 extern "C" int sora_sketch_i2c_probe(I2C_HandleTypeDef* hi2c1) {
   static HalI2c i2c(hi2c1);
   static HalDelay delay;
-  static I2cRegisterBus bus(i2c, 0x68);
+  static I2cRegisterBus bus(i2c, I2cAddress::seven_bit<icm42688::i2c_address_ad0_low>());
   static Icm42688 gyro(bus, delay);
   return gyro.probe().status == Status::ok ? 0 : 1;
 }

@@ -56,7 +56,8 @@ double angle_between(const Q4& a, const Q4& b) {
 
 // An SPI device that answers every read with 0x47 (the ICM-42688-P WHO_AM_I).
 class FakeSpi final : public sora::port::SpiDevice {
-  sora::Status do_transfer(sora::port::ConstByteSpan, sora::port::ByteSpan rx) override {
+  sora::Status do_transact(sora::port::ConstByteSpan, sora::port::ConstByteSpan,
+                           sora::port::ByteSpan rx) override {
     for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = 0x47;
     return sora::Status::ok;
   }

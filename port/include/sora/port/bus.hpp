@@ -4,9 +4,10 @@
 // Two layers, after Pigweed's pw_spi/pw_i2c and its register-device helper:
 //
 //  * Platform devices (SpiDevice, I2cDevice, Delay): what the firmware
-//    implements, one function each: a full-duplex SPI transfer with chip
-//    select, an I2C write-then-read, a delay. C firmware fills the structs in
-//    sora/port/sora_port.h instead (see c_platform.hpp).
+//    implements, one function each: an SPI transaction of a header and one
+//    payload under one chip select (pw_spi's Transaction, Zephyr's
+//    two-buffer spi_transceive), an I2C write-then-read, a delay. C firmware
+//    fills the structs in sora/port/sora_port.h instead (see c_platform.hpp).
 //  * RegisterBus: what drivers use, "read N bytes at register R" and "write N
 //    bytes at register R". SpiRegisterBus and I2cRegisterBus turn those into
 //    wire frames and own each chip family's conventions (SPI read bit, ST's
@@ -32,19 +33,38 @@ namespace sora::port {
 /// Platform: one SPI device (its chip select) on a bus.
 class SpiDevice {
  public:
-  /// Asserts chip select, clocks tx out while clocking rx in (tx.size() ==
-  /// rx.size() >= 1, else invalid_argument without a transfer), releases
-  /// chip select. Returns the platform's status.
-  [[nodiscard]] Status transfer(ConstByteSpan tx, ByteSpan rx) {
-    if (tx.empty() || tx.size() != rx.size()) return Status::invalid_argument;
-    return do_transfer(tx, rx);
+  /// One transaction, chip select asserted before the first header byte and
+  /// released after the last payload byte (held across both parts, no gap
+  /// that releases it):
+  ///  1. header.size() bytes clocked out; the bytes clocked in meanwhile are
+  ///     discarded;
+  ///  2. either tx_payload.size() bytes clocked out (bytes in discarded), or
+  ///     rx_payload.size() bytes clocked in. What goes out on MOSI during an
+  ///     rx payload is the platform's choice (its idle level, 0x00 or 0xFF,
+  ///     or whatever its receive-only mode sends): no supported chip samples
+  ///     MOSI during read data.
+  /// Arguments: header.size() >= 1 and exactly one of tx_payload and
+  /// rx_payload non-empty, else invalid_argument with nothing clocked. The
+  /// spans are the caller's and must not overlap; the platform clocks them
+  /// in place (no copy is needed or made).
+  /// Returns the platform's status: ok; unavailable (bus error, peripheral
+  /// busy); deadline_exceeded (timed out); data_loss (fewer bytes moved
+  /// than asked). On non-ok, rx_payload's contents are unspecified.
+  [[nodiscard]] Status transact(ConstByteSpan header, ConstByteSpan tx_payload,
+                                ByteSpan rx_payload) {
+    if (header.empty() || tx_payload.empty() == rx_payload.empty()) {
+      return Status::invalid_argument;
+    }
+    return do_transact(header, tx_payload, rx_payload);
   }
 
  protected:
   ~SpiDevice() = default;
 
  private:
-  virtual Status do_transfer(ConstByteSpan tx, ByteSpan rx) = 0;
+  /// Called only with checked arguments (see transact()).
+  virtual Status do_transact(ConstByteSpan header, ConstByteSpan tx_payload,
+                             ByteSpan rx_payload) = 0;
 };
 
 /// Platform: an I2C controller.
@@ -156,15 +176,18 @@ struct I2cConventions {
 inline constexpr I2cConventions i2c_plain{0x00};
 inline constexpr I2cConventions i2c_st_sub_msb{0x80};
 
-/// Register bus over one SPI device. A read is one full-duplex transfer of
-/// 1 + N bytes: [reg | read_bit (| multi_byte_bit)] then N dummy bytes, the
-/// data arriving in rx[1..N]; a write is [reg (| multi_byte_bit)] + data.
+/// Register bus over one SPI device, one transaction per access, no frame
+/// buffer: a read is header [reg | read_bit (| multi_byte_bit)] then N bytes
+/// clocked straight into the caller's span; a write is header
+/// [reg (| multi_byte_bit)] then the caller's N bytes clocked straight out.
 /// Register addresses must leave the convention bits free (reg <= 0x7F, or
 /// <= 0x3F with a multi-byte bit), else invalid_argument.
 class SpiRegisterBus final : public RegisterBus {
  public:
-  /// Largest burst (data bytes) one transaction carries; the frame lives on
-  /// the stack (2 * (1 + max_burst_bytes) bytes).
+  /// Largest burst (data bytes) of one transaction. Nothing is buffered any
+  /// more, so this is not a stack size: it bounds how long one access holds
+  /// chip select and keeps the same figure as I2cRegisterBus (whose write
+  /// frame is on the stack), so a driver's FIFO split is bus-independent.
   static constexpr std::size_t max_burst_bytes = 64;
 
   explicit SpiRegisterBus(SpiDevice& device, SpiConventions conventions = spi_read_bit7)
@@ -185,6 +208,47 @@ class SpiRegisterBus final : public RegisterBus {
   SpiConventions conv_;
 };
 
+/// A general-purpose 7-bit I2C address (0x08..0x77; the others are reserved
+/// by the I2C specification, UM10204 §3.1.12), checked once when it is made
+/// so the transfers need not check it again (after pw_i2c's Address).
+class I2cAddress {
+ public:
+  static constexpr std::uint8_t first_general = 0x08;
+  static constexpr std::uint8_t last_general = 0x77;
+  static constexpr bool is_general(unsigned address_7bit) {
+    return address_7bit >= first_general && address_7bit <= last_general;
+  }
+
+  /// A constant address, checked at compile time: I2cAddress::seven_bit<0x68>().
+  /// A reserved one does not compile, e.g. seven_bit<0x78>():
+  ///   error: static assertion failed: reserved I2C address (general 7-bit
+  ///   addresses are 0x08..0x77)
+  template <unsigned Address7bit>
+  static constexpr I2cAddress seven_bit() {
+    static_assert(is_general(Address7bit),
+                  "reserved I2C address (general 7-bit addresses are 0x08..0x77)");
+    return I2cAddress(static_cast<std::uint8_t>(Address7bit));
+  }
+
+  /// An address known only at run time (config, command line): sets `out`
+  /// and returns ok for 0x08..0x77; returns invalid_argument and leaves
+  /// `out` unchanged for anything else.
+  [[nodiscard]] static constexpr Status from_seven_bit(std::uint8_t address_7bit, I2cAddress& out) {
+    if (!is_general(address_7bit)) return Status::invalid_argument;
+    out = I2cAddress(address_7bit);
+    return Status::ok;
+  }
+
+  /// The 7-bit value, for I2cDevice::write_read.
+  constexpr std::uint8_t seven_bit_value() const { return address_; }
+  constexpr bool operator==(I2cAddress other) const { return address_ == other.address_; }
+  constexpr bool operator!=(I2cAddress other) const { return address_ != other.address_; }
+
+ private:
+  explicit constexpr I2cAddress(std::uint8_t address_7bit) : address_(address_7bit) {}
+  std::uint8_t address_;
+};
+
 /// Register bus over I2C at one 7-bit address. A read is write_read([reg],
 /// out); a write is one write of [reg, data...].
 class I2cRegisterBus final : public RegisterBus {
@@ -193,26 +257,21 @@ class I2cRegisterBus final : public RegisterBus {
   /// driver's FIFO burst split does not depend on the bus.
   static constexpr std::size_t max_write_bytes = 64;
 
-  /// address_7bit must be a general 7-bit address (0x08..0x77); others make
-  /// every transfer fail with invalid_argument.
-  I2cRegisterBus(I2cDevice& device, std::uint8_t address_7bit,
-                 I2cConventions conventions = i2c_plain)
-      : device_(device), address_(address_7bit), conv_(conventions) {}
-
-  static constexpr bool valid_address(std::uint8_t a) { return a >= 0x08 && a <= 0x77; }
+  /// The address is valid by construction (see I2cAddress).
+  I2cRegisterBus(I2cDevice& device, I2cAddress address, I2cConventions conventions = i2c_plain)
+      : device_(device), address_(address.seven_bit_value()), conv_(conventions) {}
 
  private:
   Status do_read(std::uint8_t reg, ByteSpan out) override;
   Status do_write(std::uint8_t reg, ConstByteSpan data) override;
-  // Reads are not limited by the bus; writes are, by the frame on the stack.
-  // One figure for both keeps the drivers' burst split simple.
+  // Writes are limited by the frame on the stack; reads, which need no
+  // frame, are held to the same figure so a burst that works on one bus
+  // (and on SPI) works on the other (RegisterBus::max_burst's contract).
   std::size_t do_max_burst() const override { return max_write_bytes; }
   AutoIncrement do_auto_increment() const override {
     return conv_.auto_increment_bit != 0 ? AutoIncrement::st_address_bit : AutoIncrement::by_chip;
   }
-  bool address_ok(std::uint8_t reg) const {
-    return valid_address(address_) && (reg & conv_.auto_increment_bit) == 0;
-  }
+  bool address_ok(std::uint8_t reg) const { return (reg & conv_.auto_increment_bit) == 0; }
 
   I2cDevice& device_;
   std::uint8_t address_;
@@ -244,12 +303,12 @@ class BankedRegisterBus {
     return s;
   }
   [[nodiscard]] Status read(BankedRegister r, ByteSpan out) {
-    const Status s = select(r.bank);
-    return s == Status::ok ? bus_.read(r.address, out) : s;
+    SORA_TRY(select(r.bank));
+    return bus_.read(r.address, out);
   }
   [[nodiscard]] Status write(BankedRegister r, ConstByteSpan data) {
-    const Status s = select(r.bank);
-    return s == Status::ok ? bus_.write(r.address, data) : s;
+    SORA_TRY(select(r.bank));
+    return bus_.write(r.address, data);
   }
   /// The bus underneath, for access within the selected bank.
   RegisterBus& bus() { return bus_; }

@@ -37,9 +37,13 @@ class CSpiDevice final : public SpiDevice {
   explicit CSpiDevice(const sora_port_spi& spi) : spi_(spi) {}
 
  private:
-  Status do_transfer(ConstByteSpan tx, ByteSpan rx) override {
-    if (spi_.transfer == nullptr) return Status::unavailable;
-    return from_c_status(spi_.transfer(spi_.context, tx.data(), rx.data(), tx.size()));
+  // SpiDevice::transact checked the spans: exactly one payload is not
+  // empty, so the other's data() is nullptr (Span keeps no pointer for an
+  // empty view) and len is the non-empty one's size.
+  Status do_transact(ConstByteSpan header, ConstByteSpan tx, ByteSpan rx) override {
+    if (spi_.transact == nullptr) return Status::unavailable;
+    return from_c_status(spi_.transact(spi_.context, header.data(), header.size(), tx.data(),
+                                       rx.data(), tx.size() + rx.size()));
   }
   sora_port_spi spi_;
 };

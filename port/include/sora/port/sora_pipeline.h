@@ -11,7 +11,7 @@
  *   sora_pipeline_config cfg = sora_pipeline_default_config();
  *   cfg.chip = SORA_CHIP_ICM42688;
  *   cfg.bus = SORA_BUS_SPI;
- *   cfg.spi.transfer = my_spi_transfer;      (and cfg.spi.context)
+ *   cfg.spi.transact = my_spi_transact;      (and cfg.spi.context)
  *   cfg.delay.delay_us = my_delay_us;
  *   cfg.fixed = att;                         (after sora_fixed_integrator_create)
  *   sora_pipeline_create(&pipe_mem, sizeof pipe_mem, &cfg, &pipe);

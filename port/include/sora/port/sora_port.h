@@ -33,12 +33,25 @@ enum sora_port_status_code {
 };
 typedef int sora_port_status;
 
-/* Full-duplex SPI: assert this device's chip select, clock len bytes out of
- * tx while clocking len bytes into rx, release chip select. tx and rx never
- * overlap and are never NULL; len >= 1. */
+/* One SPI transaction under one chip select, the C form of
+ * sora::port::SpiDevice::transact (sora/port/bus.hpp):
+ *   assert this device's chip select;
+ *   clock header_len bytes out of header (bytes clocked in are discarded);
+ *   then, if tx is not NULL, clock len bytes out of tx (bytes in discarded),
+ *   or, if rx is not NULL, clock len bytes into rx (the bytes sent on MOSI
+ *   meanwhile are yours to choose: your idle level, 0x00 or 0xFF; no
+ *   supported chip samples MOSI during read data);
+ *   release chip select (held across header and payload, never between).
+ * sora guarantees header != NULL, header_len >= 1, len >= 1, exactly one of
+ * tx and rx non-NULL, and no overlap between the buffers. Clock them in
+ * place: they are the caller's own buffers, no copy is needed.
+ * Return SORA_PORT_OK, SORA_PORT_UNAVAILABLE (bus error, peripheral busy),
+ * SORA_PORT_DEADLINE_EXCEEDED (timed out) or SORA_PORT_DATA_LOSS (fewer
+ * bytes moved than asked). */
 typedef struct sora_port_spi {
   void* context;
-  sora_port_status (*transfer)(void* context, const uint8_t* tx, uint8_t* rx, size_t len);
+  sora_port_status (*transact)(void* context, const uint8_t* header, size_t header_len,
+                               const uint8_t* tx, uint8_t* rx, size_t len);
 } sora_port_spi;
 
 /* I2C write-then-read to a 7-bit address: START, address+W, tx_len bytes,

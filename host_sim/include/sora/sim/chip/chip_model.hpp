@@ -18,10 +18,19 @@
 //      next_address() (the chip's auto-increment rule);
 //   4. end_transaction().
 //
-// Wire framing (WireFormat, per chip from its datasheet):
-//   SPI  tx[0] = register | read bit (| multi-byte bit); on a read, then
-//        spi_dummy_bytes don't-care bytes, then data; rx[0] and dummy
-//        positions read as 0x00. On a write, tx[1..] are the data.
+// Wire framing (WireFormat, per chip from its datasheet). The model decodes
+// the bytes as the wire carries them, whatever split the caller chose:
+//   SPI  one transaction (SpiDevice::transact) is one chip-select period;
+//        the MOSI stream is the header, then the tx payload (or, during an
+//        rx payload, don't-care bytes). Stream byte 0 = register | read bit
+//        (| multi-byte bit). On a read, spi_dummy_bytes don't-care bytes,
+//        then data, which the chip shifts out from the register for every
+//        later byte: those under the rx payload land there, those under the
+//        header (or a tx payload) are read (with their side effects) and
+//        lost, as on a wire; dummy positions read as 0x00. On a write,
+//        stream bytes 1.. are data; under an rx payload the model cannot
+//        know what MOSI carried, so it writes nothing there (and returns
+//        0x00s).
 //   I2C  a transaction to another 7-bit address is not acknowledged
 //        (Status::unavailable, the chip state unchanged). tx[0] is the
 //        sub-address (| auto-increment bit), tx[1..] are written from it,
@@ -149,7 +158,8 @@ class ChipModel : public port::SpiDevice, public port::I2cDevice {
   // --- the wire framing (protected so a chip can refuse a bus before it:
   // an MPU-6050 has no SPI, an I2C_IF_DIS bit turns I2C off; it then
   // calls these to frame as usual) ------------------------------------------
-  Status do_transfer(port::ConstByteSpan tx, port::ByteSpan rx) override;
+  Status do_transact(port::ConstByteSpan header, port::ConstByteSpan tx_payload,
+                     port::ByteSpan rx_payload) override;
   Status do_write_read(std::uint8_t address_7bit, port::ConstByteSpan tx,
                        port::ByteSpan rx) override;
 

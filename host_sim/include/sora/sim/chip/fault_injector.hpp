@@ -15,6 +15,10 @@
 //                            returns; write: as the chip receives it) is
 //                            XOR-ed with m; the status stays ok, as on a
 //                            real wire
+//   cut_short(i, n)          transaction i moves only its first n data
+//                            bytes (the chip sees those, a read's output
+//                            past them is left as it was) and returns
+//                            data_loss; n = 0 never reaches the chip
 //   reset_chip_before(i)     the chip power-on resets just before
 //                            transaction i (a brown-out mid-stream)
 //   stall_data_ready(a, b)   no sample lands on the chip in [a, b) ns
@@ -47,6 +51,9 @@ class FaultInjector final : public port::SpiDevice, public port::I2cDevice {
   bool corrupt_byte(std::uint64_t index, std::size_t data_byte, std::uint8_t xor_mask) {
     return arm({Kind::corrupt, index, 0, data_byte, xor_mask, Status::ok});
   }
+  bool cut_short(std::uint64_t index, std::size_t data_bytes) {
+    return arm({Kind::cut, index, 0, data_bytes, 0, Status::data_loss});
+  }
   bool reset_chip_before(std::uint64_t index) { return arm({Kind::reset, index, 0, 0, 0, Status::ok}); }
   void stall_data_ready(std::uint64_t from_ns, std::uint64_t until_ns) {
     chip_.stall_data_ready(from_ns, until_ns);
@@ -59,7 +66,7 @@ class FaultInjector final : public port::SpiDevice, public port::I2cDevice {
   std::uint64_t faults_fired() const { return fired_; }
 
  private:
-  enum class Kind : std::uint8_t { fail_one, fail_from, nack_register, corrupt, reset };
+  enum class Kind : std::uint8_t { fail_one, fail_from, nack_register, corrupt, cut, reset };
   struct Fault {
     Kind kind;
     std::uint64_t index;
@@ -77,9 +84,15 @@ class FaultInjector final : public port::SpiDevice, public port::I2cDevice {
   /// Applies resets and decides failure for transaction `index` addressing
   /// `reg`; returns ok to let it through.
   Status before(std::uint64_t index, std::uint8_t reg);
-  void corrupt(std::uint64_t index, std::uint8_t* data, std::size_t n);
+  /// XORs the armed corruptions of transaction `index` into data[0..n),
+  /// data[0] being the transaction's data byte first_data_byte.
+  void corrupt(std::uint64_t index, std::uint8_t* data, std::size_t n, std::size_t first_data_byte);
+  bool corrupts(std::uint64_t index) const;
+  /// Data bytes transaction `index` may move (n, or less if it is cut short).
+  std::size_t cut_to(std::uint64_t index, std::size_t n);
 
-  Status do_transfer(port::ConstByteSpan tx, port::ByteSpan rx) override;
+  Status do_transact(port::ConstByteSpan header, port::ConstByteSpan tx_payload,
+                     port::ByteSpan rx_payload) override;
   Status do_write_read(std::uint8_t address_7bit, port::ConstByteSpan tx,
                        port::ByteSpan rx) override;
 

@@ -147,7 +147,8 @@ class Mpu6xxxModel final : public ChipModel {
   std::uint8_t read_register(std::uint8_t r) override;
   void write_register(std::uint8_t r, std::uint8_t value) override;
   void begin_transaction(std::uint8_t first_reg, bool is_read) override;
-  Status do_transfer(port::ConstByteSpan tx, port::ByteSpan rx) override;
+  Status do_transact(port::ConstByteSpan header, port::ConstByteSpan tx_payload,
+                     port::ByteSpan rx_payload) override;
   Status do_write_read(std::uint8_t address_7bit, port::ConstByteSpan tx,
                        port::ByteSpan rx) override;
 
