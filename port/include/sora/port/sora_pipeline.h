@@ -111,7 +111,7 @@ typedef struct sora_pipeline sora_pipeline;
  * traffic. Returns SORA_OK; SORA_INVALID_ARGUMENT (nothing written) for
  * storage/config/out NULL, storage misaligned or smaller than
  * SORA_PIPELINE_STORAGE_BYTES, an unknown chip or bus, the bus's function
- * (spi.transfer / i2c.write_read) or delay.delay_us NULL, an I2C address
+ * (spi.transact / i2c.write_read) or delay.delay_us NULL, an I2C address
  * outside 0x08..0x77, SPI for the MPU-6050, a full scale the chip does not
  * have, or not exactly one integrator; SORA_FAILED_PRECONDITION for an
  * integrator handle that was never created. */
