@@ -202,7 +202,7 @@ struct Rig {
       : config(c),
         model(clock, rate, model_args...),
         spi(model, Chip::spi),
-        i2c(model, Chip::i2c_address, Chip::i2c),
+        i2c(model, port::I2cAddress::seven_bit<Chip::i2c_address>(), Chip::i2c),
         delay(clock),
         driver(Chip::make_driver(bus(), delay)) {
     model.set_imperfections(c.imperfections);
