@@ -163,6 +163,7 @@ sora_add_test(chip_tests
     chip_bmi088_gyro_test.cpp
     chip_mpu6xxx_test.cpp
     chip_l3gd20h_test.cpp
+    chip_suite_test.cpp
   LIBS sora::host_sim sora::port
   SANITIZED_LIBS ${_sim_sanitized_lib}
 )
