@@ -397,63 +397,8 @@ TEST(Bmi088GyroModel, DriverReportsFifoOverrunAsALowerBoundOfTheLoss) {
   expect_accounting(r.chip);
 }
 
-// ------------------------------------------------------------ faults
-
-TEST(Bmi088GyroModel, FaultsGiveClearDriverErrorsAndKeepTheAccounting) {
-  Rig r;
-  FaultInjector faults(r.chip);
-  VirtualDelay delay(r.clock);
-  port::SpiRegisterBus bus(faults);
-  port::Bmi088Gyro d(bus, delay);
-
-  ASSERT_TRUE(faults.corrupt_byte(0, 0, 0x10));
-  const port::ProbeResult p = d.probe();
-  EXPECT_EQ(p.status, Status::failed_precondition);
-  EXPECT_EQ(p.found, 0x0F ^ 0x10);
-
-  ASSERT_EQ(d.reset(), Status::ok);
-  // A failed write of GYRO_BANDWIDTH during configure (a bus error: SPI has no NACK).
-  ASSERT_TRUE(faults.nack_register(kBandwidth));
-  EXPECT_EQ(d.configure({port::Bmi088GyroRange::dps250, port::Bmi088GyroBandwidth::odr200_bw23}),
-            Status::unavailable);
-  EXPECT_FALSE(d.configured());
-  faults.clear();
-  // A corrupted read-back during configure: write_checked notices.
-  ASSERT_TRUE(faults.corrupt_byte(faults.transactions() + 1, 0, 0x01));
-  EXPECT_EQ(d.configure({port::Bmi088GyroRange::dps250, port::Bmi088GyroBandwidth::odr200_bw23}),
-            Status::unavailable);
-  faults.clear();
-  ASSERT_EQ(d.configure({port::Bmi088GyroRange::dps250, port::Bmi088GyroBandwidth::odr200_bw23}),
-            Status::ok);
-
-  // A brown-out mid-stream: the chip comes back at +-2000 deg/s, 2 kHz with
-  // the FIFO off, so no frame arrives (no wrongly scaled samples); the
-  // driver reads FIFO_CONFIG_1 back and reports the reset; re-configuring
-  // recovers.
-  r.rate.base_dps = {100.0, 0.0, 0.0};
-  r.clock.advance_ns(5 * kMs);
-  port::GyroSample out[1] = {};
-  port::ReadResult res{};
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.x, expected_counts(100.0, 250.0));
-  ASSERT_TRUE(faults.reset_chip_before(faults.transactions()));
-  for (int i = 0; i < 4; ++i) {
-    r.clock.advance_ns(5 * kMs);
-    EXPECT_EQ(d.read_available(port::Span<port::GyroSample>(out), res),
-              Status::failed_precondition);
-    EXPECT_EQ(res.samples, 0u);
-    EXPECT_FALSE(d.configured()) << "the chip reset: probe/reset/configure again";
-  }
-  expect_accounting(r.chip);
-  ASSERT_EQ(d.configure({port::Bmi088GyroRange::dps250, port::Bmi088GyroBandwidth::odr200_bw23}),
-            Status::ok);
-  r.clock.advance_ns(5 * kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.x, expected_counts(100.0, 250.0));
-  expect_accounting(r.chip);
-}
+// Probe, reset, every range and ODR, overflow, NACK during configure, corrupt
+// bytes and a reset mid-stream: the typed suite, chip_suite_test.cpp.
 
 }  // namespace
 }  // namespace sora::sim::chip

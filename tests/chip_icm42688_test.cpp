@@ -547,6 +547,8 @@ TEST(Icm42688Model, AnswersTheI2cAddressItsApAd0PinSelects) {
 }
 
 // ---------------------------------------------------------------- end to end
+// Probe, reset, every range and ODR, overflow, NACK during configure, corrupt
+// bytes and a reset mid-stream: the typed suite, chip_suite_test.cpp.
 
 enum class Transport { spi, i2c };
 
@@ -578,27 +580,6 @@ struct E2e {
 
 class Icm42688EndToEnd : public ::testing::TestWithParam<Transport> {};
 
-TEST_P(Icm42688EndToEnd, ConstantRateThroughTheFifo) {
-  E2e e(GetParam());
-  e.held.set({30.0 * kRadPerDeg, -1000.25 * kRadPerDeg, 0.1 * kRadPerDeg});
-  e.bring_up();  // default: +-2000 dps, 1 kHz, FIFO on
-  EXPECT_DOUBLE_EQ(e.driver.scale().lsb_per_dps(), 16.4);
-  EXPECT_EQ(e.driver.scale().odr_dt_ns, 1000000u);
-  e.clock.advance_ns(20 * kMs);
-  port::GyroSample out[64] = {};
-  port::ReadResult res{};
-  ASSERT_EQ(e.driver.read_fifo(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_GE(res.samples, 19u);
-  for (std::size_t i = 0; i < res.samples; ++i) {
-    EXPECT_EQ(out[i].raw.x, expected_counts(30.0, 16.4));
-    EXPECT_EQ(out[i].raw.y, expected_counts(-1000.25, 16.4));
-    EXPECT_EQ(out[i].raw.z, expected_counts(0.1, 16.4));
-    EXPECT_EQ(out[i].dt_ns, 1000000u);
-  }
-  EXPECT_EQ(e.chip.samples_read(), res.samples);
-  EXPECT_EQ(e.accounted(), e.chip.sensor().samples());
-}
-
 TEST_P(Icm42688EndToEnd, TimeVaryingRateThroughTheFifoAtEveryTick) {
   RampRate ramp;
   E2e e(GetParam(), ramp);
@@ -622,113 +603,6 @@ TEST_P(Icm42688EndToEnd, TimeVaryingRateThroughTheFifoAtEveryTick) {
     EXPECT_EQ(out[i].raw.y, expected_counts(d.y, 65.5)) << i;
     EXPECT_EQ(out[i].raw.z, expected_counts(d.z, 65.5)) << i;
   }
-}
-
-TEST_P(Icm42688EndToEnd, RegisterPathAtEveryFullScaleAndOdr) {
-  const port::Icm42688Odr odrs[12] = {
-      port::Icm42688Odr::hz32000, port::Icm42688Odr::hz16000, port::Icm42688Odr::hz8000,
-      port::Icm42688Odr::hz4000,  port::Icm42688Odr::hz2000,  port::Icm42688Odr::hz1000,
-      port::Icm42688Odr::hz200,   port::Icm42688Odr::hz100,   port::Icm42688Odr::hz50,
-      port::Icm42688Odr::hz25,    port::Icm42688Odr::hz12_5,  port::Icm42688Odr::hz500};
-  for (std::uint8_t fs = 0; fs < 8; ++fs) {
-    for (std::size_t k = 0; k < 12; ++k) {
-      E2e e(GetParam());
-      const double rate = 0.61 * kFullScaleDps[fs];
-      e.held.set({rate * kRadPerDeg, -rate * kRadPerDeg, 3.0 * kFullScaleDps[fs] * kRadPerDeg});
-      e.bring_up({static_cast<port::Icm42688FullScale>(fs), odrs[k], false});
-      const auto period_ns = static_cast<std::uint64_t>(1e9 / kOdrs[k].hz + 0.5);
-      EXPECT_EQ(e.driver.scale().odr_dt_ns, period_ns);
-      e.clock.advance_ns(period_ns);
-      port::GyroSample out[1] = {};
-      port::ReadResult res{};
-      ASSERT_EQ(e.driver.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-      ASSERT_EQ(res.samples, 1u) << "FS " << int(fs) << " ODR " << kOdrs[k].hz;
-      EXPECT_EQ(out[0].raw.x, expected_counts(rate, kSensitivity[fs]));
-      EXPECT_EQ(out[0].raw.y, expected_counts(-rate, kSensitivity[fs]));
-      EXPECT_EQ(out[0].raw.z, kRail) << "saturated at the rail";
-      EXPECT_EQ(e.accounted(), e.chip.sensor().samples());
-    }
-  }
-}
-
-TEST_P(Icm42688EndToEnd, OverflowReportedAsLostEqualsWhatTheChipDropped) {
-  E2e e(GetParam());
-  e.bring_up();
-  port::GyroSample out[300] = {};
-  port::ReadResult res{};
-  std::uint64_t read = 0, lost = 0;
-  for (int round = 0; round < 3; ++round) {
-    e.clock.advance_ns(400 * kMs);  // 400 samples into a 256-packet FIFO
-    std::uint64_t round_lost = 0;
-    Status s = Status::ok;
-    do {
-      s = e.driver.read_fifo(port::Span<port::GyroSample>(out), res);
-      ASSERT_TRUE(s == Status::ok || s == Status::data_loss) << to_string(s);
-      read += res.samples;
-      round_lost += res.lost;
-    } while (res.more);
-    EXPECT_EQ(round_lost, 400u - 256u) << "round " << round;
-    lost += round_lost;
-  }
-  EXPECT_EQ(lost, e.chip.samples_dropped());
-  EXPECT_EQ(read, e.chip.samples_read());
-  EXPECT_EQ(e.accounted(), e.chip.sensor().samples());
-}
-
-TEST_P(Icm42688EndToEnd, NackDuringConfigureIsAClearError) {
-  E2e e(GetParam());
-  ASSERT_EQ(e.driver.reset(), Status::ok);
-  ASSERT_TRUE(e.faults.nack_register(kGyroConfig0));
-  EXPECT_EQ(e.driver.configure({}), Status::unavailable);
-  EXPECT_FALSE(e.driver.configured());
-  EXPECT_EQ(e.chip.sensor().samples(), 0u);
-  e.faults.clear();
-  ASSERT_EQ(e.driver.configure({}), Status::ok);
-}
-
-TEST_P(Icm42688EndToEnd, ChipResetMidStreamIsReportedNotSilent) {
-  E2e e(GetParam());
-  e.bring_up();
-  e.clock.advance_ns(10 * kMs);
-  port::GyroSample out[64] = {};
-  port::ReadResult res{};
-  ASSERT_EQ(e.driver.read_fifo(port::Span<port::GyroSample>(out), res), Status::ok);
-  e.clock.advance_ns(10 * kMs);
-  std::uint8_t id = 0;  // a look past the fault layer brings the chip up to date
-  ASSERT_EQ(e.chip.read_registers(kWhoAmI, port::ByteSpan(&id, 1)), Status::ok);
-  const std::uint64_t held = e.chip.samples_held();
-  ASSERT_EQ(held, 10u);
-  const std::uint64_t dropped_before = e.chip.samples_dropped();
-  ASSERT_TRUE(e.faults.reset_chip_before(e.faults.transactions()));
-  EXPECT_EQ(e.driver.read_fifo(port::Span<port::GyroSample>(out), res),
-            Status::failed_precondition);
-  EXPECT_FALSE(e.driver.configured());
-  EXPECT_EQ(res.lost, 0u) << "the driver cannot know what the reset took: it does not guess";
-  EXPECT_EQ(e.chip.samples_dropped() - dropped_before, held) << "the reset took what the FIFO held";
-  EXPECT_EQ(e.accounted(), e.chip.sensor().samples());
-  e.bring_up();  // recovery
-  e.clock.advance_ns(5 * kMs);
-  EXPECT_EQ(e.driver.read_fifo(port::Span<port::GyroSample>(out), res), Status::ok);
-  EXPECT_GE(res.samples, 4u);
-}
-
-TEST_P(Icm42688EndToEnd, CorruptBytesGiveClearErrorsOrInvalidPackets) {
-  E2e e(GetParam());
-  ASSERT_TRUE(e.faults.corrupt_byte(e.faults.transactions() + 1, 0, 0x01));  // WHO_AM_I 0x47 -> 0x46
-  const port::ProbeResult p = e.driver.probe();
-  EXPECT_EQ(p.status, Status::failed_precondition);
-  EXPECT_EQ(p.found, 0x46);
-  e.faults.clear();
-  e.bring_up();
-  e.clock.advance_ns(3 * kMs);
-  // read_fifo: transaction +0 INT_STATUS/COUNT, +1 FIFO_DATA; byte 0 = first header.
-  ASSERT_TRUE(e.faults.corrupt_byte(e.faults.transactions() + 1, 0, 0x10));  // HEADER_20
-  port::GyroSample out[8] = {};
-  port::ReadResult res{};
-  ASSERT_EQ(e.driver.read_fifo(port::Span<port::GyroSample>(out), res), Status::ok);
-  EXPECT_EQ(res.invalid, 1u);
-  EXPECT_EQ(res.samples + res.invalid, e.chip.samples_read());
-  EXPECT_EQ(e.accounted(), e.chip.sensor().samples());
 }
 
 INSTANTIATE_TEST_SUITE_P(Icm42688, Icm42688EndToEnd,

@@ -319,59 +319,9 @@ INSTANTIATE_TEST_SUITE_P(Transports, L3gd20hEndToEnd,
                                   (param_info.param.i2c_address == 0x6B ? "Sa0High" : "Sa0Low");
                          });
 
-// ------------------------------------------------------------ faults
-
-TEST(L3gd20hModel, FaultsGiveClearDriverErrorsAndKeepTheAccounting) {
-  Rig r;
-  FaultInjector faults(r.chip);
-  VirtualDelay delay(r.clock);
-  port::I2cRegisterBus bus(faults, 0x6B, port::i2c_st_sub_msb);
-  port::L3gd20h d(bus, delay);
-
-  ASSERT_TRUE(faults.corrupt_byte(0, 0, 0x80));
-  const port::ProbeResult p = d.probe();
-  EXPECT_EQ(p.status, Status::failed_precondition);
-  EXPECT_EQ(p.found, 0xD7 ^ 0x80);
-  ASSERT_EQ(d.reset(), Status::ok);
-
-  ASSERT_TRUE(faults.nack_register(kCtrl1));
-  EXPECT_EQ(d.configure({port::L3gd20hFullScale::dps2000, port::L3gd20hOdr::hz200, 0}),
-            Status::unavailable);
-  EXPECT_FALSE(d.configured());
-  faults.clear();
-  ASSERT_EQ(d.configure({port::L3gd20hFullScale::dps2000, port::L3gd20hOdr::hz200, 0}), Status::ok);
-
-  // A brown-out mid-stream: the chip comes back powered down (CTRL1 reset
-  // value 0x07, PD = 0); the driver sees no data ready, reads CTRL1 back
-  // and reports the reset (never stale or wrongly scaled samples, never
-  // "nothing yet" for ever).
-  r.rate.base_dps = {300.0, 0.0, -300.0};
-  port::GyroSample out[1] = {};
-  port::ReadResult res{};
-  r.clock.advance_ns(5 * kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.z, expected_counts(-300.0, kSoMdps[2]));
-  // Polled again within the 5 ms period: nothing new, still configured.
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  EXPECT_EQ(res.samples, 0u);
-  EXPECT_TRUE(d.configured());
-  ASSERT_TRUE(faults.reset_chip_before(faults.transactions()));
-  for (int i = 0; i < 4; ++i) {
-    r.clock.advance_ns(5 * kMs);
-    EXPECT_EQ(d.read_available(port::Span<port::GyroSample>(out), res),
-              Status::failed_precondition);
-    EXPECT_EQ(res.samples, 0u);
-    EXPECT_FALSE(d.configured()) << "the chip reset: probe/reset/configure again";
-  }
-  expect_accounting(r.chip);
-  ASSERT_EQ(d.configure({port::L3gd20hFullScale::dps2000, port::L3gd20hOdr::hz200, 0}), Status::ok);
-  r.clock.advance_ns(5 * kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.x, expected_counts(300.0, kSoMdps[2]));
-  expect_accounting(r.chip);
-}
+// ------------------------------------------------------------ pipeline
+// Probe, reset, every range and ODR, overflow, NACK during configure, corrupt
+// bytes and a reset mid-stream: the typed suite, chip_suite_test.cpp.
 
 TEST(L3gd20hModel, PipelineReportsAChipResetMidStream) {
   // The driver's failed_precondition reaches the caller of GyroPipeline::poll,

@@ -438,6 +438,8 @@ TEST(Lsm6dsoModel, BypassEmptiesTheFifoAndBatchRateDecimates) {
 }
 
 // ------------------------------------------------- end to end, the driver
+// Probe, reset, every range and ODR, overflow, NACK during configure, corrupt
+// bytes and a reset mid-stream: the typed suite, chip_suite_test.cpp.
 
 enum class Transport { spi, i2c };
 
@@ -537,97 +539,6 @@ TEST_P(Lsm6dsoDriver, OverflowReportedAsLostEqualsWhatTheModelDropped) {
   EXPECT_EQ(res.lost, 1u);
   EXPECT_EQ(r.chip.samples_dropped(), 41u);
   expect_accounted(r.chip);
-}
-
-TEST_P(Lsm6dsoDriver, NackDuringConfigureIsAClearErrorAndRetrySucceeds) {
-  DriverRig r(GetParam());
-  ASSERT_EQ(r.driver.probe().status, Status::ok);
-  ASSERT_EQ(r.driver.reset(), Status::ok);
-  ASSERT_TRUE(r.faults.nack_register(0x11));  // CTRL2_G
-  EXPECT_EQ(r.driver.configure({}), Status::unavailable);
-  EXPECT_FALSE(r.driver.configured());
-  r.faults.clear();
-  EXPECT_EQ(r.driver.configure({}), Status::ok);
-  expect_accounted(r.chip);
-}
-
-TEST_P(Lsm6dsoDriver, ChipResetMidStreamLosesNoAccounting) {
-  DriverRig r(GetParam());
-  r.bring_up({});
-  const std::uint64_t p = period_ns(7);
-  r.clock.advance_ns(5 * p);
-  ASSERT_TRUE(r.faults.reset_chip_before(r.faults.transactions()));  // brown-out with 5 words held
-  port::GyroSample s[8] = {};
-  port::ReadResult res{};
-  // The reset emptied the FIFO and powered the gyroscope down (CTRL2_G
-  // reset value 0x00, §9.13): the driver must say so, not return "nothing
-  // yet" for ever.
-  EXPECT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res),
-            Status::failed_precondition);
-  EXPECT_EQ(res.samples, 0u) << "the reset emptied the FIFO";
-  EXPECT_FALSE(r.driver.configured()) << "the chip reset: probe/reset/configure again";
-  EXPECT_EQ(r.chip.samples_dropped(), 5u) << "the model counts what the reset lost";
-  expect_accounted(r.chip);
-  r.clock.advance_ns(5 * p);
-  EXPECT_EQ(r.chip.samples_generated(), 5u) << "the chip is powered down after the reset";
-  EXPECT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res),
-            Status::failed_precondition)
-      << "stays unconfigured until configure()";
-  // Recovery: the chip answers, and a new bring-up streams again.
-  r.bring_up({});
-  r.clock.advance_ns(3 * p);
-  ASSERT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res), Status::ok);
-  EXPECT_EQ(res.samples, 3u);
-  expect_accounted(r.chip);
-}
-
-TEST_P(Lsm6dsoDriver, ChipResetMidStreamIsReportedOnTheRegisterPath) {
-  DriverRig r(GetParam());
-  const port::Lsm6dsoConfig cfg{port::Lsm6dsoFullScale::dps250, port::Lsm6dsoOdr::hz104, false};
-  r.bring_up(cfg);
-  const std::uint64_t p = period_ns(4);  // 104 Hz
-  port::GyroSample s[1] = {};
-  port::ReadResult res{};
-  r.clock.advance_ns(p);
-  ASSERT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  // Polled again before the next sample: nothing new, and the chip is
-  // still configured (the read-back matches), so plain ok.
-  ASSERT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res), Status::ok);
-  EXPECT_EQ(res.samples, 0u);
-  EXPECT_TRUE(r.driver.configured());
-  ASSERT_TRUE(r.faults.reset_chip_before(r.faults.transactions()));
-  r.clock.advance_ns(p);
-  EXPECT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res),
-            Status::failed_precondition);
-  EXPECT_EQ(res.samples, 0u);
-  EXPECT_FALSE(r.driver.configured());
-  expect_accounted(r.chip);
-  r.bring_up(cfg);
-  r.clock.advance_ns(p);
-  ASSERT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res), Status::ok);
-  EXPECT_EQ(res.samples, 1u);
-  expect_accounted(r.chip);
-}
-
-TEST_P(Lsm6dsoDriver, CorruptBytesGiveClearErrors) {
-  DriverRig r(GetParam());
-  ASSERT_TRUE(r.faults.corrupt_byte(0, 0, 0x01));  // WHO_AM_I read
-  const port::ProbeResult pr = r.driver.probe();
-  EXPECT_EQ(pr.status, Status::failed_precondition);
-  EXPECT_EQ(pr.found, 0x6C ^ 0x01);
-  r.faults.clear();
-  r.bring_up({});
-  r.clock.advance_ns(2 * period_ns(7));
-  // The first FIFO word's tag byte: transaction after the status burst.
-  ASSERT_TRUE(r.faults.corrupt_byte(r.faults.transactions() + 1, 0, 0x10));  // tag 0x01 -> 0x03
-  port::GyroSample s[4] = {};
-  port::ReadResult res{};
-  ASSERT_EQ(r.driver.read_available(port::Span<port::GyroSample>(s), res), Status::ok);
-  EXPECT_EQ(res.invalid, 1u) << "a word with a non-gyroscope tag is skipped, not used";
-  EXPECT_EQ(res.samples, 1u);
-  expect_accounted(r.chip);
-  EXPECT_EQ(r.chip.samples_read(), 2u) << "both words left the chip";
 }
 
 INSTANTIATE_TEST_SUITE_P(Bus, Lsm6dsoDriver, ::testing::Values(Transport::spi, Transport::i2c),

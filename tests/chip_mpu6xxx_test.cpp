@@ -373,31 +373,6 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(part) + (param_info.param.spi ? "Spi" : "I2c");
     });
 
-TEST(Mpu6xxxModel, DriverScaleMatchesTheChipRateWithTheDlpfOff) {
-  // DLPF_CFG 0 with SMPLRT_DIV 3: the 6050 samples at 8 kHz / 4 = 2 kHz, the
-  // 6500 ignores the divider and samples at 8 kHz (RM-MPU-6500A reg 25).
-  struct Case {
-    Mpu6xxxPart part;
-    port::Mpu6xxxVariant variant;
-    std::uint32_t expected_period_ns;
-  };
-  for (const Case c : {Case{Mpu6xxxPart::mpu6050, port::Mpu6xxxVariant::mpu6050, 500000},
-                       Case{Mpu6xxxPart::mpu6500, port::Mpu6xxxVariant::mpu6500, 125000}}) {
-    Rig r(c.part);
-    VirtualDelay delay(r.clock);
-    port::I2cRegisterBus i2c(r.chip, 0x68);
-    port::Mpu6xxx d(i2c, delay, c.variant);
-    ASSERT_EQ(d.reset(), Status::ok);
-    ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps250, 0, 3}), Status::ok);
-    EXPECT_EQ(d.scale().odr_dt_ns, c.expected_period_ns) << "the driver's sample period";
-    const std::uint64_t before = r.chip.sensor().samples();
-    r.clock.advance_ns(10 * kMs);
-    rd(r.chip, kIntStatus);
-    EXPECT_EQ(r.chip.sensor().samples() - before, 10 * kMs / c.expected_period_ns)
-        << "the chip's sample period";
-  }
-}
-
 TEST(Mpu6xxxModel, SlowPollingDropsOverwrittenSamplesAndAccountsForThem) {
   Rig r(Mpu6xxxPart::mpu6500);
   VirtualDelay delay(r.clock);
@@ -420,97 +395,8 @@ TEST(Mpu6xxxModel, SlowPollingDropsOverwrittenSamplesAndAccountsForThem) {
   expect_accounting(r.chip);
 }
 
-// ------------------------------------------------------------ faults
-
-TEST(Mpu6xxxModel, FaultsGiveClearDriverErrorsAndKeepTheAccounting) {
-  Rig r(Mpu6xxxPart::mpu6050);
-  FaultInjector faults(r.chip);
-  VirtualDelay delay(r.clock);
-  port::I2cRegisterBus bus(faults, 0x68);
-  port::Mpu6xxx d(bus, delay, port::Mpu6xxxVariant::mpu6050);
-
-  // A corrupted WHO_AM_I byte: the probe names what it found.
-  ASSERT_TRUE(faults.corrupt_byte(0, 0, 0x01));
-  const port::ProbeResult p = d.probe();
-  EXPECT_EQ(p.status, Status::failed_precondition);
-  EXPECT_EQ(p.found, 0x68 ^ 0x01);
-  ASSERT_EQ(d.probe().status, Status::ok);
-
-  // A NACK on GYRO_CONFIG during configure.
-  ASSERT_EQ(d.reset(), Status::ok);
-  faults.clear();
-  ASSERT_TRUE(faults.nack_register(kGyroConfig));
-  EXPECT_EQ(d.configure({port::Mpu6xxxFullScale::dps250, 1, 0}), Status::unavailable);
-  EXPECT_FALSE(d.configured());
-  faults.clear();
-  ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps250, 1, 0}), Status::ok);
-
-  // A brown-out mid-stream: the chip comes back asleep with DATA_RDY_EN
-  // clear (INT_ENABLE reset value 0x00); the driver sees no data ready,
-  // reads INT_ENABLE back and reports the reset (never stale or wrong
-  // samples, never "nothing yet" for ever).
-  r.rate.base_dps = {1.0, 2.0, 3.0};
-  port::GyroSample out[1] = {};
-  port::ReadResult res{};
-  r.clock.advance_ns(kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.z, expected_counts(3.0, kSens[0]));
-  // Polled again within the 1 ms period: nothing new, still configured.
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  EXPECT_EQ(res.samples, 0u);
-  EXPECT_TRUE(d.configured());
-  ASSERT_TRUE(faults.reset_chip_before(faults.transactions()));
-  for (int i = 0; i < 5; ++i) {
-    r.clock.advance_ns(kMs);
-    EXPECT_EQ(d.read_available(port::Span<port::GyroSample>(out), res),
-              Status::failed_precondition);
-    EXPECT_EQ(res.samples, 0u);
-    EXPECT_FALSE(d.configured()) << "the chip reset: probe/reset/configure again";
-  }
-  EXPECT_EQ(r.chip.sensor().samples(),
-            r.chip.samples_read() + r.chip.samples_held() + r.chip.samples_dropped());
-  // Re-configuring recovers.
-  ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps250, 1, 0}), Status::ok);
-  r.clock.advance_ns(kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  EXPECT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.y, expected_counts(2.0, kSens[0]));
-  expect_accounting(r.chip);
-}
-
-TEST(Mpu6xxxModel, Mpu6500ResetMidStreamIsReportedThoughItComesBackAwake) {
-  // The 6500's PWR_MGMT_1 reset value (0x01) equals what configure()
-  // writes, and the chip samples again right after the reset, so only a
-  // register the reset does change tells the driver: INT_ENABLE (0x00).
-  Rig r(Mpu6xxxPart::mpu6500);
-  FaultInjector faults(r.chip);
-  VirtualDelay delay(r.clock);
-  port::SpiRegisterBus spi(faults);
-  port::Mpu6xxx d(spi, delay, port::Mpu6xxxVariant::mpu6500);
-  ASSERT_EQ(d.reset(), Status::ok);
-  ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps500, 1, 0}), Status::ok);  // 1 kHz
-  r.rate.base_dps = {10.0, 20.0, 30.0};
-  port::GyroSample out[1] = {};
-  port::ReadResult res{};
-  r.clock.advance_ns(kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.x, expected_counts(10.0, kSens[1]));
-  ASSERT_TRUE(faults.reset_chip_before(faults.transactions()));
-  r.clock.advance_ns(kMs);
-  EXPECT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::failed_precondition);
-  EXPECT_EQ(res.samples, 0u);
-  EXPECT_FALSE(d.configured());
-  EXPECT_GT(r.chip.sample_period_ns(), 0u) << "the 6500 samples on after its reset";
-  expect_accounting(r.chip);
-  ASSERT_EQ(d.configure({port::Mpu6xxxFullScale::dps500, 1, 0}), Status::ok);
-  r.clock.advance_ns(kMs);
-  ASSERT_EQ(d.read_available(port::Span<port::GyroSample>(out), res), Status::ok);
-  ASSERT_EQ(res.samples, 1u);
-  EXPECT_EQ(out[0].raw.y, expected_counts(20.0, kSens[1]));
-  expect_accounting(r.chip);
-}
+// Probe, reset, every range and ODR, overflow, NACK during configure, corrupt
+// bytes and a reset mid-stream: the typed suite, chip_suite_test.cpp.
 
 }  // namespace
 }  // namespace sora::sim::chip

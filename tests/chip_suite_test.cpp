@@ -415,40 +415,44 @@ TYPED_TEST(ChipSuite, FifoOverflowIsCountedAsLost) {
   const Vec3d truth = r.set_fraction_of(range.full_scale_mdps);
   ASSERT_EQ(r.driver.reset(), Status::ok);
   ASSERT_EQ(r.driver.configure(T::make_config(range, odr, true)), Status::ok);
-  (void)peek(r.chip, T::who_am_i_reg);
-  const std::uint64_t read_before = r.chip.samples_read();
-  const std::uint64_t dropped_before = r.chip.samples_dropped();
-  r.clock.advance_ns(kOverflowPeriods * odr.period_ns);
-  std::vector<port::GyroSample> got;
-  std::uint64_t lost = 0, invalid = 0;
-  bool data_loss = false, overflow = false;
-  port::GyroSample buf[64] = {};
-  port::ReadResult res{};
-  for (int call = 0; call < 100; ++call) {
-    const Status s = r.driver.read_available(port::Span<port::GyroSample>(buf), res);
-    ASSERT_TRUE(s == Status::ok || s == Status::data_loss) << to_string(s);
-    data_loss = data_loss || s == Status::data_loss;
-    overflow = overflow || res.overflow;
-    lost += res.lost;
-    invalid += res.invalid;
-    for (std::size_t i = 0; i < res.samples; ++i) got.push_back(buf[i]);
-    if (!res.more) break;
+  // Several rounds: a chip counter that does not clear on read (ICM-42688-P
+  // FIFO_LOST_PKT) must not be counted again at the next overflow.
+  for (int round = 0; round < 3; ++round) {
+    (void)peek(r.chip, T::who_am_i_reg);  // bring the model up to date
+    const std::uint64_t read_before = r.chip.samples_read();
+    const std::uint64_t dropped_before = r.chip.samples_dropped();
+    r.clock.advance_ns(kOverflowPeriods * odr.period_ns);
+    std::vector<port::GyroSample> got;
+    std::uint64_t lost = 0, invalid = 0;
+    bool data_loss = false, overflow = false;
+    port::GyroSample buf[64] = {};
+    port::ReadResult res{};
+    for (int call = 0; call < 100; ++call) {
+      const Status s = r.driver.read_available(port::Span<port::GyroSample>(buf), res);
+      ASSERT_TRUE(s == Status::ok || s == Status::data_loss) << to_string(s);
+      data_loss = data_loss || s == Status::data_loss;
+      overflow = overflow || res.overflow;
+      lost += res.lost;
+      invalid += res.invalid;
+      for (std::size_t i = 0; i < res.samples; ++i) got.push_back(buf[i]);
+      if (!res.more) break;
+    }
+    const std::uint64_t dropped = r.chip.samples_dropped() - dropped_before;
+    EXPECT_TRUE(data_loss) << "round " << round;
+    EXPECT_TRUE(overflow) << "round " << round;
+    EXPECT_GT(dropped, 0u);
+    EXPECT_GE(lost, 1u) << "round " << round;
+    EXPECT_LE(lost, dropped) << "a lower bound, never more than the chip dropped";
+    if (T::loss_count_exact) {
+      EXPECT_EQ(lost, dropped) << "round " << round;
+    }
+    EXPECT_EQ(invalid, 0u);
+    EXPECT_EQ(got.size() + invalid, r.chip.samples_read() - read_before)
+        << "every word read is a sample or counted invalid";
+    EXPECT_FALSE(got.empty());
+    expect_recovered<T>(got, r.driver.scale(), range, truth, "after overflow");
+    EXPECT_TRUE(r.accounted());
   }
-  const std::uint64_t dropped = r.chip.samples_dropped() - dropped_before;
-  EXPECT_TRUE(data_loss);
-  EXPECT_TRUE(overflow);
-  EXPECT_GT(dropped, 0u);
-  EXPECT_GE(lost, 1u);
-  EXPECT_LE(lost, dropped) << "a lower bound, never more than the chip dropped";
-  if (T::loss_count_exact) {
-    EXPECT_EQ(lost, dropped);
-  }
-  EXPECT_EQ(invalid, 0u);
-  EXPECT_EQ(got.size() + invalid, r.chip.samples_read() - read_before)
-      << "every word read is a sample or counted invalid";
-  EXPECT_FALSE(got.empty());
-  expect_recovered<T>(got, r.driver.scale(), range, truth, "after overflow");
-  EXPECT_TRUE(r.accounted());
 }
 
 TYPED_TEST(ChipSuite, ResetMidStreamIsFailedPreconditionAndRecovers) {
@@ -461,14 +465,20 @@ TYPED_TEST(ChipSuite, ResetMidStreamIsFailedPreconditionAndRecovers) {
     ASSERT_EQ(r.driver.reset(), Status::ok);
     ASSERT_EQ(r.driver.configure(T::make_config(range, odr, fifo)), Status::ok);
     ASSERT_EQ(collect(r, odr.period_ns, 3).size(), 3u);
-    ASSERT_TRUE(r.faults.reset_chip_before(r.faults.transactions()));  // a brown-out
     r.clock.advance_ns(2 * odr.period_ns);
+    (void)peek(r.chip, T::who_am_i_reg);  // bring the model up to date
+    const std::uint64_t held = r.chip.samples_held();
+    const std::uint64_t dropped_before = r.chip.samples_dropped();
+    ASSERT_TRUE(r.faults.reset_chip_before(r.faults.transactions()));  // a brown-out
     port::GyroSample out[8] = {};
     port::ReadResult res{};
     EXPECT_EQ(r.driver.read_available(port::Span<port::GyroSample>(out), res),
               Status::failed_precondition)
         << T::name << (fifo ? " FIFO" : " registers");
     EXPECT_EQ(res.samples, 0u) << "nothing from the reset chip is passed on";
+    EXPECT_EQ(res.lost, 0u) << "the driver cannot know what the reset took: it does not guess";
+    EXPECT_EQ(r.chip.samples_dropped() - dropped_before, held)
+        << "the reset took what the chip held";
     EXPECT_FALSE(r.driver.configured());
     expect_unscaled(r.driver.scale());
     r.clock.advance_ns(2 * odr.period_ns);
