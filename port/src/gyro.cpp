@@ -7,35 +7,38 @@ namespace sora::port::detail {
 ProbeResult probe(RegisterBus& bus, std::uint8_t reg, std::uint8_t expected) {
   std::uint8_t found = 0;
   const Status s = bus.read_u8(reg, found);
-  if (s != Status::ok) return {s, expected, 0};
-  return {found == expected ? Status::ok : Status::failed_precondition, expected, found};
+  if (s != Status::ok) return {s, expected, 0, ProbeResult::Problem::bus_error};
+  if (found != expected) {
+    return {Status::failed_precondition, expected, found, ProbeResult::Problem::wrong_identity};
+  }
+  return {Status::ok, expected, found, ProbeResult::Problem::none};
 }
+
+namespace {
+Status read_back(RegisterBus& bus, std::uint8_t reg, std::uint8_t value, std::uint8_t readback_mask) {
+  std::uint8_t back = 0;
+  SORA_TRY(bus.read_u8(reg, back));
+  return ((back ^ value) & readback_mask) == 0 ? Status::ok : Status::unavailable;
+}
+}  // namespace
 
 Status write_checked(RegisterBus& bus, std::uint8_t reg, std::uint8_t value,
                      std::uint8_t readback_mask) {
-  Status s = bus.write_u8(reg, value);
-  if (s != Status::ok) return s;
-  std::uint8_t back = 0;
-  s = bus.read_u8(reg, back);
-  if (s != Status::ok) return s;
-  return ((back ^ value) & readback_mask) == 0 ? Status::ok : Status::unavailable;
+  SORA_TRY(bus.write_u8(reg, value));
+  return read_back(bus, reg, value, readback_mask);
 }
 
-Status write_all_checked(RegisterBus& bus, Span<const RegisterValue> regs) {
+Status write_all_checked(RegisterBus& bus, Delay& delay, Span<const RegisterValue> regs) {
   for (const RegisterValue& r : regs) {
-    const Status s = write_checked(bus, r.reg, r.value, r.readback_mask);
-    if (s != Status::ok) return s;
+    SORA_TRY(bus.write_u8(r.reg, r.value));
+    if (r.settle_us > 0) delay.delay_us(r.settle_us);
+    SORA_TRY(read_back(bus, r.reg, r.value, r.readback_mask));
   }
   return Status::ok;
 }
 
 Status expect_all(RegisterBus& bus, Span<const RegisterValue> regs) {
-  for (const RegisterValue& r : regs) {
-    std::uint8_t back = 0;
-    const Status s = bus.read_u8(r.reg, back);
-    if (s != Status::ok) return s;
-    if (((back ^ r.value) & r.readback_mask) != 0) return Status::unavailable;
-  }
+  for (const RegisterValue& r : regs) SORA_TRY(read_back(bus, r.reg, r.value, r.readback_mask));
   return Status::ok;
 }
 
@@ -67,8 +70,7 @@ Status test_bits(RegisterBus& bus, std::uint8_t reg, std::uint8_t mask, bool& se
 Status expect_configured(RegisterBus& bus, std::uint8_t reg, std::uint8_t want, std::uint8_t mask,
                          bool& configured) {
   std::uint8_t v = 0;
-  const Status s = bus.read_u8(reg, v);
-  if (s != Status::ok) return s;
+  SORA_TRY(bus.read_u8(reg, v));
   if (((v ^ want) & mask) == 0) return Status::ok;
   configured = false;
   return Status::failed_precondition;

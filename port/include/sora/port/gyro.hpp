@@ -22,13 +22,22 @@ struct GyroSample {
   std::uint32_t dt_ns = 0;
 };
 
-/// Result of reading the identity register. status is ok when found ==
-/// expected, failed_precondition for another chip (found holds what it
-/// said), or the bus status (found = 0) when the read itself failed.
+/// Result of probe(). status is ok when the identity register held
+/// `expected`; otherwise `problem` names what went wrong:
+///  * wrong_identity: failed_precondition, another chip answered (found
+///    holds what it said);
+///  * bus_error: the bus status (found = 0), the read itself failed;
+///  * wrong_bus_framing: failed_precondition, found = 0, nothing was sent.
+///    The bus frames multi-byte accesses for another chip family
+///    (RegisterBus::auto_increment() differs from the chip's table), so
+///    every burst would read one register N times; configure() refuses the
+///    same bus the same way.
 struct ProbeResult {
+  enum class Problem : std::uint8_t { none, bus_error, wrong_identity, wrong_bus_framing };
   Status status;
   std::uint8_t expected;
   std::uint8_t found;
+  Problem problem = Problem::none;
 };
 
 /// Result of one read_available() call.
@@ -83,21 +92,27 @@ struct GyroScale {
   }
 };
 
-/// A contiguous field inside an 8-bit register: `width` bits from `shift`.
+/// A contiguous field inside an 8-bit register, `width` bits from `shift`,
+/// typed by the codes it holds: a Field<Icm42688Odr> takes only ODR codes,
+/// so a code cannot land in another code's field (it does not compile).
+/// Field{shift, width} alone holds plain numbers (Field<std::uint8_t>).
+template <typename Code = std::uint8_t>
 struct Field {
   std::uint8_t shift;
   std::uint8_t width;
+  constexpr Field(std::uint8_t shift_bits, std::uint8_t width_bits)
+      : shift(shift_bits), width(width_bits) {}
   constexpr std::uint8_t mask() const {
     return static_cast<std::uint8_t>(((1u << width) - 1u) << shift);
   }
-  /// value placed in the field (bits that do not fit are dropped).
-  constexpr std::uint8_t encode(std::uint8_t value) const {
-    return static_cast<std::uint8_t>((static_cast<unsigned>(value) << shift) & mask());
+  /// The code placed in the field (bits that do not fit are dropped).
+  constexpr std::uint8_t encode(Code code) const {
+    return static_cast<std::uint8_t>((static_cast<unsigned>(code) << shift) & mask());
   }
-  constexpr std::uint8_t decode(std::uint8_t reg) const {
-    return static_cast<std::uint8_t>((reg & mask()) >> shift);
+  constexpr Code decode(std::uint8_t reg) const {
+    return static_cast<Code>((reg & mask()) >> shift);
   }
-  constexpr bool fits(std::uint8_t value) const { return (value >> width) == 0; }
+  constexpr bool fits(Code code) const { return (static_cast<unsigned>(code) >> width) == 0; }
 };
 constexpr std::uint8_t bit(std::uint8_t n) { return static_cast<std::uint8_t>(1u << n); }
 
@@ -116,6 +131,81 @@ constexpr std::uint32_t period_ns_from_mhz(std::uint32_t rate_mhz) {
                        : static_cast<std::uint32_t>((1000000000000ull + rate_mhz / 2) / rate_mhz);
 }
 
+/// One full-scale choice of a chip: its code, the datasheet sensitivity at
+/// it, and the nominal range in milli-deg/s (integers, so firmware looks it
+/// up without floating point; 15.625 deg/s is 15625).
+template <typename Code>
+struct RangeEntry {
+  Code code;
+  Sensitivity sensitivity;
+  std::uint32_t range_mdps;
+};
+
+/// One output-rate choice of a chip: its code, the nominal rate in
+/// milli-hertz and the output period that rate gives, in ns.
+template <typename Code>
+struct RateEntry {
+  Code code;
+  std::uint32_t rate_mhz;
+  std::uint32_t period_ns;
+};
+/// A RateEntry whose period is the nominal rate's (period_ns_from_mhz).
+template <typename Code>
+constexpr RateEntry<Code> rate_entry(Code code, std::uint32_t rate_mhz) {
+  return {code, rate_mhz, period_ns_from_mhz(rate_mhz)};
+}
+
+/// Code -> entry: the first entry with that code, nullptr when none has it.
+template <typename Entry, std::size_t N, typename Code>
+constexpr const Entry* find_code(const Entry (&table)[N], Code code) {
+  for (const Entry& e : table) {
+    if (e.code == code) return &e;
+  }
+  return nullptr;
+}
+/// Nominal range -> entry: the first whose range is exactly range_mdps.
+template <typename Code, std::size_t N>
+constexpr const RangeEntry<Code>* find_range_mdps(const RangeEntry<Code> (&table)[N],
+                                                  std::uint32_t range_mdps) {
+  for (const RangeEntry<Code>& e : table) {
+    if (e.range_mdps == range_mdps) return &e;
+  }
+  return nullptr;
+}
+/// The same from deg/s (host code: floating point), exact.
+template <typename Code, std::size_t N>
+constexpr const RangeEntry<Code>* find_range(const RangeEntry<Code> (&table)[N], double range_dps) {
+  for (const RangeEntry<Code>& e : table) {
+    if (static_cast<double>(e.range_mdps) == range_dps * 1000.0) return &e;
+  }
+  return nullptr;
+}
+/// Nominal rate -> entry: the first whose nominal rate is within
+/// rel_tol * nominal of rate_hz (host code: floating point); nullptr when
+/// none is. Tables list the preferred code of a rate first.
+template <typename Code, std::size_t N>
+constexpr const RateEntry<Code>* find_odr(const RateEntry<Code> (&table)[N], double rate_hz,
+                                          double rel_tol) {
+  for (const RateEntry<Code>& e : table) {
+    const double nominal_hz = static_cast<double>(e.rate_mhz) / 1000.0;
+    const double diff = nominal_hz > rate_hz ? nominal_hz - rate_hz : rate_hz - nominal_hz;
+    if (diff <= rel_tol * nominal_hz) return &e;
+  }
+  return nullptr;
+}
+/// Code -> sensitivity (invalid for a code not in the table).
+template <typename Code, std::size_t N>
+constexpr Sensitivity sensitivity_of(const RangeEntry<Code> (&table)[N], Code code) {
+  const RangeEntry<Code>* e = find_code(table, code);
+  return e != nullptr ? e->sensitivity : Sensitivity{};
+}
+/// Code -> period in ns (0 for a code not in the table).
+template <typename Code, std::size_t N>
+constexpr std::uint32_t period_ns_of(const RateEntry<Code> (&table)[N], Code code) {
+  const RateEntry<Code>* e = find_code(table, code);
+  return e != nullptr ? e->period_ns : 0u;
+}
+
 /// Bounds of a reset wait: `polls` reads of the done condition, `interval_us`
 /// apart, after an initial `settle_us`.
 struct PollPlan {
@@ -126,28 +216,51 @@ struct PollPlan {
 
 namespace detail {
 
-/// Reads the identity register (see ProbeResult).
+/// A register enum's address (every driver's register map is an enum class
+/// of uint8_t addresses).
+template <typename Reg>
+constexpr std::uint8_t addr(Reg reg) {
+  return static_cast<std::uint8_t>(reg);
+}
+
+/// Reads the identity register (see ProbeResult; no framing check).
 ProbeResult probe(RegisterBus& bus, std::uint8_t reg, std::uint8_t expected);
+
+/// A configuration register, the value configure() writes to it, the bits
+/// of it that must read back so, and how long the chip needs after the
+/// write before it may be read back (0: at once).
+struct RegisterValue {
+  std::uint8_t reg;
+  std::uint8_t value;
+  std::uint8_t readback_mask = 0xFF;
+  std::uint16_t settle_us = 0;
+};
 
 /// Writes value, reads it back and compares under readback_mask. Returns
 /// the bus status, or unavailable when the chip did not take the value.
 Status write_checked(RegisterBus& bus, std::uint8_t reg, std::uint8_t value,
                      std::uint8_t readback_mask = 0xFF);
-
-/// A configuration register, the value configure() writes to it and the
-/// bits of it that must read back so.
-struct RegisterValue {
-  std::uint8_t reg;
-  std::uint8_t value;
-  std::uint8_t readback_mask = 0xFF;
-};
-/// write_checked() of each, in order; the first failure is returned.
-Status write_all_checked(RegisterBus& bus, Span<const RegisterValue> regs);
+/// Each in order: write, wait settle_us when it is not 0, read back and
+/// compare under the mask (as write_checked()); the first failure is
+/// returned.
+Status write_all_checked(RegisterBus& bus, Delay& delay, Span<const RegisterValue> regs);
 /// Reads each register back, in order: ok when all still hold their value
 /// under their mask; unavailable at the first that does not (the chip lost
 /// its configuration, e.g. it reset while being configured); or the first
 /// bus status.
 Status expect_all(RegisterBus& bus, Span<const RegisterValue> regs);
+
+/// A configure() table being filled: at most N entries, none zero-filled.
+template <std::size_t N>
+class RegisterTable {
+ public:
+  void add(RegisterValue v) { regs_[size_++] = v; }
+  Span<const RegisterValue> span() const { return {regs_, size_}; }
+
+ private:
+  RegisterValue regs_[N];
+  std::size_t size_ = 0;
+};
 
 /// Waits settle_us, then polls reg until (reg & mask) == want, at most
 /// plan.polls reads, delaying interval_us between them. A NACK while
@@ -187,6 +300,114 @@ Status read_one_when_ready(Driver& driver, bool configured, Span<GyroSample> out
   if (s == Status::ok) result.samples = result.available = 1;
   return s;
 }
+
+
+/// What one FIFO frame is, as a driver's decode function tells drain_fifo().
+enum class FrameKind : std::uint8_t {
+  sample,   ///< a gyro sample, written to the slot
+  invalid,  ///< read but not a usable gyro sample: counted in ReadResult::invalid
+  end,      ///< the FIFO ran dry inside the count: this frame and the rest of
+            ///< its burst are counted invalid, and the drain stops
+};
+
+/// Largest FIFO burst the drivers read, bytes: the buffer drain_fifo()
+/// holds on the stack (every bus here carries 64).
+inline constexpr std::size_t fifo_burst_bytes = 64;
+
+/// The one FIFO drain of every driver: reads up to `frames` frames of
+/// frame_bytes from the FIFO port `reg`, in bursts of as many whole frames
+/// as min(bus.max_burst(), fifo_burst_bytes) carries, each burst at most
+/// the room left in `out`, until out is full, the frames are used up or a
+/// frame decodes as FrameKind::end. `decode(const std::uint8_t* frame,
+/// GyroSample& slot)` returns the frame's kind and writes slot only for a
+/// sample. Adds to result: samples (set), invalid, more (frames left and
+/// no end seen), and on a failed burst lost += its frames (they may have
+/// left the FIFO) with the bus status returned. Every frame read is thus a
+/// sample, invalid or lost. failed_precondition, nothing read, when the bus
+/// cannot carry one frame.
+template <typename Decode>
+Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frame_bytes, std::size_t frames,
+                  Span<GyroSample> out, ReadResult& result, Decode decode) {
+  std::size_t burst_bytes = bus.max_burst();
+  if (burst_bytes > fifo_burst_bytes) burst_bytes = fifo_burst_bytes;
+  const std::size_t per_burst = frame_bytes == 0 ? 0 : burst_bytes / frame_bytes;
+  std::size_t written = 0;
+  bool ended = false;
+  if (per_burst == 0 && frames > 0 && !out.empty()) return Status::failed_precondition;
+  while (frames > 0 && written < out.size() && !ended) {
+    std::size_t n = frames < per_burst ? frames : per_burst;
+    if (n > out.size() - written) n = out.size() - written;
+    std::uint8_t buf[fifo_burst_bytes];  // written by the read before it is decoded
+    const Status s = bus.read(reg, ByteSpan(buf, n * frame_bytes));
+    if (s != Status::ok) {
+      result.lost += static_cast<std::uint32_t>(n);
+      result.samples = written;
+      return s;
+    }
+    frames -= n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const FrameKind kind = decode(buf + i * frame_bytes, out[written]);
+      if (kind == FrameKind::sample) {
+        ++written;
+      } else if (kind == FrameKind::invalid) {
+        ++result.invalid;
+      } else {
+        result.invalid += static_cast<std::uint32_t>(n - i);
+        ended = true;
+        break;
+      }
+    }
+  }
+  result.samples = written;
+  result.more = frames > 0 && !ended;
+  return Status::ok;
+}
+
+/// What every driver holds and shares: its bus, its delay, whether it is
+/// configured and the scale of that configuration, and the framing check.
+/// Not virtual: each driver derives from it for configured() and scale(),
+/// and the pipeline is a template over the driver.
+template <AutoIncrement Framing>
+class DriverCore {
+ public:
+  /// How the chip's multi-byte accesses must be framed (its table's entry).
+  static constexpr AutoIncrement framing = Framing;
+
+  /// True after a successful configure(), until reset(), a failed
+  /// configure() or a detected chip reset.
+  bool configured() const { return configured_; }
+  /// Scale of the active configuration (zero when unconfigured).
+  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
+
+ protected:
+  DriverCore(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
+  ~DriverCore() = default;
+
+  /// ok when the bus frames bursts as the chip needs; failed_precondition
+  /// (nothing sent) when it does not.
+  Status check_framing() const {
+    return bus_.auto_increment() == Framing ? Status::ok : Status::failed_precondition;
+  }
+  /// probe(): the framing first (no bus traffic on a wrong bus), then the
+  /// identity register through `bus` (the driver's bus, or the bank-0 view
+  /// of it).
+  ProbeResult probe_identity(RegisterBus& bus, std::uint8_t reg, std::uint8_t expected) const {
+    if (check_framing() != Status::ok) {
+      return {Status::failed_precondition, expected, 0, ProbeResult::Problem::wrong_bus_framing};
+    }
+    return detail::probe(bus, reg, expected);
+  }
+  /// The last step of a successful configure().
+  void set_configured(GyroScale scale) {
+    scale_ = scale;
+    configured_ = true;
+  }
+
+  RegisterBus& bus_;
+  Delay& delay_;
+  bool configured_ = false;
+  GyroScale scale_{};
+};
 
 }  // namespace detail
 }  // namespace sora::port

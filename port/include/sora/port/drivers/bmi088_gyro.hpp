@@ -22,6 +22,116 @@
 
 namespace sora::port {
 
+/// GYRO_RANGE codes (§5.5.4).
+enum class Bmi088GyroRange : std::uint8_t {
+  dps2000 = 0x00, dps1000 = 0x01, dps500 = 0x02, dps250 = 0x03, dps125 = 0x04,
+};
+/// GYRO_BANDWIDTH codes: ODR / filter bandwidth (§5.5.5).
+enum class Bmi088GyroBandwidth : std::uint8_t {
+  odr2000_bw532 = 0x00, odr2000_bw230 = 0x01, odr1000_bw116 = 0x02, odr400_bw47 = 0x03,
+  odr200_bw23 = 0x04, odr100_bw12 = 0x05, odr200_bw64 = 0x06, odr100_bw32 = 0x07,
+};
+
+struct Bmi088GyroConfig {
+  Bmi088GyroRange range = Bmi088GyroRange::dps2000;
+  Bmi088GyroBandwidth bandwidth = Bmi088GyroBandwidth::odr1000_bw116;
+};
+
+namespace bmi088_gyro {
+/// Registers auto-increment by themselves (§6.1); FIFO_DATA stays put. A
+/// bus that sets ST's multi-byte address bit would change the address
+/// (refused).
+inline constexpr AutoIncrement framing = AutoIncrement::by_chip;
+/// Ranges: GYRO_RANGE code, sensitivity (§1 Table 1 / §5.5.4: 16.384,
+/// 32.768, 65.536, 131.072, 262.144 LSB/(deg/s), i.e. 32768 / range) and
+/// the range.
+inline constexpr RangeEntry<Bmi088GyroRange> ranges[] = {
+    {Bmi088GyroRange::dps2000, {16384, 1000}, 2000000},
+    {Bmi088GyroRange::dps1000, {32768, 1000}, 1000000},
+    {Bmi088GyroRange::dps500, {65536, 1000}, 500000},
+    {Bmi088GyroRange::dps250, {131072, 1000}, 250000},
+    {Bmi088GyroRange::dps125, {262144, 1000}, 125000},
+};
+/// Output data rates: GYRO_BANDWIDTH code and its ODR (§5.5.5). Two codes
+/// share each rate but 1000 and 400 Hz; the widest filter of a rate comes
+/// first, so a look-up by rate picks it.
+inline constexpr RateEntry<Bmi088GyroBandwidth> rates[] = {
+    rate_entry(Bmi088GyroBandwidth::odr2000_bw532, 2000000),
+    rate_entry(Bmi088GyroBandwidth::odr2000_bw230, 2000000),
+    rate_entry(Bmi088GyroBandwidth::odr1000_bw116, 1000000),
+    rate_entry(Bmi088GyroBandwidth::odr400_bw47, 400000),
+    rate_entry(Bmi088GyroBandwidth::odr200_bw64, 200000),
+    rate_entry(Bmi088GyroBandwidth::odr200_bw23, 200000),
+    rate_entry(Bmi088GyroBandwidth::odr100_bw32, 100000),
+    rate_entry(Bmi088GyroBandwidth::odr100_bw12, 100000),
+};
+/// GYRO_RANGE and GYRO_BANDWIDTH: the code is the register value (§5.5.4,
+/// §5.5.5).
+inline constexpr Field<Bmi088GyroRange> range_field{0, 8};
+inline constexpr Field<Bmi088GyroBandwidth> bandwidth_field{0, 8};
+}  // namespace bmi088_gyro
+
+/// Sensitivity at a range (the ranges table), LSB/(deg/s).
+constexpr Sensitivity sensitivity(Bmi088GyroRange fs) { return sensitivity_of(bmi088_gyro::ranges, fs); }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange fs) { return sensitivity(fs).lsb_per_dps(); }
+/// Output data period in ns (the rates table), 0 for a code not in it.
+constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
+  return period_ns_of(bmi088_gyro::rates, bw);
+}
+constexpr bool is_valid(const Bmi088GyroConfig& c) {
+  return sensitivity(c.range).valid() && odr_period_ns(c.bandwidth) > 0;
+}
+
+class Bmi088Gyro : public detail::DriverCore<bmi088_gyro::framing> {
+ public:
+  Bmi088Gyro(RegisterBus& bus, Delay& delay) : DriverCore(bus, delay) {}
+
+  /// Reads GYRO_CHIP_ID (0x00), expects 0x0F. On a bus that sets ST's
+  /// multi-byte address bit: failed_precondition,
+  /// Problem::wrong_bus_framing, nothing sent.
+  [[nodiscard]] ProbeResult probe();
+  /// Writes 0xB6 to GYRO_SOFTRESET. The chip has no reset-done flag: wait
+  /// the 30 ms start-up time, then poll GYRO_CHIP_ID until it reads 0x0F
+  /// (1 ms apart, at most 10 reads). Unconfigures the driver.
+  /// failed_precondition (nothing sent) on a wrongly framed bus.
+  [[nodiscard]] Status reset();
+  /// GYRO_RANGE, GYRO_BANDWIDTH, GYRO_LPM1 normal, then FIFO_CONFIG_1
+  /// STREAM / X, Y, Z (last: the write empties the FIFO, so no frame from
+  /// before this configuration is read), each read back. Statuses as
+  /// Icm42688::configure() (failed_precondition, nothing sent, on a wrongly
+  /// framed bus).
+  [[nodiscard]] Status configure(const Bmi088GyroConfig& config);
+  /// One burst of the rate registers RATE_X_LSB..RATE_Z_MSB: the latest
+  /// sample, whether or not it was read before (there is no data-ready that
+  /// a read clears; use read_available() to stream). out is written only on ok.
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// Reads FIFO_STATUS, then min(fifo_frame_counter, out.size()) frames
+  /// from FIFO_DATA in bursts of as many whole frames as the bus carries
+  /// (10 in 64 bytes); every frame read leaves
+  /// the FIFO, so no sample is read twice. result.more when frames are left.
+  /// fifo_overrun set (STREAM mode overwrote at least one frame) ->
+  /// result.overflow, data_loss, and FIFO_CONFIG_1 is written again after
+  /// the drain to clear the flag; that also empties the FIFO, so result.lost
+  /// = 1 + the frames left behind (a lower bound: the chip does not count
+  /// overwritten frames). A failed FIFO burst: its frames are counted in
+  /// result.lost, the bus status returned. failed_precondition when not
+  /// configured.
+  ///
+  /// Chip reset: failed_precondition on a configured driver means the chip
+  /// has reset itself since configure() (brown-out, soft reset): the driver
+  /// is unconfigured, and the caller must probe(), reset() and configure()
+  /// again. A reset turns the FIFO off (FIFO_CONFIG_1 = 0x00), so no frame
+  /// arrives after it (the chip itself samples on at 2 kHz, +-2000 deg/s,
+  /// its reset configuration: the rate registers would give wrongly scaled
+  /// samples); a poll that finds the FIFO empty therefore reads
+  /// FIFO_CONFIG_1 back and checks fifo_mode. Cost: nothing while frames
+  /// are waiting; one 1-byte register read on a poll that finds none.
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+};
+
+// --- register map and fields (implementation facts) -------------------------
+
 /// Gyroscope registers used (§5.5).
 enum class Bmi088GyroReg : std::uint8_t {
   gyro_chip_id = 0x00,
@@ -52,110 +162,14 @@ inline constexpr std::uint8_t bandwidth_readback_mask = 0x0F;
 inline constexpr std::uint32_t reset_settle_us = 30000;
 /// FIFO_STATUS fields.
 inline constexpr std::uint8_t fifo_overrun = bit(7);
-inline constexpr Field fifo_frame_counter{0, 7};
+inline constexpr Field<> fifo_frame_counter{0, 7};
 /// FIFO_CONFIG_1: fifo_mode in [7:6], 0x80 = STREAM (when full, the oldest
 /// frame makes room); data_select [1:0] = 0: X, Y and Z in every frame.
 /// Reset value 0x00, FIFO off.
-inline constexpr Field fifo_mode{6, 2};
+inline constexpr Field<> fifo_mode{6, 2};
 inline constexpr std::uint8_t fifo_config_1_stream_xyz = 0x80;
 /// A frame: RATE_X_LSB..RATE_Z_MSB, little-endian, no header.
 inline constexpr std::size_t fifo_frame_bytes = 6;
 }  // namespace bmi088_gyro
-
-/// GYRO_RANGE codes (§5.5.4).
-enum class Bmi088GyroRange : std::uint8_t {
-  dps2000 = 0x00, dps1000 = 0x01, dps500 = 0x02, dps250 = 0x03, dps125 = 0x04,
-};
-/// GYRO_BANDWIDTH codes: ODR / filter bandwidth (§5.5.5).
-enum class Bmi088GyroBandwidth : std::uint8_t {
-  odr2000_bw532 = 0x00, odr2000_bw230 = 0x01, odr1000_bw116 = 0x02, odr400_bw47 = 0x03,
-  odr200_bw23 = 0x04, odr100_bw12 = 0x05, odr200_bw64 = 0x06, odr100_bw32 = 0x07,
-};
-
-struct Bmi088GyroConfig {
-  Bmi088GyroRange range = Bmi088GyroRange::dps2000;
-  Bmi088GyroBandwidth bandwidth = Bmi088GyroBandwidth::odr1000_bw116;
-};
-
-/// Sensitivity, LSB/(deg/s) (§1 Table 1 / §5.5.4): 32768 / range.
-constexpr Sensitivity sensitivity(Bmi088GyroRange fs) {
-  switch (fs) {
-    case Bmi088GyroRange::dps2000: return {16384, 1000};
-    case Bmi088GyroRange::dps1000: return {32768, 1000};
-    case Bmi088GyroRange::dps500: return {65536, 1000};
-    case Bmi088GyroRange::dps250: return {131072, 1000};
-    case Bmi088GyroRange::dps125: return {262144, 1000};
-  }
-  return {};
-}
-/// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange fs) { return sensitivity(fs).lsb_per_dps(); }
-constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
-  switch (bw) {
-    case Bmi088GyroBandwidth::odr2000_bw532:
-    case Bmi088GyroBandwidth::odr2000_bw230: return period_ns_from_mhz(2000000);
-    case Bmi088GyroBandwidth::odr1000_bw116: return period_ns_from_mhz(1000000);
-    case Bmi088GyroBandwidth::odr400_bw47: return period_ns_from_mhz(400000);
-    case Bmi088GyroBandwidth::odr200_bw23:
-    case Bmi088GyroBandwidth::odr200_bw64: return period_ns_from_mhz(200000);
-    case Bmi088GyroBandwidth::odr100_bw12:
-    case Bmi088GyroBandwidth::odr100_bw32: return period_ns_from_mhz(100000);
-  }
-  return 0;
-}
-constexpr bool is_valid(const Bmi088GyroConfig& c) {
-  return sensitivity(c.range).valid() && odr_period_ns(c.bandwidth) > 0;
-}
-
-class Bmi088Gyro {
- public:
-  Bmi088Gyro(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
-
-  /// Reads GYRO_CHIP_ID (0x00), expects 0x0F.
-  [[nodiscard]] ProbeResult probe();
-  /// Writes 0xB6 to GYRO_SOFTRESET. The chip has no reset-done flag: wait
-  /// the 30 ms start-up time, then poll GYRO_CHIP_ID until it reads 0x0F
-  /// (1 ms apart, at most 10 reads). Unconfigures the driver.
-  [[nodiscard]] Status reset();
-  /// GYRO_RANGE, GYRO_BANDWIDTH, GYRO_LPM1 normal, then FIFO_CONFIG_1
-  /// STREAM / X, Y, Z (last: the write empties the FIFO, so no frame from
-  /// before this configuration is read), each read back. Statuses as
-  /// Icm42688::configure().
-  [[nodiscard]] Status configure(const Bmi088GyroConfig& config);
-  /// One burst of the rate registers RATE_X_LSB..RATE_Z_MSB: the latest
-  /// sample, whether or not it was read before (there is no data-ready that
-  /// a read clears; use read_available() to stream). out is written only on ok.
-  [[nodiscard]] Status read_sample(GyroSample& out);
-  /// Reads FIFO_STATUS, then min(fifo_frame_counter, out.size()) frames
-  /// from FIFO_DATA in bursts of up to 10 frames; every frame read leaves
-  /// the FIFO, so no sample is read twice. result.more when frames are left.
-  /// fifo_overrun set (STREAM mode overwrote at least one frame) ->
-  /// result.overflow, data_loss, and FIFO_CONFIG_1 is written again after
-  /// the drain to clear the flag; that also empties the FIFO, so result.lost
-  /// = 1 + the frames left behind (a lower bound: the chip does not count
-  /// overwritten frames). A failed FIFO burst: its frames are counted in
-  /// result.lost, the bus status returned. failed_precondition when not
-  /// configured.
-  ///
-  /// Chip reset: failed_precondition on a configured driver means the chip
-  /// has reset itself since configure() (brown-out, soft reset): the driver
-  /// is unconfigured, and the caller must probe(), reset() and configure()
-  /// again. A reset turns the FIFO off (FIFO_CONFIG_1 = 0x00), so no frame
-  /// arrives after it (the chip itself samples on at 2 kHz, +-2000 deg/s,
-  /// its reset configuration: the rate registers would give wrongly scaled
-  /// samples); a poll that finds the FIFO empty therefore reads
-  /// FIFO_CONFIG_1 back and checks fifo_mode. Cost: nothing while frames
-  /// are waiting; one 1-byte register read on a poll that finds none.
-  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
-
-  bool configured() const { return configured_; }
-  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
-
- private:
-  RegisterBus& bus_;
-  Delay& delay_;
-  bool configured_ = false;
-  GyroScale scale_{};
-};
 
 }  // namespace sora::port

@@ -14,6 +14,125 @@
 
 namespace sora::port {
 
+/// GYRO_FS_SEL codes (§14, GYRO_CONFIG0).
+enum class Icm42688FullScale : std::uint8_t {
+  dps2000 = 0, dps1000 = 1, dps500 = 2, dps250 = 3,
+  dps125 = 4, dps62_5 = 5, dps31_25 = 6, dps15_625 = 7,
+};
+/// GYRO_ODR codes (§14, GYRO_CONFIG0).
+enum class Icm42688Odr : std::uint8_t {
+  hz32000 = 1, hz16000 = 2, hz8000 = 3, hz4000 = 4, hz2000 = 5, hz1000 = 6,
+  hz200 = 7, hz100 = 8, hz50 = 9, hz25 = 10, hz12_5 = 11, hz500 = 15,
+};
+
+struct Icm42688Config {
+  Icm42688FullScale full_scale = Icm42688FullScale::dps2000;
+  Icm42688Odr odr = Icm42688Odr::hz1000;
+  bool use_fifo = true;  ///< stream-to-FIFO, gyro packets only
+};
+
+namespace icm42688 {
+/// Registers auto-increment by themselves (§9): a bus that sets ST's
+/// multi-byte address bit would change the address (refused).
+inline constexpr AutoIncrement framing = AutoIncrement::by_chip;
+/// Full scales: GYRO_FS_SEL code, sensitivity scale factor (Table 1,
+/// gyroscope specifications, LSB/(deg/s)) and the range.
+inline constexpr RangeEntry<Icm42688FullScale> ranges[] = {
+    {Icm42688FullScale::dps2000, {164, 10}, 2000000},
+    {Icm42688FullScale::dps1000, {328, 10}, 1000000},
+    {Icm42688FullScale::dps500, {655, 10}, 500000},
+    {Icm42688FullScale::dps250, {131, 1}, 250000},
+    {Icm42688FullScale::dps125, {262, 1}, 125000},
+    {Icm42688FullScale::dps62_5, {5243, 10}, 62500},
+    {Icm42688FullScale::dps31_25, {10486, 10}, 31250},
+    {Icm42688FullScale::dps15_625, {20972, 10}, 15625},
+};
+/// Output data rates: GYRO_ODR code and rate (§14 GYRO_CONFIG0).
+inline constexpr RateEntry<Icm42688Odr> rates[] = {
+    rate_entry(Icm42688Odr::hz32000, 32000000), rate_entry(Icm42688Odr::hz16000, 16000000),
+    rate_entry(Icm42688Odr::hz8000, 8000000),   rate_entry(Icm42688Odr::hz4000, 4000000),
+    rate_entry(Icm42688Odr::hz2000, 2000000),   rate_entry(Icm42688Odr::hz1000, 1000000),
+    rate_entry(Icm42688Odr::hz500, 500000),     rate_entry(Icm42688Odr::hz200, 200000),
+    rate_entry(Icm42688Odr::hz100, 100000),     rate_entry(Icm42688Odr::hz50, 50000),
+    rate_entry(Icm42688Odr::hz25, 25000),       rate_entry(Icm42688Odr::hz12_5, 12500),
+};
+/// GYRO_CONFIG0 fields.
+inline constexpr Field<Icm42688FullScale> gyro_fs_sel{5, 3};
+inline constexpr Field<Icm42688Odr> gyro_odr{0, 4};
+}  // namespace icm42688
+
+/// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
+constexpr Sensitivity sensitivity(Icm42688FullScale fs) { return sensitivity_of(icm42688::ranges, fs); }
+/// The same in LSB/(deg/s), as a double.
+constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) { return sensitivity(fs).lsb_per_dps(); }
+/// Output data period in ns (the rates table), 0 for a code that is not an ODR.
+constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) { return period_ns_of(icm42688::rates, odr); }
+/// True for a config the chip accepts; usable in static_assert.
+constexpr bool is_valid(const Icm42688Config& c) {
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
+}
+
+class Icm42688 : public detail::DriverCore<icm42688::framing> {
+ public:
+  /// Holds both by reference; they must outlive the driver. No bus traffic.
+  Icm42688(RegisterBus& bus, Delay& delay);
+
+  /// Selects bank 0, reads WHO_AM_I, expects 0x47. On a bus that sets ST's
+  /// multi-byte address bit: failed_precondition,
+  /// Problem::wrong_bus_framing, nothing sent.
+  [[nodiscard]] ProbeResult probe();
+  /// Soft reset (DEVICE_CONFIG.SOFT_RESET_CONFIG), wait 1 ms (§14 DEVICE_CONFIG),
+  /// then poll INT_STATUS.RESET_DONE_INT, 1 ms apart, at most 10 times.
+  /// Returns ok, a bus status, or deadline_exceeded; failed_precondition
+  /// (nothing sent) on a wrongly framed bus. Unconfigures the driver.
+  [[nodiscard]] Status reset();
+  /// Writes INTF_CONFIG0, GYRO_CONFIG0, FIFO_CONFIG1/FIFO_CONFIG (or FIFO
+  /// bypass), then PWR_MGMT0 gyro low-noise, waiting 200 us before any other
+  /// write (§14 PWR_MGMT0 note) and 30 ms for the gyro to start (Table 1
+  /// start-up time); reads each back, flushes the FIFO and reads
+  /// FIFO_LOST_PKT as the baseline for read_fifo(), then reads INT_STATUS
+  /// once to clear a stale RESET_DONE_INT. Returns ok;
+  /// invalid_argument (config rejected, driver state unchanged);
+  /// failed_precondition (nothing sent) on a wrongly framed bus; a bus
+  /// status, or unavailable when a read-back differs (driver unconfigured).
+  [[nodiscard]] Status configure(const Icm42688Config& config);
+
+  /// INT_STATUS.DATA_RDY_INT (clears on read). failed_precondition when not
+  /// configured, or when INT_STATUS.RESET_DONE_INT says the chip has reset
+  /// since configure() (the driver is then unconfigured).
+  [[nodiscard]] Status data_ready(bool& ready);
+  /// One burst of GYRO_DATA_X1..Z0. out is written only on ok.
+  [[nodiscard]] Status read_sample(GyroSample& out);
+  /// Drains up to out.size() packets: one burst of INT_STATUS + FIFO_COUNT,
+  /// FIFO_LOST_PKT when INT_STATUS.FIFO_FULL_INT is set (the counter does not
+  /// clear on read: result.lost is its change since the previous read or
+  /// configure()), then FIFO_DATA in
+  /// bursts of as many whole packets as the bus carries (8 in 64 bytes). A packet whose header says "FIFO empty"
+  /// (HEADER_MSG) ends the drain: it and the rest of its burst, already
+  /// popped from the chip, are counted in result.invalid; the packets the
+  /// count promised beyond that burst are left in the FIFO (result.more
+  /// false). Every packet read is thus a sample, invalid, or lost.
+  /// Returns ok; data_loss when packets were lost
+  /// (result.lost, result.overflow; the samples read are still valid);
+  /// failed_precondition (not configured or FIFO off); a bus status (the
+  /// samples before the failed burst are in out, the burst's packets are
+  /// counted in result.lost). failed_precondition also when RESET_DONE_INT
+  /// says the chip has reset since configure() (the driver is unconfigured;
+  /// what the FIFO held is gone, and not counted in result.lost).
+  [[nodiscard]] Status read_fifo(Span<GyroSample> out, ReadResult& result);
+  /// read_fifo() when the FIFO is on, else data_ready() + read_sample().
+  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
+ private:
+  Status bank0() { return banks_.select(0); }
+
+  BankedRegisterBus banks_;
+  bool fifo_ = false;
+  std::uint16_t lost_pkt_seen_ = 0;  ///< FIFO_LOST_PKT at the last look
+};
+
+// --- register map and fields (implementation facts) -------------------------
+
 /// User bank 0 registers used (§13 register map, §14 descriptions).
 enum class Icm42688Reg : std::uint8_t {
   device_config = 0x11,      ///< bit 0 SOFT_RESET_CONFIG
@@ -42,11 +161,9 @@ inline constexpr std::uint8_t int_status_reset_done = bit(4);
 inline constexpr std::uint8_t int_status_data_rdy = bit(3);
 inline constexpr std::uint8_t int_status_fifo_full = bit(1);
 inline constexpr std::uint8_t fifo_flush = bit(1);           // SIGNAL_PATH_RESET
-inline constexpr Field gyro_fs_sel{5, 3};                    // GYRO_CONFIG0
-inline constexpr Field gyro_odr{0, 4};
-inline constexpr Field gyro_mode{2, 2};                      // PWR_MGMT0
+inline constexpr Field<> gyro_mode{2, 2};                      // PWR_MGMT0
 inline constexpr std::uint8_t gyro_mode_low_noise = 3;
-inline constexpr Field fifo_mode{6, 2};                      // FIFO_CONFIG
+inline constexpr Field<> fifo_mode{6, 2};                      // FIFO_CONFIG
 inline constexpr std::uint8_t fifo_mode_bypass = 0;
 inline constexpr std::uint8_t fifo_mode_stream = 1;
 /// INTF_CONFIG0: FIFO_COUNT_ENDIAN (bit 5) and SENSOR_DATA_ENDIAN (bit 4)
@@ -64,123 +181,7 @@ inline constexpr std::uint8_t header_20 = bit(4);
 inline constexpr std::int16_t fifo_invalid_sample = -32768;
 }  // namespace icm42688
 
-/// GYRO_FS_SEL codes (§14, GYRO_CONFIG0).
-enum class Icm42688FullScale : std::uint8_t {
-  dps2000 = 0, dps1000 = 1, dps500 = 2, dps250 = 3,
-  dps125 = 4, dps62_5 = 5, dps31_25 = 6, dps15_625 = 7,
-};
-/// GYRO_ODR codes (§14, GYRO_CONFIG0).
-enum class Icm42688Odr : std::uint8_t {
-  hz32000 = 1, hz16000 = 2, hz8000 = 3, hz4000 = 4, hz2000 = 5, hz1000 = 6,
-  hz200 = 7, hz100 = 8, hz50 = 9, hz25 = 10, hz12_5 = 11, hz500 = 15,
-};
-
-struct Icm42688Config {
-  Icm42688FullScale full_scale = Icm42688FullScale::dps2000;
-  Icm42688Odr odr = Icm42688Odr::hz1000;
-  bool use_fifo = true;  ///< stream-to-FIFO, gyro packets only
-};
-
-/// Sensitivity scale factor, LSB/(deg/s) (Table 1, gyroscope specifications).
-constexpr Sensitivity sensitivity(Icm42688FullScale fs) {
-  switch (fs) {
-    case Icm42688FullScale::dps2000: return {164, 10};
-    case Icm42688FullScale::dps1000: return {328, 10};
-    case Icm42688FullScale::dps500: return {655, 10};
-    case Icm42688FullScale::dps250: return {131, 1};
-    case Icm42688FullScale::dps125: return {262, 1};
-    case Icm42688FullScale::dps62_5: return {5243, 10};
-    case Icm42688FullScale::dps31_25: return {10486, 10};
-    case Icm42688FullScale::dps15_625: return {20972, 10};
-  }
-  return {};
-}
-/// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) { return sensitivity(fs).lsb_per_dps(); }
-/// Output data period in ns, 0 for a code that is not an ODR.
-constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) {
-  switch (odr) {
-    case Icm42688Odr::hz32000: return period_ns_from_mhz(32000000);
-    case Icm42688Odr::hz16000: return period_ns_from_mhz(16000000);
-    case Icm42688Odr::hz8000: return period_ns_from_mhz(8000000);
-    case Icm42688Odr::hz4000: return period_ns_from_mhz(4000000);
-    case Icm42688Odr::hz2000: return period_ns_from_mhz(2000000);
-    case Icm42688Odr::hz1000: return period_ns_from_mhz(1000000);
-    case Icm42688Odr::hz200: return period_ns_from_mhz(200000);
-    case Icm42688Odr::hz100: return period_ns_from_mhz(100000);
-    case Icm42688Odr::hz50: return period_ns_from_mhz(50000);
-    case Icm42688Odr::hz25: return period_ns_from_mhz(25000);
-    case Icm42688Odr::hz12_5: return period_ns_from_mhz(12500);
-    case Icm42688Odr::hz500: return period_ns_from_mhz(500000);
-  }
-  return 0;
-}
-/// True for a config the chip accepts; usable in static_assert.
-constexpr bool is_valid(const Icm42688Config& c) {
-  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
-}
-
-class Icm42688 {
- public:
-  /// Holds both by reference; they must outlive the driver. No bus traffic.
-  Icm42688(RegisterBus& bus, Delay& delay)
-      : banks_(bus, static_cast<std::uint8_t>(Icm42688Reg::reg_bank_sel)), delay_(delay) {}
-
-  /// Selects bank 0, reads WHO_AM_I, expects 0x47.
-  [[nodiscard]] ProbeResult probe();
-  /// Soft reset (DEVICE_CONFIG.SOFT_RESET_CONFIG), wait 1 ms (§14 DEVICE_CONFIG),
-  /// then poll INT_STATUS.RESET_DONE_INT, 1 ms apart, at most 10 times.
-  /// Returns ok, a bus status, or deadline_exceeded. Unconfigures the driver.
-  [[nodiscard]] Status reset();
-  /// Writes INTF_CONFIG0, GYRO_CONFIG0, FIFO_CONFIG1/FIFO_CONFIG (or FIFO
-  /// bypass), then PWR_MGMT0 gyro low-noise, waiting 200 us before any other
-  /// write (§14 PWR_MGMT0 note) and 30 ms for the gyro to start (Table 1
-  /// start-up time); reads each back, flushes the FIFO and reads
-  /// FIFO_LOST_PKT as the baseline for read_fifo(), then reads INT_STATUS
-  /// once to clear a stale RESET_DONE_INT. Returns ok;
-  /// invalid_argument (config rejected, driver state unchanged); a bus
-  /// status, or unavailable when a read-back differs (driver unconfigured).
-  [[nodiscard]] Status configure(const Icm42688Config& config);
-
-  /// INT_STATUS.DATA_RDY_INT (clears on read). failed_precondition when not
-  /// configured, or when INT_STATUS.RESET_DONE_INT says the chip has reset
-  /// since configure() (the driver is then unconfigured).
-  [[nodiscard]] Status data_ready(bool& ready);
-  /// One burst of GYRO_DATA_X1..Z0. out is written only on ok.
-  [[nodiscard]] Status read_sample(GyroSample& out);
-  /// Drains up to out.size() packets: one burst of INT_STATUS + FIFO_COUNT,
-  /// FIFO_LOST_PKT when INT_STATUS.FIFO_FULL_INT is set (the counter does not
-  /// clear on read: result.lost is its change since the previous read or
-  /// configure()), then FIFO_DATA in
-  /// bursts of up to 8 packets. A packet whose header says "FIFO empty"
-  /// (HEADER_MSG) ends the drain: it and the rest of its burst, already
-  /// popped from the chip, are counted in result.invalid; the packets the
-  /// count promised beyond that burst are left in the FIFO (result.more
-  /// false). Every packet read is thus a sample, invalid, or lost.
-  /// Returns ok; data_loss when packets were lost
-  /// (result.lost, result.overflow; the samples read are still valid);
-  /// failed_precondition (not configured or FIFO off); a bus status (the
-  /// samples before the failed burst are in out, the burst's packets are
-  /// counted in result.lost). failed_precondition also when RESET_DONE_INT
-  /// says the chip has reset since configure() (the driver is unconfigured;
-  /// what the FIFO held is gone, and not counted in result.lost).
-  [[nodiscard]] Status read_fifo(Span<GyroSample> out, ReadResult& result);
-  /// read_fifo() when the FIFO is on, else data_ready() + read_sample().
-  [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
-
-  bool configured() const { return configured_; }
-  /// Scale of the active configuration (zero when unconfigured).
-  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
-
- private:
-  Status bank0() { return banks_.select(0); }
-
-  BankedRegisterBus banks_;
-  Delay& delay_;
-  bool configured_ = false;
-  bool fifo_ = false;
-  std::uint16_t lost_pkt_seen_ = 0;  ///< FIFO_LOST_PKT at the last look
-  GyroScale scale_{};
-};
+inline Icm42688::Icm42688(RegisterBus& bus, Delay& delay)
+    : DriverCore(bus, delay), banks_(bus, detail::addr(Icm42688Reg::reg_bank_sel)) {}
 
 }  // namespace sora::port

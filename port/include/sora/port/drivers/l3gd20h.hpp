@@ -15,31 +15,6 @@
 
 namespace sora::port {
 
-/// Registers used (§6 register mapping, §7 descriptions).
-enum class L3gd20hReg : std::uint8_t {
-  who_am_i = 0x0F,
-  ctrl1 = 0x20,    ///< [7:6] DR, [5:4] BW, bit 3 PD, bits 2..0 Zen Yen Xen
-  ctrl4 = 0x23,    ///< bit 7 BDU, bit 6 BLE, [5:4] FS
-  status = 0x27,   ///< bit 3 ZYXDA
-  out_x_l = 0x28,  ///< OUT_X_L..OUT_Z_H, 0x28..0x2D
-  low_odr = 0x39,  ///< bit 2 SW_RES, bit 0 Low_ODR
-};
-
-namespace l3gd20h {
-inline constexpr std::uint8_t who_am_i_value = 0xD7;  ///< §7.1
-inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
-inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
-inline constexpr Field dr{6, 2};                       // CTRL1 (§7.2)
-inline constexpr Field bw{4, 2};
-inline constexpr std::uint8_t pd_normal = bit(3);
-inline constexpr std::uint8_t xyz_enable = bit(2) | bit(1) | bit(0);
-inline constexpr std::uint8_t bdu = bit(7);            // CTRL4 (§7.5)
-inline constexpr Field fs{4, 2};
-inline constexpr std::uint8_t zyxda = bit(3);          // STATUS (§7.8)
-/// LOW_ODR.SW_RES: cleared by the chip when the reset is done (§7.22).
-inline constexpr std::uint8_t sw_res = bit(2);
-}  // namespace l3gd20h
-
 /// FS codes (§7.5).
 enum class L3gd20hFullScale : std::uint8_t { dps245 = 0, dps500 = 1, dps2000 = 2 };
 /// DR codes with LOW_ODR.Low_ODR = 0 (§7.2, Table 21).
@@ -51,41 +26,52 @@ struct L3gd20hConfig {
   std::uint8_t bandwidth = 0;  ///< BW 0..3, cut-off per Table 21
 };
 
-/// Sensitivity, mdps/digit (§2.1 Table 3, So), as LSB/(deg/s).
-constexpr Sensitivity sensitivity(L3gd20hFullScale fs) {
-  switch (fs) {
-    case L3gd20hFullScale::dps245: return {100000, 875};
-    case L3gd20hFullScale::dps500: return {10000, 175};
-    case L3gd20hFullScale::dps2000: return {1000, 70};
-  }
-  return {};
-}
+namespace l3gd20h {
+/// Multi-byte accesses need ST's address bit (SPI MS, I2C SUB MSb, §5.1.1 /
+/// §5.2): the driver refuses a bus that does not set it.
+inline constexpr AutoIncrement framing = AutoIncrement::st_address_bit;
+/// CTRL1.BW, the bandwidth choice of a config (§7.2).
+inline constexpr Field<> bw{4, 2};
+/// Full scales: FS code, sensitivity So (§2.1 Table 3, 8.75 / 17.50 /
+/// 70 mdps/digit, as LSB/(deg/s) = 1000 / So) and the range.
+inline constexpr RangeEntry<L3gd20hFullScale> ranges[] = {
+    {L3gd20hFullScale::dps2000, {1000, 70}, 2000000},
+    {L3gd20hFullScale::dps500, {10000, 175}, 500000},
+    {L3gd20hFullScale::dps245, {100000, 875}, 245000},
+};
+/// Output data rates (§7.2 Table 21, Low_ODR = 0): DR code and rate.
+inline constexpr RateEntry<L3gd20hOdr> rates[] = {
+    rate_entry(L3gd20hOdr::hz800, 800000), rate_entry(L3gd20hOdr::hz400, 400000),
+    rate_entry(L3gd20hOdr::hz200, 200000), rate_entry(L3gd20hOdr::hz100, 100000),
+};
+}  // namespace l3gd20h
+
+/// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
+constexpr Sensitivity sensitivity(L3gd20hFullScale fs) { return sensitivity_of(l3gd20h::ranges, fs); }
 /// The same in LSB/(deg/s), as a double.
 constexpr double sensitivity_lsb_per_dps(L3gd20hFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
-constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) {
-  switch (odr) {
-    case L3gd20hOdr::hz100: return period_ns_from_mhz(100000);
-    case L3gd20hOdr::hz200: return period_ns_from_mhz(200000);
-    case L3gd20hOdr::hz400: return period_ns_from_mhz(400000);
-    case L3gd20hOdr::hz800: return period_ns_from_mhz(800000);
-  }
-  return 0;
-}
+/// Output data period in ns (the rates table), 0 for a code not in it.
+constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) { return period_ns_of(l3gd20h::rates, odr); }
 constexpr bool is_valid(const L3gd20hConfig& c) {
-  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0 &&
-         l3gd20h::bw.fits(c.bandwidth);
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0 && l3gd20h::bw.fits(c.bandwidth);
 }
 
-class L3gd20h {
+class L3gd20h : public detail::DriverCore<l3gd20h::framing> {
  public:
-  L3gd20h(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
+  L3gd20h(RegisterBus& bus, Delay& delay) : DriverCore(bus, delay) {}
 
-  /// Reads WHO_AM_I (0x0F), expects 0xD7.
+  /// Reads WHO_AM_I (0x0F), expects 0xD7. On a bus without ST's
+  /// multi-byte bit: failed_precondition, Problem::wrong_bus_framing,
+  /// nothing sent.
   [[nodiscard]] ProbeResult probe();
   /// LOW_ODR.SW_RES, then polls until it clears, 1 ms apart, at most 20
-  /// reads. Unconfigures the driver.
+  /// reads. Unconfigures the driver. failed_precondition (nothing sent) on
+  /// a wrongly framed bus.
   [[nodiscard]] Status reset();
-  /// CTRL4 = BDU | FS, LOW_ODR = 0, CTRL1 = DR | BW | PD | XYZ, each read back.
+  /// CTRL4 = BDU | FS, LOW_ODR = 0, CTRL1 = DR | BW | PD | XYZ, each read
+  /// back. Returns ok; invalid_argument (config rejected, state unchanged);
+  /// failed_precondition (nothing sent) on a wrongly framed bus; a bus
+  /// status, or unavailable when a read-back differs (driver unconfigured).
   [[nodiscard]] Status configure(const L3gd20hConfig& config);
   /// STATUS.ZYXDA. When it is clear, also reads CTRL1 back (the chip-reset
   /// check below).
@@ -103,15 +89,34 @@ class L3gd20h {
   /// sample is ready; one 1-byte register read on a poll that finds none.
   [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
 
-  bool configured() const { return configured_; }
-  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
-
  private:
-  RegisterBus& bus_;
-  Delay& delay_;
-  bool configured_ = false;
   std::uint8_t ctrl1_ = 0;  ///< CTRL1 as configure() wrote it
-  GyroScale scale_{};
 };
+
+// --- register map and fields (implementation facts) -------------------------
+
+/// Registers used (§6 register mapping, §7 descriptions).
+enum class L3gd20hReg : std::uint8_t {
+  who_am_i = 0x0F,
+  ctrl1 = 0x20,    ///< [7:6] DR, [5:4] BW, bit 3 PD, bits 2..0 Zen Yen Xen
+  ctrl4 = 0x23,    ///< bit 7 BDU, bit 6 BLE, [5:4] FS
+  status = 0x27,   ///< bit 3 ZYXDA
+  out_x_l = 0x28,  ///< OUT_X_L..OUT_Z_H, 0x28..0x2D
+  low_odr = 0x39,  ///< bit 2 SW_RES, bit 0 Low_ODR
+};
+
+namespace l3gd20h {
+inline constexpr std::uint8_t who_am_i_value = 0xD7;  ///< §7.1
+inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
+inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
+inline constexpr Field<L3gd20hOdr> dr{6, 2};           // CTRL1 (§7.2)
+inline constexpr std::uint8_t pd_normal = bit(3);
+inline constexpr std::uint8_t xyz_enable = bit(2) | bit(1) | bit(0);
+inline constexpr std::uint8_t bdu = bit(7);            // CTRL4 (§7.5)
+inline constexpr Field<L3gd20hFullScale> fs{4, 2};
+inline constexpr std::uint8_t zyxda = bit(3);          // STATUS (§7.8)
+/// LOW_ODR.SW_RES: cleared by the chip when the reset is done (§7.22).
+inline constexpr std::uint8_t sw_res = bit(2);
+}  // namespace l3gd20h
 
 }  // namespace sora::port

@@ -14,43 +14,6 @@
 
 namespace sora::port {
 
-/// Registers used (§8 register mapping, §9 descriptions).
-enum class Lsm6dsoReg : std::uint8_t {
-  fifo_ctrl3 = 0x09,          ///< [7:4] BDR_GY, [3:0] BDR_XL
-  fifo_ctrl4 = 0x0A,          ///< [2:0] FIFO_MODE
-  who_am_i = 0x0F,
-  ctrl2_g = 0x11,             ///< [7:4] ODR_G, [3:2] FS_G, bit 1 FS_125
-  ctrl3_c = 0x12,             ///< BOOT, BDU, ..., IF_INC, SW_RESET
-  status_reg = 0x1E,          ///< bit 1 GDA
-  outx_l_g = 0x22,            ///< OUTX_L_G..OUTZ_H_G, 0x22..0x27
-  fifo_status1 = 0x3A,        ///< DIFF_FIFO[7:0]
-  fifo_status2 = 0x3B,        ///< flags, DIFF_FIFO[9:8]
-  fifo_data_out_tag = 0x78,   ///< tag, then 6 data bytes 0x79..0x7E
-};
-
-namespace lsm6dso {
-inline constexpr std::uint8_t who_am_i_value = 0x6C;  ///< §9.11
-inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
-inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
-inline constexpr std::uint8_t ctrl3_bdu = bit(6);      // §9.14 CTRL3_C (12h)
-inline constexpr std::uint8_t ctrl3_if_inc = bit(2);
-inline constexpr std::uint8_t ctrl3_sw_reset = bit(0); // self-clearing
-inline constexpr Field odr_g{4, 4};                    // §9.13 CTRL2_G (11h)
-inline constexpr Field fs_g{2, 2};
-inline constexpr std::uint8_t fs_125 = bit(1);
-inline constexpr std::uint8_t status_gda = bit(1);     // §9.26 STATUS_REG (1Eh)
-inline constexpr Field bdr_gy{4, 4};                   // §9.5 FIFO_CTRL3 (09h)
-inline constexpr Field fifo_mode{0, 3};                // §9.6 FIFO_CTRL4 (0Ah)
-inline constexpr std::uint8_t fifo_mode_bypass = 0;
-inline constexpr std::uint8_t fifo_mode_continuous = 6;
-inline constexpr std::uint8_t fifo_ovr_ia = bit(6);    // §9, FIFO_STATUS2 (3Bh): "completely filled"
-inline constexpr std::uint8_t fifo_ovr_latched = bit(3); // latched overrun, cleared on read
-inline constexpr Field diff_fifo_high{0, 2};
-inline constexpr Field tag_sensor{3, 5};               // §9, FIFO_DATA_OUT_TAG (78h)
-inline constexpr std::uint8_t tag_gyroscope_nc = 0x01; // FIFO tag table, §9 (78h)
-inline constexpr std::size_t fifo_word_bytes = 7;      // §6.5.7: tag + 6 data
-}  // namespace lsm6dso
-
 /// FS_G / FS_125 choices (§9.13).
 enum class Lsm6dsoFullScale : std::uint8_t { dps125, dps250, dps500, dps1000, dps2000 };
 /// ODR_G codes in high-performance mode (§9.13 CTRL2_G); the same codes
@@ -59,6 +22,8 @@ enum class Lsm6dsoOdr : std::uint8_t {
   hz12_5 = 1, hz26 = 2, hz52 = 3, hz104 = 4, hz208 = 5, hz416 = 6,
   hz833 = 7, hz1660 = 8, hz3330 = 9, hz6660 = 10,
 };
+/// CTRL2_G.FS_G codes (§9.13); 125 deg/s is FS_125 instead.
+enum class Lsm6dsoFsG : std::uint8_t { dps250 = 0, dps500 = 1, dps1000 = 2, dps2000 = 3 };
 
 struct Lsm6dsoConfig {
   Lsm6dsoFullScale full_scale = Lsm6dsoFullScale::dps2000;
@@ -66,74 +31,97 @@ struct Lsm6dsoConfig {
   bool use_fifo = true;  ///< continuous mode, gyro batched at the ODR
 };
 
-/// Angular rate sensitivity (§4.1, Table 2 G_So, in mdps/LSB), as the exact
-/// ratio 1000 / (mdps/LSB) LSB/(deg/s).
-constexpr Sensitivity sensitivity(Lsm6dsoFullScale fs) {
-  switch (fs) {
-    case Lsm6dsoFullScale::dps125: return {1000000, 4375};
-    case Lsm6dsoFullScale::dps250: return {100000, 875};
-    case Lsm6dsoFullScale::dps500: return {10000, 175};
-    case Lsm6dsoFullScale::dps1000: return {1000, 35};
-    case Lsm6dsoFullScale::dps2000: return {1000, 70};
-  }
-  return {};
-}
+namespace lsm6dso {
+/// Multi-byte accesses advance by CTRL3_C.IF_INC, which configure() sets
+/// (§5.2); a bus that sets ST's address bit would move the register
+/// address instead (bit 6 on SPI is part of the address here): refused.
+inline constexpr AutoIncrement framing = AutoIncrement::by_chip;
+/// CTRL2_G (11h) bits of a full scale (§9.13): FS_G [3:2], FS_125 bit 1.
+inline constexpr Field<Lsm6dsoFsG> fs_g{2, 2};
+inline constexpr std::uint8_t fs_125 = bit(1);
+/// Full scales: the config's choice, the angular rate sensitivity (§4.1
+/// Table 2 G_So, 4.375 / 8.75 / 17.50 / 35 / 70 mdps/LSB, as LSB/(deg/s) =
+/// 1000 / G_So) and the range.
+inline constexpr RangeEntry<Lsm6dsoFullScale> ranges[] = {
+    {Lsm6dsoFullScale::dps2000, {1000, 70}, 2000000},
+    {Lsm6dsoFullScale::dps1000, {1000, 35}, 1000000},
+    {Lsm6dsoFullScale::dps500, {10000, 175}, 500000},
+    {Lsm6dsoFullScale::dps250, {100000, 875}, 250000},
+    {Lsm6dsoFullScale::dps125, {1000000, 4375}, 125000},
+};
+/// CTRL2_G full-scale bits of each choice, in the ranges' order.
+struct FullScaleBits {
+  Lsm6dsoFullScale code;
+  std::uint8_t ctrl2_g_bits;
+};
+inline constexpr FullScaleBits full_scale_bits[] = {
+    {Lsm6dsoFullScale::dps2000, fs_g.encode(Lsm6dsoFsG::dps2000)},
+    {Lsm6dsoFullScale::dps1000, fs_g.encode(Lsm6dsoFsG::dps1000)},
+    {Lsm6dsoFullScale::dps500, fs_g.encode(Lsm6dsoFsG::dps500)},
+    {Lsm6dsoFullScale::dps250, fs_g.encode(Lsm6dsoFsG::dps250)},
+    {Lsm6dsoFullScale::dps125, fs_125},
+};
+/// Output data rates, high-performance mode (§9.13 ODR_G): code and the
+/// nominal rate (the real ODR has a tolerance, so pass timestamps to the
+/// pipeline where they matter).
+inline constexpr RateEntry<Lsm6dsoOdr> rates[] = {
+    rate_entry(Lsm6dsoOdr::hz12_5, 12500),   rate_entry(Lsm6dsoOdr::hz26, 26000),
+    rate_entry(Lsm6dsoOdr::hz52, 52000),     rate_entry(Lsm6dsoOdr::hz104, 104000),
+    rate_entry(Lsm6dsoOdr::hz208, 208000),   rate_entry(Lsm6dsoOdr::hz416, 416000),
+    rate_entry(Lsm6dsoOdr::hz833, 833000),   rate_entry(Lsm6dsoOdr::hz1660, 1660000),
+    rate_entry(Lsm6dsoOdr::hz3330, 3330000), rate_entry(Lsm6dsoOdr::hz6660, 6660000),
+};
+/// CTRL2_G.ODR_G and FIFO_CTRL3.BDR_GY take the same codes.
+inline constexpr Field<Lsm6dsoOdr> odr_g{4, 4};
+inline constexpr Field<Lsm6dsoOdr> bdr_gy{4, 4};
+}  // namespace lsm6dso
+
+/// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
+constexpr Sensitivity sensitivity(Lsm6dsoFullScale fs) { return sensitivity_of(lsm6dso::ranges, fs); }
 /// The same in LSB/(deg/s), as a double.
 constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
-/// Nominal output data period, ns (§9.13 rates; the real ODR has a
-/// tolerance, so pass timestamps to the pipeline where they matter).
-constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) {
-  switch (odr) {
-    case Lsm6dsoOdr::hz12_5: return period_ns_from_mhz(12500);
-    case Lsm6dsoOdr::hz26: return period_ns_from_mhz(26000);
-    case Lsm6dsoOdr::hz52: return period_ns_from_mhz(52000);
-    case Lsm6dsoOdr::hz104: return period_ns_from_mhz(104000);
-    case Lsm6dsoOdr::hz208: return period_ns_from_mhz(208000);
-    case Lsm6dsoOdr::hz416: return period_ns_from_mhz(416000);
-    case Lsm6dsoOdr::hz833: return period_ns_from_mhz(833000);
-    case Lsm6dsoOdr::hz1660: return period_ns_from_mhz(1660000);
-    case Lsm6dsoOdr::hz3330: return period_ns_from_mhz(3330000);
-    case Lsm6dsoOdr::hz6660: return period_ns_from_mhz(6660000);
-  }
-  return 0;
-}
+/// Nominal output data period, ns (the rates table), 0 for a code not in it.
+constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) { return period_ns_of(lsm6dso::rates, odr); }
 constexpr bool is_valid(const Lsm6dsoConfig& c) {
   return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
 }
-/// CTRL2_G value of a config.
+/// CTRL2_G value of a config: ODR_G and the full-scale bits.
 constexpr std::uint8_t ctrl2_g_value(const Lsm6dsoConfig& c) {
-  const std::uint8_t odr = lsm6dso::odr_g.encode(static_cast<std::uint8_t>(c.odr));
-  switch (c.full_scale) {
-    case Lsm6dsoFullScale::dps125: return static_cast<std::uint8_t>(odr | lsm6dso::fs_125);
-    case Lsm6dsoFullScale::dps250: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(0));
-    case Lsm6dsoFullScale::dps500: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(1));
-    case Lsm6dsoFullScale::dps1000: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(2));
-    case Lsm6dsoFullScale::dps2000: return static_cast<std::uint8_t>(odr | lsm6dso::fs_g.encode(3));
+  std::uint8_t fs_bits = 0;
+  for (const lsm6dso::FullScaleBits& e : lsm6dso::full_scale_bits) {
+    if (e.code == c.full_scale) fs_bits = e.ctrl2_g_bits;
   }
-  return odr;
+  return static_cast<std::uint8_t>(lsm6dso::odr_g.encode(c.odr) | fs_bits);
 }
 
-class Lsm6dso {
+class Lsm6dso : public detail::DriverCore<lsm6dso::framing> {
  public:
-  Lsm6dso(RegisterBus& bus, Delay& delay) : bus_(bus), delay_(delay) {}
+  Lsm6dso(RegisterBus& bus, Delay& delay) : DriverCore(bus, delay) {}
 
-  /// Reads WHO_AM_I (0x0F), expects 0x6C.
+  /// Reads WHO_AM_I (0x0F), expects 0x6C. On a bus that sets ST's
+  /// multi-byte address bit: failed_precondition,
+  /// Problem::wrong_bus_framing, nothing sent.
   [[nodiscard]] ProbeResult probe();
   /// CTRL3_C.SW_RESET, then polls until the bit self-clears: 100 us apart,
   /// at most 100 times (the datasheet gives no figure; 10 ms is generous).
-  /// Unconfigures the driver. ok, a bus status or deadline_exceeded.
+  /// Unconfigures the driver. ok, a bus status or deadline_exceeded;
+  /// failed_precondition (nothing sent) on a wrongly framed bus.
   [[nodiscard]] Status reset();
   /// CTRL3_C = BDU | IF_INC, FIFO off, CTRL2_G, then FIFO_CTRL3 (BDR_GY =
   /// ODR) and FIFO_CTRL4 continuous when the FIFO is used, each read back.
-  /// Statuses as Icm42688::configure().
+  /// Statuses as Icm42688::configure() (failed_precondition, nothing sent,
+  /// on a wrongly framed bus).
   [[nodiscard]] Status configure(const Lsm6dsoConfig& config);
   /// STATUS_REG.GDA. When GDA is clear, also reads CTRL2_G back (the
   /// chip-reset check below).
   [[nodiscard]] Status data_ready(bool& ready);
   /// One burst of OUTX_L_G..OUTZ_H_G (BDU keeps the halves together).
   [[nodiscard]] Status read_sample(GyroSample& out);
-  /// Reads FIFO_STATUS1/2 in one burst, then min(DIFF_FIFO, out.size())
-  /// words of 7 bytes (one burst each). Non-gyro tags count as invalid.
+  /// Reads FIFO_STATUS1/2 in one burst, then words of 7 bytes from
+  /// FIFO_DATA_OUT_TAG until out is full or DIFF_FIFO words are read, as
+  /// many whole words per burst as the bus carries (9 in 64 bytes: with
+  /// IF_INC the address wraps from 0x7E back to 0x78, §6.5.7 / §9). Non-gyro
+  /// tags count as invalid; a failed burst's words count as lost.
   /// FIFO_OVR_LATCHED set (a word was lost since FIFO_STATUS2 was last read;
   /// the read clears it) -> result.overflow, result.lost >= 1 (the chip does
   /// not count overwritten words, so 1 is the bound we know) and data_loss.
@@ -157,20 +145,48 @@ class Lsm6dso {
   /// not counted in result.lost.
   [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
 
-  bool configured() const { return configured_; }
-  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
-
  private:
-  RegisterBus& bus_;
-  Delay& delay_;
-  bool configured_ = false;
   /// failed_precondition (driver unconfigured) when CTRL2_G no longer
   /// holds ctrl2_g_, ok when it does, or the bus status.
   Status still_configured();
 
   bool fifo_ = false;
   std::uint8_t ctrl2_g_ = 0;  ///< CTRL2_G as configure() wrote it
-  GyroScale scale_{};
 };
+
+// --- register map and fields (implementation facts) -------------------------
+
+/// Registers used (§8 register mapping, §9 descriptions).
+enum class Lsm6dsoReg : std::uint8_t {
+  fifo_ctrl3 = 0x09,          ///< [7:4] BDR_GY, [3:0] BDR_XL
+  fifo_ctrl4 = 0x0A,          ///< [2:0] FIFO_MODE
+  who_am_i = 0x0F,
+  ctrl2_g = 0x11,             ///< [7:4] ODR_G, [3:2] FS_G, bit 1 FS_125
+  ctrl3_c = 0x12,             ///< BOOT, BDU, ..., IF_INC, SW_RESET
+  status_reg = 0x1E,          ///< bit 1 GDA
+  outx_l_g = 0x22,            ///< OUTX_L_G..OUTZ_H_G, 0x22..0x27
+  fifo_status1 = 0x3A,        ///< DIFF_FIFO[7:0]
+  fifo_status2 = 0x3B,        ///< flags, DIFF_FIFO[9:8]
+  fifo_data_out_tag = 0x78,   ///< tag, then 6 data bytes 0x79..0x7E
+};
+
+namespace lsm6dso {
+inline constexpr std::uint8_t who_am_i_value = 0x6C;  ///< §9.11
+inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
+inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
+inline constexpr std::uint8_t ctrl3_bdu = bit(6);      // §9.14 CTRL3_C (12h)
+inline constexpr std::uint8_t ctrl3_if_inc = bit(2);
+inline constexpr std::uint8_t ctrl3_sw_reset = bit(0); // self-clearing
+inline constexpr std::uint8_t status_gda = bit(1);     // §9.26 STATUS_REG (1Eh)
+inline constexpr Field<> fifo_mode{0, 3};                // §9.6 FIFO_CTRL4 (0Ah)
+inline constexpr std::uint8_t fifo_mode_bypass = 0;
+inline constexpr std::uint8_t fifo_mode_continuous = 6;
+inline constexpr std::uint8_t fifo_ovr_ia = bit(6);    // §9, FIFO_STATUS2 (3Bh): "completely filled"
+inline constexpr std::uint8_t fifo_ovr_latched = bit(3); // latched overrun, cleared on read
+inline constexpr Field<> diff_fifo_high{0, 2};
+inline constexpr Field<> tag_sensor{3, 5};               // §9, FIFO_DATA_OUT_TAG (78h)
+inline constexpr std::uint8_t tag_gyroscope_nc = 0x01; // FIFO tag table, §9 (78h)
+inline constexpr std::size_t fifo_word_bytes = 7;      // §6.5.7: tag + 6 data
+}  // namespace lsm6dso
 
 }  // namespace sora::port

@@ -16,39 +16,7 @@
 
 namespace sora::port {
 
-/// Registers used (RM-MPU-6000A §3 register map; same addresses on the 6500).
-enum class Mpu6xxxReg : std::uint8_t {
-  smplrt_div = 0x19,
-  config = 0x1A,           ///< [2:0] DLPF_CFG
-  gyro_config = 0x1B,      ///< [4:3] FS_SEL
-  int_enable = 0x38,       ///< bit 0 DATA_RDY_EN
-  int_status = 0x3A,       ///< bit 0 DATA_RDY_INT, clears on read
-  gyro_xout_h = 0x43,      ///< GYRO_XOUT_H..GYRO_ZOUT_L, 0x43..0x48
-  signal_path_reset = 0x68,
-  pwr_mgmt_1 = 0x6B,       ///< DEVICE_RESET, SLEEP, CLKSEL
-  who_am_i = 0x75,
-};
-
 enum class Mpu6xxxVariant : std::uint8_t { mpu6050, mpu6500 };
-
-namespace mpu6xxx {
-inline constexpr std::uint8_t i2c_address_ad0_low = 0x68;
-inline constexpr std::uint8_t i2c_address_ad0_high = 0x69;
-/// WHO_AM_I: 0x68 on the MPU-6050 (RM-MPU-6000A §4.32), 0x70 on the
-/// MPU-6500 (RM-MPU-6500A WHO_AM_I).
-constexpr std::uint8_t who_am_i_value(Mpu6xxxVariant v) {
-  return v == Mpu6xxxVariant::mpu6050 ? std::uint8_t{0x68} : std::uint8_t{0x70};
-}
-inline constexpr std::uint8_t device_reset = bit(7);  // PWR_MGMT_1, self-clearing (§4.28)
-inline constexpr std::uint8_t sleep = bit(6);
-inline constexpr std::uint8_t clksel_pll_x_gyro = 1;  // §4.28: recommended over the 8 MHz RC
-inline constexpr Field fs_sel{3, 2};                  // GYRO_CONFIG (§4.4)
-inline constexpr Field dlpf_cfg{0, 3};                // CONFIG (§4.3)
-inline constexpr std::uint8_t data_rdy = bit(0);      // INT_ENABLE / INT_STATUS
-/// SIGNAL_PATH_RESET GYRO_RST | ACCEL_RST | TEMP_RST: the MPU-6500 register
-/// map asks for it after DEVICE_RESET when the chip is on SPI.
-inline constexpr std::uint8_t signal_path_reset_all = 0x07;
-}  // namespace mpu6xxx
 
 /// FS_SEL codes (RM §4.4).
 enum class Mpu6xxxFullScale : std::uint8_t { dps250 = 0, dps500 = 1, dps1000 = 2, dps2000 = 3 };
@@ -62,16 +30,43 @@ struct Mpu6xxxConfig {
   std::uint8_t smplrt_div = 0;
 };
 
-/// Sensitivity scale factor, LSB/(deg/s) (PS-MPU-6000A §6.1; PS-MPU-6500A §3.1).
-constexpr Sensitivity sensitivity(Mpu6xxxFullScale fs) {
-  switch (fs) {
-    case Mpu6xxxFullScale::dps250: return {131, 1};
-    case Mpu6xxxFullScale::dps500: return {655, 10};
-    case Mpu6xxxFullScale::dps1000: return {328, 10};
-    case Mpu6xxxFullScale::dps2000: return {164, 10};
+/// An output rate as the two registers that make it: DLPF_CFG (RM §4.3)
+/// and SMPLRT_DIV (RM §4.2).
+struct Mpu6xxxRate {
+  std::uint8_t dlpf_cfg;
+  std::uint8_t smplrt_div;
+  constexpr bool operator==(const Mpu6xxxRate& o) const {
+    return dlpf_cfg == o.dlpf_cfg && smplrt_div == o.smplrt_div;
   }
-  return {};
-}
+};
+
+namespace mpu6xxx {
+/// Registers auto-increment by themselves (RM §4): a bus that sets ST's
+/// multi-byte address bit would change the address (refused).
+inline constexpr AutoIncrement framing = AutoIncrement::by_chip;
+/// Full scales: FS_SEL code, sensitivity scale factor (PS-MPU-6000A §6.1;
+/// PS-MPU-6500A §3.1: 131, 65.5, 32.8, 16.4 LSB/(deg/s)) and the range.
+inline constexpr RangeEntry<Mpu6xxxFullScale> ranges[] = {
+    {Mpu6xxxFullScale::dps2000, {164, 10}, 2000000},
+    {Mpu6xxxFullScale::dps1000, {328, 10}, 1000000},
+    {Mpu6xxxFullScale::dps500, {655, 10}, 500000},
+    {Mpu6xxxFullScale::dps250, {131, 1}, 250000},
+};
+/// Output rates both parts give alike: DLPF_CFG 1 (gyro output 1 kHz) and
+/// SMPLRT_DIV = 1000 Hz / rate - 1, and DLPF_CFG 0 for 8 kHz (SMPLRT_DIV 0,
+/// which the MPU-6500 ignores there). Any other (DLPF_CFG, SMPLRT_DIV) is a
+/// valid config too; sample_period_ns() gives its period.
+inline constexpr RateEntry<Mpu6xxxRate> rates[] = {
+    rate_entry(Mpu6xxxRate{0, 0}, 8000000), rate_entry(Mpu6xxxRate{1, 0}, 1000000),
+    rate_entry(Mpu6xxxRate{1, 1}, 500000),  rate_entry(Mpu6xxxRate{1, 3}, 250000),
+    rate_entry(Mpu6xxxRate{1, 4}, 200000),  rate_entry(Mpu6xxxRate{1, 9}, 100000),
+};
+/// GYRO_CONFIG.FS_SEL (RM §4.4).
+inline constexpr Field<Mpu6xxxFullScale> fs_sel{3, 2};
+}  // namespace mpu6xxx
+
+/// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
+constexpr Sensitivity sensitivity(Mpu6xxxFullScale fs) { return sensitivity_of(mpu6xxx::ranges, fs); }
 /// The same in LSB/(deg/s), as a double.
 constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
 /// Sample period in ns for a config on a part (0 when invalid). With the
@@ -90,23 +85,27 @@ constexpr bool is_valid(const Mpu6xxxConfig& c) {
   return sensitivity(c.full_scale).valid() && sample_period_ns(c) > 0;
 }
 
-class Mpu6xxx {
+class Mpu6xxx : public detail::DriverCore<mpu6xxx::framing> {
  public:
   Mpu6xxx(RegisterBus& bus, Delay& delay, Mpu6xxxVariant variant)
-      : bus_(bus), delay_(delay), variant_(variant) {}
+      : DriverCore(bus, delay), variant_(variant) {}
 
-  /// Reads WHO_AM_I (0x75), expects 0x68 (6050) or 0x70 (6500).
+  /// Reads WHO_AM_I (0x75), expects 0x68 (6050) or 0x70 (6500). On a bus
+  /// that sets ST's multi-byte address bit: failed_precondition,
+  /// Problem::wrong_bus_framing, nothing sent.
   [[nodiscard]] ProbeResult probe();
   /// PWR_MGMT_1.DEVICE_RESET, then polls until it self-clears, 10 ms apart,
   /// at most 15 reads after a 10 ms settle (InvenSense asks for 100 ms).
   /// MPU-6500: then SIGNAL_PATH_RESET = 0x07 and 1 ms. Unconfigures.
+  /// failed_precondition (nothing sent) on a wrongly framed bus.
   [[nodiscard]] Status reset();
   /// PWR_MGMT_1 = CLKSEL PLL (wakes a 6050 from its post-reset sleep; a
   /// 6500 comes out of reset awake, PWR_MGMT_1 = 0x01), SMPLRT_DIV,
   /// CONFIG, GYRO_CONFIG, INT_ENABLE.DATA_RDY_EN, each read back, then all
   /// five read back again in that order (a chip reset between two writes
   /// leaves the earlier ones at their defaults). Returns ok;
-  /// invalid_argument (config rejected, driver state unchanged); a bus
+  /// invalid_argument (config rejected, driver state unchanged);
+  /// failed_precondition (nothing sent) on a wrongly framed bus; a bus
   /// status, or unavailable when a read-back differs (driver unconfigured).
   [[nodiscard]] Status configure(const Mpu6xxxConfig& config);
   /// INT_STATUS.DATA_RDY_INT (clears on read). When it is clear, also
@@ -131,16 +130,41 @@ class Mpu6xxx {
   /// DATA_RDY_EN (the chip model assumes so); if it did not, a 6500 reset
   /// would give samples at the reset scale and go unnoticed here.
   [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
-
-  bool configured() const { return configured_; }
-  GyroScale scale() const { return configured_ ? scale_ : GyroScale{}; }
-
  private:
-  RegisterBus& bus_;
-  Delay& delay_;
   Mpu6xxxVariant variant_;
-  bool configured_ = false;
-  GyroScale scale_{};
 };
+
+// --- register map and fields (implementation facts) -------------------------
+
+/// Registers used (RM-MPU-6000A §3 register map; same addresses on the 6500).
+enum class Mpu6xxxReg : std::uint8_t {
+  smplrt_div = 0x19,
+  config = 0x1A,           ///< [2:0] DLPF_CFG
+  gyro_config = 0x1B,      ///< [4:3] FS_SEL
+  int_enable = 0x38,       ///< bit 0 DATA_RDY_EN
+  int_status = 0x3A,       ///< bit 0 DATA_RDY_INT, clears on read
+  gyro_xout_h = 0x43,      ///< GYRO_XOUT_H..GYRO_ZOUT_L, 0x43..0x48
+  signal_path_reset = 0x68,
+  pwr_mgmt_1 = 0x6B,       ///< DEVICE_RESET, SLEEP, CLKSEL
+  who_am_i = 0x75,
+};
+
+namespace mpu6xxx {
+inline constexpr std::uint8_t i2c_address_ad0_low = 0x68;
+inline constexpr std::uint8_t i2c_address_ad0_high = 0x69;
+/// WHO_AM_I: 0x68 on the MPU-6050 (RM-MPU-6000A §4.32), 0x70 on the
+/// MPU-6500 (RM-MPU-6500A WHO_AM_I).
+constexpr std::uint8_t who_am_i_value(Mpu6xxxVariant v) {
+  return v == Mpu6xxxVariant::mpu6050 ? std::uint8_t{0x68} : std::uint8_t{0x70};
+}
+inline constexpr std::uint8_t device_reset = bit(7);  // PWR_MGMT_1, self-clearing (§4.28)
+inline constexpr std::uint8_t sleep = bit(6);
+inline constexpr std::uint8_t clksel_pll_x_gyro = 1;  // §4.28: recommended over the 8 MHz RC
+inline constexpr Field<> dlpf_cfg{0, 3};                // CONFIG (§4.3)
+inline constexpr std::uint8_t data_rdy = bit(0);      // INT_ENABLE / INT_STATUS
+/// SIGNAL_PATH_RESET GYRO_RST | ACCEL_RST | TEMP_RST: the MPU-6500 register
+/// map asks for it after DEVICE_RESET when the chip is on SPI.
+inline constexpr std::uint8_t signal_path_reset_all = 0x07;
+}  // namespace mpu6xxx
 
 }  // namespace sora::port
