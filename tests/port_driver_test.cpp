@@ -6,6 +6,9 @@
 // not taken from the drivers' constants.
 #include <cmath>
 #include <functional>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -904,6 +907,251 @@ TEST(Drivers, SensitivityRatiosAreTheDatasheetValues) {
   }
   EXPECT_FALSE(Sensitivity{}.valid());
   EXPECT_EQ(Sensitivity{}.lsb_per_dps(), 0.0);
+}
+
+// ------------------------------------------------------- bus framing check
+
+// A bus framed for another chip family must be refused before any traffic:
+// on old code the L3GD20H probed and configured over spi_read_bit7 and then
+// read OUT_X_L six times per sample. The L3GD20H needs ST's multi-byte bit
+// (DocID023469 §5.1.1 / §5.2); the others must not get it (on the LSM6DSO
+// SPI bit 6 is part of the address, DS12140 §6.1).
+template <typename Driver, typename Config>
+void refuses_wrong_framing(Transport t, WireRule rule, SpiConventions wrong_spi,
+                           I2cConventions wrong_i2c, std::uint8_t id,
+                           const std::function<Driver(RegisterBus&, Delay&)>& make,
+                           const Config& cfg) {
+  FakeChip f(rule);
+  BusFor b(t, f, wrong_spi, rule.i2c_address, wrong_i2c);
+  RecordingDelay delay;
+  Driver d = make(b.bus(), delay);
+  const ProbeResult p = d.probe();
+  EXPECT_EQ(p.status, Status::failed_precondition);
+  EXPECT_EQ(p.problem, ProbeResult::Problem::wrong_bus_framing);
+  EXPECT_EQ(p.expected, id);
+  EXPECT_EQ(p.found, 0);
+  EXPECT_EQ(d.reset(), Status::failed_precondition);
+  EXPECT_EQ(d.configure(cfg), Status::failed_precondition);
+  EXPECT_FALSE(d.configured());
+  GyroSample out[2] = {};
+  ReadResult res{};
+  EXPECT_EQ(d.read_available(Span<GyroSample>(out), res), Status::failed_precondition);
+  EXPECT_EQ(res.samples, 0u);
+  EXPECT_EQ(f.transactions, 0) << "nothing may reach a wrongly framed bus";
+  EXPECT_EQ(delay.calls, 0);
+}
+
+TEST_P(Faked, EveryDriverRefusesABusFramedForAnotherChipFamily) {
+  refuses_wrong_framing<L3gd20h>(
+      GetParam(), kL3gWire, spi_read_bit7, i2c_plain, 0xD7,
+      [](RegisterBus& b, Delay& d) { return L3gd20h(b, d); }, L3gd20hConfig{});
+  refuses_wrong_framing<Lsm6dso>(
+      GetParam(), kLsmWire, spi_st_ms_bit6, i2c_st_sub_msb, 0x6C,
+      [](RegisterBus& b, Delay& d) { return Lsm6dso(b, d); }, Lsm6dsoConfig{});
+  refuses_wrong_framing<Icm42688>(
+      GetParam(), kIcmWire, spi_st_ms_bit6, i2c_st_sub_msb, 0x47,
+      [](RegisterBus& b, Delay& d) { return Icm42688(b, d); }, Icm42688Config{});
+  refuses_wrong_framing<Bmi088Gyro>(
+      GetParam(), kBmiWire, spi_st_ms_bit6, i2c_st_sub_msb, 0x0F,
+      [](RegisterBus& b, Delay& d) { return Bmi088Gyro(b, d); }, Bmi088GyroConfig{});
+  refuses_wrong_framing<Mpu6xxx>(
+      GetParam(), kMpuWire, spi_st_ms_bit6, i2c_st_sub_msb, 0x70,
+      [](RegisterBus& b, Delay& d) { return Mpu6xxx(b, d, Mpu6xxxVariant::mpu6500); },
+      Mpu6xxxConfig{});
+}
+
+TEST_P(Faked, ProbeNamesWhatWentWrong) {
+  FakeChip f(kMpuWire);
+  f.regs[0x75] = 0x70;
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  RecordingDelay delay;
+  EXPECT_EQ(Mpu6xxx(b.bus(), delay, Mpu6xxxVariant::mpu6500).probe().problem,
+            ProbeResult::Problem::none);
+  const ProbeResult other = Mpu6xxx(b.bus(), delay, Mpu6xxxVariant::mpu6050).probe();
+  EXPECT_EQ(other.problem, ProbeResult::Problem::wrong_identity);
+  EXPECT_EQ(other.found, 0x70);
+  f.nack_at = f.transactions;
+  const ProbeResult nack = Mpu6xxx(b.bus(), delay, Mpu6xxxVariant::mpu6500).probe();
+  EXPECT_EQ(nack.status, Status::unavailable);
+  EXPECT_EQ(nack.problem, ProbeResult::Problem::bus_error);
+}
+
+// ---------------------------------------------------- FIFO burst splitting
+
+// A bus that carries fewer bytes per transaction than the SPI/I2C buses
+// here, recording the size of every read.
+class NarrowBus final : public RegisterBus {
+ public:
+  NarrowBus(RegisterBus& inner, std::size_t max_burst) : inner_(inner), max_(max_burst) {}
+  std::vector<std::size_t> reads;
+
+ private:
+  Status do_read(std::uint8_t reg, ByteSpan out) override {
+    if (out.size() > max_) return Status::invalid_argument;
+    reads.push_back(out.size());
+    return inner_.read(reg, out);
+  }
+  Status do_write(std::uint8_t reg, ConstByteSpan data) override {
+    if (data.size() > max_) return Status::invalid_argument;
+    return inner_.write(reg, data);
+  }
+  std::size_t do_max_burst() const override { return max_; }
+  AutoIncrement do_auto_increment() const override { return inner_.auto_increment(); }
+
+  RegisterBus& inner_;
+  std::size_t max_;
+};
+
+// The drain splits its bursts by the bus's own max_burst(): 20 bytes carry
+// two 8-byte ICM-42688-P packets (DS-000347 §6.1, packet 2), so five
+// packets take bursts of 2, 2 and 1; a bus that cannot carry one packet is
+// refused with nothing read.
+TEST_P(Faked, FifoBurstsFollowTheBusMaxBurst) {
+  FakeChip f(kIcmWire);
+  setup_icm(f);
+  BusFor b(GetParam(), f, spi_read_bit7, 0x68, i2c_plain);
+  NarrowBus narrow(b.bus(), 20);
+  RecordingDelay delay;
+  Icm42688 d(narrow, delay);
+  ASSERT_EQ(d.configure({}), Status::ok);
+  Bytes fifo;
+  for (std::uint8_t i = 1; i <= 5; ++i) {
+    const Bytes packet = {0x20, 0, i, 0, 0, 0, 0, 0x19};
+    fifo.insert(fifo.end(), packet.begin(), packet.end());
+  }
+  std::size_t pos = 0;
+  f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
+    if (reg == 0x30) return pos < fifo.size() ? fifo[pos++] : 0x80;
+    return f.regs[reg];
+  };
+  f.regs[0x2D] = 0x00;
+  f.regs[0x2E] = 0x00;
+  f.regs[0x2F] = 40;  // FIFO_COUNT in bytes: 5 packets
+  narrow.reads.clear();
+  GyroSample out[8] = {};
+  ReadResult res{};
+  ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
+  ASSERT_EQ(res.samples, 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(out[i].raw.x, static_cast<std::int16_t>(i + 1));
+  EXPECT_EQ(narrow.reads, (std::vector<std::size_t>{3, 16, 16, 8}));  // INT_STATUS + count, then FIFO
+
+  NarrowBus tiny(b.bus(), 7);
+  Icm42688 d2(tiny, delay);
+  ASSERT_EQ(d2.configure({}), Status::ok);
+  pos = 0;  // the five packets are back in the FIFO
+  EXPECT_EQ(d2.read_fifo(Span<GyroSample>(out), res), Status::failed_precondition);
+  EXPECT_EQ(res.samples, 0u);
+  EXPECT_EQ(res.lost, 0u);
+  EXPECT_EQ(pos, 0u) << "no packet left the FIFO";
+}
+
+// ------------------------------------------------------------ chip tables
+
+// Fields are typed by their code enum: an ODR code cannot be encoded into
+// a full-scale field, nor a plain number into a typed field.
+template <typename F, typename C, typename = void>
+struct can_encode : std::false_type {};
+template <typename F, typename C>
+struct can_encode<F, C, std::void_t<decltype(std::declval<const F&>().encode(std::declval<C>()))>>
+    : std::true_type {};
+static_assert(can_encode<decltype(icm42688::gyro_odr), Icm42688Odr>::value);
+static_assert(can_encode<decltype(icm42688::gyro_fs_sel), Icm42688FullScale>::value);
+static_assert(!can_encode<decltype(icm42688::gyro_fs_sel), Icm42688Odr>::value);
+static_assert(!can_encode<decltype(icm42688::gyro_odr), Icm42688FullScale>::value);
+static_assert(!can_encode<decltype(icm42688::gyro_fs_sel), std::uint8_t>::value);
+static_assert(!can_encode<decltype(l3gd20h::fs), L3gd20hOdr>::value);
+static_assert(!can_encode<decltype(lsm6dso::odr_g), Lsm6dsoFsG>::value);
+static_assert(!can_encode<decltype(mpu6xxx::fs_sel), std::uint8_t>::value);
+// The field positions, from the register descriptions: ICM GYRO_CONFIG0
+// [7:5] FS_SEL, [3:0] ODR (DS-000347 §14); L3GD20H CTRL1 [7:6] DR, CTRL4
+// [5:4] FS (DocID023469 §7.2, §7.5).
+static_assert(icm42688::gyro_fs_sel.encode(Icm42688FullScale::dps250) == 0x60);
+static_assert(icm42688::gyro_odr.encode(Icm42688Odr::hz500) == 0x0F);
+static_assert(l3gd20h::dr.encode(L3gd20hOdr::hz800) == 0xC0);
+static_assert(l3gd20h::fs.encode(L3gd20hFullScale::dps2000) == 0x20);
+static_assert(icm42688::gyro_odr.decode(0x66) == Icm42688Odr::hz1000);
+
+// Each chip's rates, typed from the datasheets (ICM-42688-P §14
+// GYRO_CONFIG0; LSM6DSO §9.13; BMI088 §5.5.5; L3GD20H Table 21; MPU RM
+// §4.2/§4.3 with DLPF_CFG 1 = 1 kHz), looked up both ways: code -> period
+// (1e9 / rate, rounded to the nearest ns) and rate -> code.
+template <typename Code, std::size_t N>
+void rates_both_ways(const RateEntry<Code> (&table)[N],
+                     const std::vector<std::pair<Code, double>>& datasheet) {
+  ASSERT_EQ(N, datasheet.size());
+  for (const auto& [code, hz] : datasheet) {
+    SCOPED_TRACE(hz);
+    const RateEntry<Code>* e = find_code(table, code);
+    ASSERT_NE(e, nullptr);
+    EXPECT_EQ(e->period_ns, static_cast<std::uint32_t>(std::llround(1e9 / hz)));
+    EXPECT_EQ(period_ns_of(table, code), e->period_ns);
+    // kRateTol: the 1 % the simulator accepts (chip_path's kOdrRelTol);
+    // every chip's neighbouring rates are further apart than that.
+    constexpr double kRateTol = 0.01;
+    const RateEntry<Code>* by_rate = find_odr(table, hz * 1.005, kRateTol);
+    ASSERT_NE(by_rate, nullptr);
+    EXPECT_EQ(by_rate->rate_mhz, static_cast<std::uint32_t>(std::llround(hz * 1000)));
+    const RateEntry<Code>* off = find_odr(table, hz * 1.02, kRateTol);
+    EXPECT_TRUE(off == nullptr || off->rate_mhz != by_rate->rate_mhz) << "2 % off is not this rate";
+  }
+}
+
+TEST(Drivers, RateTablesAreTheDatasheetRatesBothWays) {
+  using I = Icm42688Odr;
+  rates_both_ways(icm42688::rates,
+                  {{I::hz32000, 32000}, {I::hz16000, 16000}, {I::hz8000, 8000}, {I::hz4000, 4000},
+                   {I::hz2000, 2000}, {I::hz1000, 1000}, {I::hz500, 500}, {I::hz200, 200},
+                   {I::hz100, 100}, {I::hz50, 50}, {I::hz25, 25}, {I::hz12_5, 12.5}});
+  using L = Lsm6dsoOdr;
+  rates_both_ways(lsm6dso::rates,
+                  {{L::hz12_5, 12.5}, {L::hz26, 26}, {L::hz52, 52}, {L::hz104, 104}, {L::hz208, 208},
+                   {L::hz416, 416}, {L::hz833, 833}, {L::hz1660, 1660}, {L::hz3330, 3330},
+                   {L::hz6660, 6660}});
+  using G = L3gd20hOdr;
+  rates_both_ways(l3gd20h::rates, {{G::hz100, 100}, {G::hz200, 200}, {G::hz400, 400}, {G::hz800, 800}});
+  using B = Bmi088GyroBandwidth;
+  rates_both_ways(bmi088_gyro::rates,
+                  {{B::odr2000_bw532, 2000}, {B::odr2000_bw230, 2000}, {B::odr1000_bw116, 1000},
+                   {B::odr400_bw47, 400}, {B::odr200_bw23, 200}, {B::odr100_bw12, 100},
+                   {B::odr200_bw64, 200}, {B::odr100_bw32, 100}});
+  // Two BMI088 codes per rate: a look-up by rate gives the wider filter.
+  EXPECT_EQ(find_odr(bmi088_gyro::rates, 200.0, 0.0)->code, B::odr200_bw64);
+  EXPECT_EQ(find_odr(bmi088_gyro::rates, 2000.0, 0.0)->code, B::odr2000_bw532);
+  EXPECT_EQ(find_odr(bmi088_gyro::rates, 100.0, 0.0)->code, B::odr100_bw32);
+  EXPECT_EQ(find_odr(l3gd20h::rates, 300.0, 0.01), nullptr);
+  // MPU: a rate is (DLPF_CFG, SMPLRT_DIV); the table's periods are the
+  // driver's own sample_period_ns() of that config on both parts.
+  for (const RateEntry<Mpu6xxxRate>& e : mpu6xxx::rates) {
+    const Mpu6xxxConfig c{Mpu6xxxFullScale::dps2000, e.code.dlpf_cfg, e.code.smplrt_div};
+    EXPECT_EQ(sample_period_ns(c, Mpu6xxxVariant::mpu6050), e.period_ns);
+    EXPECT_EQ(sample_period_ns(c, Mpu6xxxVariant::mpu6500), e.period_ns);
+  }
+  EXPECT_EQ(find_odr(mpu6xxx::rates, 250.0, 0.0)->code, (Mpu6xxxRate{1, 3}));  // 1 kHz / (1 + 3)
+}
+
+// Ranges both ways: nominal range -> code -> the datasheet range again.
+TEST(Drivers, RangeTablesFindEveryRangeAndNothingElse) {
+  struct Row { double dps; Sensitivity s; };
+  const Row icm[] = {{2000, sensitivity(Icm42688FullScale::dps2000)},
+                     {15.625, sensitivity(Icm42688FullScale::dps15_625)},
+                     {62.5, sensitivity(Icm42688FullScale::dps62_5)}};
+  for (const Row& r : icm) {
+    const RangeEntry<Icm42688FullScale>* e = find_range(icm42688::ranges, r.dps);
+    ASSERT_NE(e, nullptr) << r.dps;
+    EXPECT_EQ(e->sensitivity.lsb_per_dps(), r.s.lsb_per_dps());
+  }
+  EXPECT_EQ(find_range(icm42688::ranges, 2001.0), nullptr);
+  EXPECT_EQ(find_range_mdps(l3gd20h::ranges, 245000)->code, L3gd20hFullScale::dps245);
+  EXPECT_EQ(find_range_mdps(l3gd20h::ranges, 250000), nullptr);  // the L3GD20H has 245, not 250
+  EXPECT_EQ(find_range_mdps(lsm6dso::ranges, 125000)->code, Lsm6dsoFullScale::dps125);
+  EXPECT_EQ(find_range_mdps(mpu6xxx::ranges, 125000), nullptr);
+  EXPECT_EQ(find_range_mdps(bmi088_gyro::ranges, 125000)->code, Bmi088GyroRange::dps125);
+  // LSM6DSO CTRL2_G full-scale bits (DS12140 §9.13): FS_125 = bit 1,
+  // FS_G [3:2] 00/01/10/11 = 250/500/1000/2000; ODR_G 208 Hz = 0101.
+  EXPECT_EQ(ctrl2_g_value({Lsm6dsoFullScale::dps125, Lsm6dsoOdr::hz208, true}), 0x52);
+  EXPECT_EQ(ctrl2_g_value({Lsm6dsoFullScale::dps250, Lsm6dsoOdr::hz208, true}), 0x50);
+  EXPECT_EQ(ctrl2_g_value({Lsm6dsoFullScale::dps1000, Lsm6dsoOdr::hz208, true}), 0x58);
+  EXPECT_EQ(ctrl2_g_value({Lsm6dsoFullScale::dps2000, Lsm6dsoOdr::hz208, true}), 0x5C);
 }
 
 INSTANTIATE_TEST_SUITE_P(Port, Scripted, ::testing::Values(Transport::spi, Transport::i2c),
