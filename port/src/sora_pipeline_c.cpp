@@ -56,58 +56,32 @@ bool wire_of(sora_chip chip, Wire& out) {
   return false;
 }
 
+// The full-scale code of a range in whole deg/s (0: 2000), from the
+// driver's range table; false for a range the chip does not have.
+template <typename Code, std::size_t N>
+bool pick_range(const port::RangeEntry<Code> (&ranges)[N], std::uint16_t dps, Code& out) {
+  const std::uint32_t range_mdps = (dps == 0 ? 2000u : static_cast<std::uint32_t>(dps)) * 1000u;
+  const port::RangeEntry<Code>* e = port::find_range_mdps(ranges, range_mdps);
+  if (e == nullptr) return false;
+  out = e->code;
+  return true;
+}
+
 // The driver config for a full scale in deg/s (0: 2000), the rest default.
 bool make_config(std::uint16_t dps, port::Icm42688Config& c) {
-  using F = port::Icm42688FullScale;
-  switch (dps) {
-    case 0: case 2000: c.full_scale = F::dps2000; return true;
-    case 1000: c.full_scale = F::dps1000; return true;
-    case 500: c.full_scale = F::dps500; return true;
-    case 250: c.full_scale = F::dps250; return true;
-    case 125: c.full_scale = F::dps125; return true;
-    default: return false;
-  }
+  return pick_range(port::icm42688::ranges, dps, c.full_scale);
 }
 bool make_config(std::uint16_t dps, port::Lsm6dsoConfig& c) {
-  using F = port::Lsm6dsoFullScale;
-  switch (dps) {
-    case 0: case 2000: c.full_scale = F::dps2000; return true;
-    case 1000: c.full_scale = F::dps1000; return true;
-    case 500: c.full_scale = F::dps500; return true;
-    case 250: c.full_scale = F::dps250; return true;
-    case 125: c.full_scale = F::dps125; return true;
-    default: return false;
-  }
+  return pick_range(port::lsm6dso::ranges, dps, c.full_scale);
 }
 bool make_config(std::uint16_t dps, port::Bmi088GyroConfig& c) {
-  using F = port::Bmi088GyroRange;
-  switch (dps) {
-    case 0: case 2000: c.range = F::dps2000; return true;
-    case 1000: c.range = F::dps1000; return true;
-    case 500: c.range = F::dps500; return true;
-    case 250: c.range = F::dps250; return true;
-    case 125: c.range = F::dps125; return true;
-    default: return false;
-  }
+  return pick_range(port::bmi088_gyro::ranges, dps, c.range);
 }
 bool make_config(std::uint16_t dps, port::Mpu6xxxConfig& c) {
-  using F = port::Mpu6xxxFullScale;
-  switch (dps) {
-    case 0: case 2000: c.full_scale = F::dps2000; return true;
-    case 1000: c.full_scale = F::dps1000; return true;
-    case 500: c.full_scale = F::dps500; return true;
-    case 250: c.full_scale = F::dps250; return true;
-    default: return false;
-  }
+  return pick_range(port::mpu6xxx::ranges, dps, c.full_scale);
 }
 bool make_config(std::uint16_t dps, port::L3gd20hConfig& c) {
-  using F = port::L3gd20hFullScale;
-  switch (dps) {
-    case 0: case 2000: c.full_scale = F::dps2000; return true;
-    case 500: c.full_scale = F::dps500; return true;
-    case 245: c.full_scale = F::dps245; return true;
-    default: return false;
-  }
+  return pick_range(port::l3gd20h::ranges, dps, c.full_scale);
 }
 
 template <typename Driver> struct DriverTraits;

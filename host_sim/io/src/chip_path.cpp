@@ -25,54 +25,65 @@ namespace {
 
 namespace chip = sora::sim::chip;
 
-// One chip's choices: its driver's codes with the nominal range / rate
-// they stand for (the driver's own sensitivity and period tables give the
-// exact figures).
-template <typename Code>
-struct Choice {
-  double nominal;
-  Code code;
-};
+// The drivers' own range and rate tables (sora/port/drivers/*.hpp) name
+// each chip's choices; a config's range must be one exactly, its rate one
+// within kOdrRelTol.
+constexpr double kOdrRelTol = 0.01;
 
-template <typename Code, std::size_t N>
-bool pick(const Choice<Code> (&table)[N], double wanted, double rel_tol, Code& out,
-          const char* what, const char* unit, std::string& why) {
-  for (const Choice<Code>& c : table) {
-    if (std::fabs(c.nominal - wanted) <= rel_tol * c.nominal) {
-      out = c.code;
-      return true;
-    }
-  }
+// "<what> <wanted> <unit> is not one the chip has (<the table's, in order>)".
+template <typename Entry, std::size_t N, typename Nominal>
+std::string not_one_of(const Entry (&table)[N], Nominal nominal, double wanted, const char* what,
+                       const char* unit) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%g", wanted);
-  why = std::string(what) + " " + buf + " " + unit + " is not one the chip has (";
+  std::string why = std::string(what) + " " + buf + " " + unit + " is not one the chip has (";
   for (std::size_t i = 0; i < N; ++i) {
-    std::snprintf(buf, sizeof buf, "%s%g", i == 0 ? "" : ", ", table[i].nominal);
+    if (i > 0 && nominal(table[i]) == nominal(table[i - 1])) continue;  // codes sharing a rate
+    std::snprintf(buf, sizeof buf, "%s%g", i == 0 ? "" : ", ", nominal(table[i]));
     why += buf;
   }
-  why += std::string(" ") + unit + ")";
-  return false;
+  return why + " " + unit + ")";
 }
 
-constexpr double kOdrRelTol = 0.01;
+template <typename Code>
+double range_dps(const port::RangeEntry<Code>& e) {
+  return static_cast<double>(e.range_mdps) / 1000.0;
+}
+template <typename Code>
+double rate_hz(const port::RateEntry<Code>& e) {
+  return static_cast<double>(e.rate_mhz) / 1000.0;
+}
 
 // The chip's rate nearest 1 kHz, when the config leaves it open.
 template <typename Code, std::size_t N>
-double default_odr(const Choice<Code> (&table)[N]) {
-  double best = table[0].nominal;
-  for (const Choice<Code>& c : table) {
-    if (std::fabs(c.nominal - 1000.0) < std::fabs(best - 1000.0)) best = c.nominal;
+double default_odr(const port::RateEntry<Code> (&rates)[N]) {
+  double best = rate_hz(rates[0]);
+  for (const port::RateEntry<Code>& e : rates) {
+    if (std::fabs(rate_hz(e) - 1000.0) < std::fabs(best - 1000.0)) best = rate_hz(e);
   }
   return best;
 }
 
-// The full-scale code (nominal exactly) and the ODR code (within
+// The full-scale code (nominal exactly) and the rate code (within
 // kOdrRelTol; the rate nearest 1 kHz when the config leaves it open).
-template <typename Range, std::size_t NR, typename Odr, std::size_t NO>
-bool pick_range_and_odr(const ChipPathConfig& c, const Choice<Range> (&ranges)[NR], Range& range,
-                        const Choice<Odr> (&rates)[NO], Odr& odr, std::string& why) {
-  return pick(ranges, c.full_scale_dps, 0.0, range, "full scale", "deg/s", why) &&
-         pick(rates, c.odr_hz > 0 ? c.odr_hz : default_odr(rates), kOdrRelTol, odr, "ODR", "Hz", why);
+template <typename Range, std::size_t NR, typename Rate, std::size_t NO>
+bool pick_range_and_odr(const ChipPathConfig& c, const port::RangeEntry<Range> (&ranges)[NR],
+                        Range& range, const port::RateEntry<Rate> (&rates)[NO], Rate& rate,
+                        std::string& why) {
+  const port::RangeEntry<Range>* r = port::find_range(ranges, c.full_scale_dps);
+  if (r == nullptr) {
+    why = not_one_of(ranges, range_dps<Range>, c.full_scale_dps, "full scale", "deg/s");
+    return false;
+  }
+  const double odr_hz = c.odr_hz > 0 ? c.odr_hz : default_odr(rates);
+  const port::RateEntry<Rate>* o = port::find_odr(rates, odr_hz, kOdrRelTol);
+  if (o == nullptr) {
+    why = not_one_of(rates, rate_hz<Rate>, odr_hz, "ODR", "Hz");
+    return false;
+  }
+  range = r->code;
+  rate = o->code;
+  return true;
 }
 
 // --- per chip: model type, driver type, config from (range, rate) ---------
@@ -85,17 +96,9 @@ struct Icm {
   static constexpr std::uint8_t i2c_address = 0x68;  // DS-000347 §9: AP_AD0 low
   static constexpr port::I2cConventions i2c = port::i2c_plain;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
-    using F = port::Icm42688FullScale;
-    using O = port::Icm42688Odr;
-    static const Choice<F> ranges[] = {{2000, F::dps2000}, {1000, F::dps1000}, {500, F::dps500},
-                                       {250, F::dps250},   {125, F::dps125},   {62.5, F::dps62_5},
-                                       {31.25, F::dps31_25}, {15.625, F::dps15_625}};
-    static const Choice<O> rates[] = {{32000, O::hz32000}, {16000, O::hz16000}, {8000, O::hz8000},
-                                      {4000, O::hz4000},   {2000, O::hz2000},   {1000, O::hz1000},
-                                      {500, O::hz500},     {200, O::hz200},     {100, O::hz100},
-                                      {50, O::hz50},       {25, O::hz25},       {12.5, O::hz12_5}};
     out.use_fifo = c.use_fifo;
-    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
+    return pick_range_and_odr(c, port::icm42688::ranges, out.full_scale, port::icm42688::rates,
+                              out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -108,16 +111,9 @@ struct Lsm {
   static constexpr std::uint8_t i2c_address = 0x6A;  // DS12140 §5.1.1: SA0 low
   static constexpr port::I2cConventions i2c = port::i2c_plain;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
-    using F = port::Lsm6dsoFullScale;
-    using O = port::Lsm6dsoOdr;
-    static const Choice<F> ranges[] = {{2000, F::dps2000}, {1000, F::dps1000}, {500, F::dps500},
-                                       {250, F::dps250},   {125, F::dps125}};
-    static const Choice<O> rates[] = {{12.5, O::hz12_5}, {26, O::hz26},     {52, O::hz52},
-                                      {104, O::hz104},   {208, O::hz208},   {416, O::hz416},
-                                      {833, O::hz833},   {1660, O::hz1660}, {3330, O::hz3330},
-                                      {6660, O::hz6660}};
     out.use_fifo = c.use_fifo;
-    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
+    return pick_range_and_odr(c, port::lsm6dso::ranges, out.full_scale, port::lsm6dso::rates,
+                              out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -130,15 +126,9 @@ struct Bmi {
   static constexpr std::uint8_t i2c_address = 0x68;  // BST-BMI088-DS001 §6.2: SDO2 low
   static constexpr port::I2cConventions i2c = port::i2c_plain;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
-    using R = port::Bmi088GyroRange;
-    using B = port::Bmi088GyroBandwidth;
-    static const Choice<R> ranges[] = {{2000, R::dps2000}, {1000, R::dps1000}, {500, R::dps500},
-                                       {250, R::dps250},   {125, R::dps125}};
-    // One bandwidth per rate: the widest filter the rate offers.
-    static const Choice<B> rates[] = {{2000, B::odr2000_bw532}, {1000, B::odr1000_bw116},
-                                      {400, B::odr400_bw47},    {200, B::odr200_bw64},
-                                      {100, B::odr100_bw32}};
-    return pick_range_and_odr(c, ranges, out.range, rates, out.bandwidth, why);
+    // The rates table lists the widest filter of each rate first.
+    return pick_range_and_odr(c, port::bmi088_gyro::ranges, out.range, port::bmi088_gyro::rates,
+                              out.bandwidth, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
@@ -152,20 +142,12 @@ struct Mpu {
   static constexpr std::uint8_t i2c_address = 0x68;  // AD0 low
   static constexpr port::I2cConventions i2c = port::i2c_plain;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
-    using F = port::Mpu6xxxFullScale;
-    static const Choice<F> ranges[] = {{2000, F::dps2000}, {1000, F::dps1000}, {500, F::dps500},
-                                       {250, F::dps250}};
-    // DLPF_CFG 1 (gyro output 1 kHz) and SMPLRT_DIV = 1000 / rate - 1; the
-    // 8 kHz rate needs DLPF_CFG 0.
-    struct Rate {
-      std::uint8_t dlpf, div;
-    };
-    static const Choice<Rate> rates[] = {{8000, {0, 0}}, {1000, {1, 0}}, {500, {1, 1}},
-                                         {250, {1, 3}},  {200, {1, 4}},  {100, {1, 9}}};
-    Rate r{};
-    if (!pick_range_and_odr(c, ranges, out.full_scale, rates, r, why)) return false;
-    out.dlpf_cfg = r.dlpf;
-    out.smplrt_div = r.div;
+    port::Mpu6xxxRate r{};
+    if (!pick_range_and_odr(c, port::mpu6xxx::ranges, out.full_scale, port::mpu6xxx::rates, r, why)) {
+      return false;
+    }
+    out.dlpf_cfg = r.dlpf_cfg;
+    out.smplrt_div = r.smplrt_div;
     return true;
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay, V); }
@@ -179,11 +161,8 @@ struct L3g {
   static constexpr std::uint8_t i2c_address = 0x6B;  // DocID023469 §5.1.1: SDO/SA0 high
   static constexpr port::I2cConventions i2c = port::i2c_st_sub_msb;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
-    using F = port::L3gd20hFullScale;
-    using O = port::L3gd20hOdr;
-    static const Choice<F> ranges[] = {{2000, F::dps2000}, {500, F::dps500}, {245, F::dps245}};
-    static const Choice<O> rates[] = {{800, O::hz800}, {400, O::hz400}, {200, O::hz200}, {100, O::hz100}};
-    return pick_range_and_odr(c, ranges, out.full_scale, rates, out.odr, why);
+    return pick_range_and_odr(c, port::l3gd20h::ranges, out.full_scale, port::l3gd20h::rates,
+                              out.odr, why);
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
 };
