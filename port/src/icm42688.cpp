@@ -7,12 +7,9 @@ namespace sora::port {
 using detail::addr;
 
 namespace {
-// FIFO_LOST_PKT0/1 (little-endian counter).
-Status read_lost_packets(RegisterBus& bus, std::uint16_t& count) {
-  std::uint8_t lost[2];  // written by the read before it is used
-  SORA_TRY(bus.read(addr(Icm42688Reg::fifo_lost_pkt0), lost));
-  count = static_cast<std::uint16_t>(lost[0] | (lost[1] << 8));
-  return Status::ok;
+// FIFO_LOST_PKT0/1: a little-endian counter.
+constexpr std::uint16_t lost_packets(const std::uint8_t (&pkt)[2]) {
+  return static_cast<std::uint16_t>(pkt[0] | (pkt[1] << 8));
 }
 }  // namespace
 
@@ -62,7 +59,9 @@ Status Icm42688::configure(const Icm42688Config& config) {
     SORA_TRY(bus.write_u8(addr(Icm42688Reg::signal_path_reset), icm42688::fifo_flush));
     // FIFO_LOST_PKT is a plain read-only counter (§13 type R, not R/C like
     // INT_STATUS): losses are reported as its change from this baseline.
-    SORA_TRY(read_lost_packets(bus, lost_pkt_seen_));
+    std::uint8_t lost[2];  // written by the read before it is used
+    SORA_TRY(bus.read(addr(Icm42688Reg::fifo_lost_pkt0), lost));
+    lost_pkt_seen_ = lost_packets(lost);
   }
   // INT_STATUS is clear-on-read: this read drops a RESET_DONE_INT, so that
   // read_fifo()/data_ready() seeing it set means the chip has reset since.
@@ -119,8 +118,9 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   if ((head[0] & icm42688::int_status_fifo_full) != 0) {
     // The counter does not clear on read: the packets lost since the last
     // look are its change (mod 2^16).
-    std::uint16_t now = 0;
-    SORA_TRY(read_lost_packets(bus, now));
+    std::uint8_t lost[2];  // written by the read before it is used
+    SORA_TRY(bus.read(addr(Icm42688Reg::fifo_lost_pkt0), lost));
+    const std::uint16_t now = lost_packets(lost);
     result.lost = static_cast<std::uint16_t>(now - lost_pkt_seen_);
     lost_pkt_seen_ = now;
     result.overflow = result.lost > 0;

@@ -42,7 +42,9 @@ struct ProbeResult {
 
 /// Result of one read_available() call.
 struct ReadResult {
-  std::size_t samples = 0;   ///< Samples written to the output span.
+  /// Samples written to the front of the output span; the slots after them
+  /// are unspecified (a FIFO drain reads its bursts into them).
+  std::size_t samples = 0;
   std::uint32_t lost = 0;    ///< Samples the chip dropped (FIFO overflow); a lower bound.
   std::uint32_t invalid = 0; ///< Words read but not usable as gyro samples (skipped).
   bool overflow = false;     ///< The FIFO overflowed since the previous read.
@@ -310,35 +312,41 @@ enum class FrameKind : std::uint8_t {
             ///< its burst are counted invalid, and the drain stops
 };
 
-/// Largest FIFO burst the drivers read, bytes: the buffer drain_fifo()
-/// holds on the stack (every bus here carries 64).
-inline constexpr std::size_t fifo_burst_bytes = 64;
-
 /// The one FIFO drain of every driver: reads up to `frames` frames of
-/// frame_bytes from the FIFO port `reg`, in bursts of as many whole frames
-/// as min(bus.max_burst(), fifo_burst_bytes) carries, each burst at most
-/// the room left in `out`, until out is full, the frames are used up or a
-/// frame decodes as FrameKind::end. `decode(const std::uint8_t* frame,
-/// GyroSample& slot)` returns the frame's kind and writes slot only for a
-/// sample. Adds to result: samples (set), invalid, more (frames left and
-/// no end seen), and on a failed burst lost += its frames (they may have
-/// left the FIFO) with the bus status returned. Every frame read is thus a
-/// sample, invalid or lost. failed_precondition, nothing read, when the bus
-/// cannot carry one frame.
+/// frame_bytes (at most sizeof(GyroSample)) from the FIFO port `reg`, in
+/// bursts of as many whole frames as bus.max_burst() carries, each burst at
+/// most the room left in `out`, until out is full, the frames are used up
+/// or a frame decodes as FrameKind::end. `decode(const std::uint8_t* frame,
+/// GyroSample& slot)` returns the frame's kind, reads the whole frame
+/// before it writes slot, and writes slot only for a sample. Adds to
+/// result: samples (set), invalid, more (frames left and no end seen), and
+/// on a failed burst lost += its frames (they may have left the FIFO) with
+/// the bus status returned. Every frame read is thus a sample, invalid or
+/// lost. failed_precondition, nothing read, when the bus cannot carry one
+/// frame.
+///
+/// No stack buffer: a burst of n frames is read into the last n *
+/// frame_bytes bytes of the n output slots it may fill, and decoded front
+/// to back; sample k lands in slot k <= frame k, whose end, 12 (k + 1)
+/// bytes in, never passes the start of frame k + 1, 12 n - (n - k - 1) *
+/// frame_bytes bytes in, since frame_bytes <= 12 and k < n. The slots of
+/// `out` past result.samples are therefore left unspecified.
 template <typename Decode>
 Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frame_bytes, std::size_t frames,
                   Span<GyroSample> out, ReadResult& result, Decode decode) {
-  std::size_t burst_bytes = bus.max_burst();
-  if (burst_bytes > fifo_burst_bytes) burst_bytes = fifo_burst_bytes;
-  const std::size_t per_burst = frame_bytes == 0 ? 0 : burst_bytes / frame_bytes;
+  const std::size_t per_burst =
+      frame_bytes == 0 || frame_bytes > sizeof(GyroSample) ? 0 : bus.max_burst() / frame_bytes;
   std::size_t written = 0;
   bool ended = false;
   if (per_burst == 0 && frames > 0 && !out.empty()) return Status::failed_precondition;
   while (frames > 0 && written < out.size() && !ended) {
     std::size_t n = frames < per_burst ? frames : per_burst;
     if (n > out.size() - written) n = out.size() - written;
-    std::uint8_t buf[fifo_burst_bytes];  // written by the read before it is decoded
-    const Status s = bus.read(reg, ByteSpan(buf, n * frame_bytes));
+    // The object representation of out[written, written + n): byte access
+    // to it is defined, and every GyroSample bit pattern is a value.
+    std::uint8_t* const slot_bytes = static_cast<std::uint8_t*>(static_cast<void*>(&out[written]));
+    std::uint8_t* const burst = slot_bytes + n * (sizeof(GyroSample) - frame_bytes);
+    const Status s = bus.read(reg, ByteSpan(burst, n * frame_bytes));
     if (s != Status::ok) {
       result.lost += static_cast<std::uint32_t>(n);
       result.samples = written;
@@ -346,7 +354,7 @@ Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frame_bytes, s
     }
     frames -= n;
     for (std::size_t i = 0; i < n; ++i) {
-      const FrameKind kind = decode(buf + i * frame_bytes, out[written]);
+      const FrameKind kind = decode(burst + i * frame_bytes, out[written]);
       if (kind == FrameKind::sample) {
         ++written;
       } else if (kind == FrameKind::invalid) {
