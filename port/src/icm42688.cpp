@@ -59,7 +59,7 @@ Status Icm42688::configure(const Icm42688Config& config) {
     SORA_TRY(bus.write_u8(addr(Icm42688Reg::signal_path_reset), icm42688::fifo_flush));
     // FIFO_LOST_PKT is a plain read-only counter (§13 type R, not R/C like
     // INT_STATUS): losses are reported as its change from this baseline.
-    std::uint8_t lost[2];  // written by the read before it is used
+    std::uint8_t lost[2] = {};  // zeroed for cppcheck only (see read_fifo)
     SORA_TRY(bus.read(addr(Icm42688Reg::fifo_lost_pkt0), lost));
     lost_pkt_seen_ = lost_packets(lost);
   }
@@ -98,7 +98,7 @@ Status Icm42688::data_ready(bool& ready) {
 Status Icm42688::read_sample(GyroSample& out) {
   if (!configured_) return Status::failed_precondition;
   SORA_TRY(bank0());
-  std::uint8_t b[6];  // written by the read before it is used
+  std::uint8_t b[6] = {};  // zeroed for cppcheck only (see read_fifo)
   SORA_TRY(banks_.bus().read(addr(Icm42688Reg::gyro_data_x1), b));
   out = {{be16(b), be16(b + 2), be16(b + 4)}, scale_.odr_dt_ns};
   return Status::ok;
@@ -109,7 +109,11 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   if (!configured_ || !fifo_) return Status::failed_precondition;
   SORA_TRY(bank0());
   RegisterBus& bus = banks_.bus();
-  std::uint8_t head[3];  // INT_STATUS, FIFO_COUNTH, FIFO_COUNTL (adjacent): written by the read
+  // INT_STATUS, FIFO_COUNTH, FIFO_COUNTL (adjacent). The small buffers of
+  // this file are zeroed although the read writes them: through banks_
+  // cppcheck follows read() and takes its size check for a read of the
+  // bytes (uninitvar). A few byte stores, no memset.
+  std::uint8_t head[3] = {};
   SORA_TRY(bus.read(addr(Icm42688Reg::int_status), head));
   if ((head[0] & icm42688::int_status_reset_done) != 0) {  // the chip reset: config gone
     configured_ = false;
@@ -118,7 +122,7 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   if ((head[0] & icm42688::int_status_fifo_full) != 0) {
     // The counter does not clear on read: the packets lost since the last
     // look are its change (mod 2^16).
-    std::uint8_t lost[2];  // written by the read before it is used
+    std::uint8_t lost[2] = {};  // zeroed for cppcheck only (see read_fifo)
     SORA_TRY(bus.read(addr(Icm42688Reg::fifo_lost_pkt0), lost));
     const std::uint16_t now = lost_packets(lost);
     result.lost = static_cast<std::uint16_t>(now - lost_pkt_seen_);
