@@ -1045,6 +1045,82 @@ TEST_P(Faked, FifoBurstsFollowTheBusMaxBurst) {
   EXPECT_EQ(pos, 0u) << "no packet left the FIFO";
 }
 
+// A FIFO port whose frame j holds bytes 16 j + k, k = 0 .. frame_bytes - 1
+// (mod 256), so a decoded sample shows which frame it came from and whether
+// its bytes survived the in-place decoding.
+class PatternFifo final : public RegisterBus {
+ public:
+  PatternFifo(std::size_t frame_bytes, std::size_t max_burst)
+      : frame_bytes_(frame_bytes), max_(max_burst) {}
+  std::size_t bytes_read = 0;
+
+ private:
+  Status do_read(std::uint8_t, ByteSpan out) override {
+    if (out.size() > max_) return Status::invalid_argument;
+    for (std::uint8_t& b : out) {
+      const std::size_t frame = bytes_read / frame_bytes_, k = bytes_read % frame_bytes_;
+      b = static_cast<std::uint8_t>((16 * frame + k) & 0xFF);
+      ++bytes_read;
+    }
+    return Status::ok;
+  }
+  Status do_write(std::uint8_t, ConstByteSpan) override { return Status::ok; }
+  std::size_t do_max_burst() const override { return max_; }
+  AutoIncrement do_auto_increment() const override { return AutoIncrement::by_chip; }
+
+  std::size_t frame_bytes_;
+  std::size_t max_;
+};
+
+// drain_fifo() decodes each burst inside the output slots: for every frame
+// size up to a GyroSample's 12 bytes, every span size and a mix of invalid
+// frames (every third), the samples must be exactly the valid frames, in
+// order, with every byte intact, and every frame read counted.
+TEST(Drivers, FifoDrainDecodesInPlaceWithoutCorruptingLaterFrames) {
+  constexpr std::size_t kFrames = 16;  // 16 j + k stays below 256
+  for (std::size_t frame_bytes = 1; frame_bytes <= sizeof(GyroSample); ++frame_bytes) {
+    for (std::size_t span = 1; span <= kFrames; ++span) {
+      SCOPED_TRACE("frame " + std::to_string(frame_bytes) + " B, span " + std::to_string(span));
+      PatternFifo bus(frame_bytes, 64);
+      std::vector<GyroSample> out(span);
+      ReadResult res{};
+      const Status s = detail::drain_fifo(
+          bus, 0x30, frame_bytes, kFrames, Span<GyroSample>(out.data(), out.size()), res,
+          [frame_bytes](const std::uint8_t* f, GyroSample& slot) {
+            const std::size_t frame = f[0] / 16;  // (16 j) mod 256 / 16 = j for j < 16
+            if (frame % 3 == 1) return detail::FrameKind::invalid;
+            std::int16_t sum = 0;
+            for (std::size_t k = 0; k < frame_bytes; ++k) sum = static_cast<std::int16_t>(sum + f[k]);
+            slot = {{static_cast<std::int16_t>(f[0]), static_cast<std::int16_t>(f[frame_bytes - 1]), sum},
+                    7};
+            return detail::FrameKind::sample;
+          });
+      ASSERT_EQ(s, Status::ok);
+      // Expected from the pattern alone: frames j = 0, 2, 3, 5, 6, ... are
+      // valid; the drain reads until `span` samples or the frames run out.
+      std::vector<std::size_t> valid;
+      std::size_t frames_read = 0;
+      for (std::size_t j = 0; j < kFrames && valid.size() < span; ++j, ++frames_read) {
+        if (j % 3 != 1) valid.push_back(j);
+      }
+      ASSERT_EQ(res.samples, valid.size());
+      EXPECT_EQ(res.invalid + res.samples, frames_read);
+      EXPECT_EQ(bus.bytes_read, frames_read * frame_bytes);
+      EXPECT_EQ(res.more, frames_read < kFrames);
+      for (std::size_t i = 0; i < valid.size(); ++i) {
+        const std::size_t j = valid[i];
+        std::int16_t sum = 0;
+        for (std::size_t k = 0; k < frame_bytes; ++k) sum = static_cast<std::int16_t>(sum + ((16 * j + k) & 0xFF));
+        EXPECT_EQ(out[i].raw, (Vec3<std::int16_t>{static_cast<std::int16_t>((16 * j) & 0xFF),
+                                                  static_cast<std::int16_t>((16 * j + frame_bytes - 1) & 0xFF),
+                                                  sum}))
+            << "sample " << i;
+        EXPECT_EQ(out[i].dt_ns, 7u);
+      }
+    }
+  }
+}
+
 // ------------------------------------------------------------ chip tables
 
 // Fields are typed by their code enum: an ODR code cannot be encoded into
