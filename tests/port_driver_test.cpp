@@ -1076,49 +1076,55 @@ class PatternFifo final : public RegisterBus {
 // size up to a GyroSample's 12 bytes, every span size and a mix of invalid
 // frames (every third), the samples must be exactly the valid frames, in
 // order, with every byte intact, and every frame read counted.
-TEST(Drivers, FifoDrainDecodesInPlaceWithoutCorruptingLaterFrames) {
+template <std::size_t FrameBytes>
+void drain_decodes_in_place() {
   constexpr std::size_t kFrames = 16;  // 16 j + k stays below 256
-  for (std::size_t frame_bytes = 1; frame_bytes <= sizeof(GyroSample); ++frame_bytes) {
-    for (std::size_t span = 1; span <= kFrames; ++span) {
-      SCOPED_TRACE("frame " + std::to_string(frame_bytes) + " B, span " + std::to_string(span));
-      PatternFifo bus(frame_bytes, 64);
-      std::vector<GyroSample> out(span);
-      ReadResult res{};
-      const Status s = detail::drain_fifo(
-          bus, 0x30, frame_bytes, kFrames, Span<GyroSample>(out.data(), out.size()), res,
-          [frame_bytes](const std::uint8_t* f, GyroSample& slot) {
-            const std::size_t frame = f[0] / 16;  // (16 j) mod 256 / 16 = j for j < 16
-            if (frame % 3 == 1) return detail::FrameKind::invalid;
-            std::int16_t sum = 0;
-            for (std::size_t k = 0; k < frame_bytes; ++k) sum = static_cast<std::int16_t>(sum + f[k]);
-            slot = {{static_cast<std::int16_t>(f[0]), static_cast<std::int16_t>(f[frame_bytes - 1]), sum},
-                    7};
-            return detail::FrameKind::sample;
-          });
-      ASSERT_EQ(s, Status::ok);
-      // Expected from the pattern alone: frames j = 0, 2, 3, 5, 6, ... are
-      // valid; the drain reads until `span` samples or the frames run out.
-      std::vector<std::size_t> valid;
-      std::size_t frames_read = 0;
-      for (std::size_t j = 0; j < kFrames && valid.size() < span; ++j, ++frames_read) {
-        if (j % 3 != 1) valid.push_back(j);
-      }
-      ASSERT_EQ(res.samples, valid.size());
-      EXPECT_EQ(res.invalid + res.samples, frames_read);
-      EXPECT_EQ(bus.bytes_read, frames_read * frame_bytes);
-      EXPECT_EQ(res.more, frames_read < kFrames);
-      for (std::size_t i = 0; i < valid.size(); ++i) {
-        const std::size_t j = valid[i];
-        std::int16_t sum = 0;
-        for (std::size_t k = 0; k < frame_bytes; ++k) sum = static_cast<std::int16_t>(sum + ((16 * j + k) & 0xFF));
-        EXPECT_EQ(out[i].raw, (Vec3<std::int16_t>{static_cast<std::int16_t>((16 * j) & 0xFF),
-                                                  static_cast<std::int16_t>((16 * j + frame_bytes - 1) & 0xFF),
-                                                  sum}))
-            << "sample " << i;
-        EXPECT_EQ(out[i].dt_ns, 7u);
-      }
+  for (std::size_t span = 1; span <= kFrames; ++span) {
+    SCOPED_TRACE("frame " + std::to_string(FrameBytes) + " B, span " + std::to_string(span));
+    PatternFifo bus(FrameBytes, 64);
+    std::vector<GyroSample> out(span);
+    ReadResult res{};
+    const Status s = detail::drain_fifo<FrameBytes>(
+        bus, 0x30, kFrames, 7, Span<GyroSample>(out.data(), out.size()), res,
+        [](const std::uint8_t* f, Vec3<std::int16_t>& raw) {
+          const std::size_t frame = f[0] / 16;  // (16 j) / 16 = j
+          if (frame % 3 == 1) return detail::FrameKind::invalid;
+          std::int16_t sum = 0;
+          for (std::size_t k = 0; k < FrameBytes; ++k) sum = static_cast<std::int16_t>(sum + f[k]);
+          raw = {static_cast<std::int16_t>(f[0]), static_cast<std::int16_t>(f[FrameBytes - 1]), sum};
+          return detail::FrameKind::sample;
+        });
+    ASSERT_EQ(s, Status::ok);
+    // Expected from the pattern alone: frames j = 0, 2, 3, 5, 6, ... are
+    // valid; the drain reads until `span` samples or the frames run out.
+    std::vector<std::size_t> valid;
+    std::size_t frames_read = 0;
+    for (std::size_t j = 0; j < kFrames && valid.size() < span; ++j, ++frames_read) {
+      if (j % 3 != 1) valid.push_back(j);
+    }
+    ASSERT_EQ(res.samples, valid.size());
+    EXPECT_EQ(res.invalid + res.samples, frames_read);
+    EXPECT_EQ(bus.bytes_read, frames_read * FrameBytes);
+    EXPECT_EQ(res.more, frames_read < kFrames);
+    for (std::size_t i = 0; i < valid.size(); ++i) {
+      const std::size_t j = valid[i];
+      std::int16_t sum = 0;
+      for (std::size_t k = 0; k < FrameBytes; ++k) sum = static_cast<std::int16_t>(sum + 16 * j + k);
+      EXPECT_EQ(out[i].raw, (Vec3<std::int16_t>{static_cast<std::int16_t>(16 * j),
+                                                static_cast<std::int16_t>(16 * j + FrameBytes - 1), sum}))
+          << "sample " << i;
+      EXPECT_EQ(out[i].dt_ns, 7u);
     }
   }
+}
+
+template <std::size_t... FrameBytes>
+void drain_decodes_in_place_for(std::index_sequence<FrameBytes...>) {
+  (drain_decodes_in_place<FrameBytes + 1>(), ...);
+}
+
+TEST(Drivers, FifoDrainDecodesInPlaceWithoutCorruptingLaterFrames) {
+  drain_decodes_in_place_for(std::make_index_sequence<sizeof(GyroSample)>{});
 }
 
 // ------------------------------------------------------------ chip tables

@@ -58,13 +58,12 @@ Status Bmi088Gyro::read_available(Span<GyroSample> out, ReadResult& result) {
                                      bmi088_gyro::fifo_config_1_stream_xyz,
                                      bmi088_gyro::fifo_mode.mask(), configured_);
   }
-  const std::uint32_t dt_ns = scale_.odr_dt_ns;
-  SORA_TRY(detail::drain_fifo(bus_, addr(Bmi088GyroReg::fifo_data), bmi088_gyro::fifo_frame_bytes,
-                              frames, out, result,
-                              [dt_ns](const std::uint8_t* f, GyroSample& slot) {
-                                slot = {{le16(f), le16(f + 2), le16(f + 4)}, dt_ns};
-                                return detail::FrameKind::sample;
-                              }));
+  SORA_TRY(detail::drain_fifo<bmi088_gyro::fifo_frame_bytes>(
+      bus_, addr(Bmi088GyroReg::fifo_data), frames, scale_.odr_dt_ns, out, result,
+      [](const std::uint8_t* f, Vec3<std::int16_t>& raw) {
+        raw = {le16(f), le16(f + 2), le16(f + 4)};
+        return detail::FrameKind::sample;
+      }));
   if (!overrun) return Status::ok;
   // fifo_overrun stays set until FIFO_CONFIG_1 is written; the write also
   // empties the FIFO, so the frames not taken are lost with it.

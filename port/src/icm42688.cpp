@@ -132,10 +132,9 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
   const std::size_t count_bytes = (static_cast<std::size_t>(head[1]) << 8) | head[2];
   const std::size_t packets = count_bytes / icm42688::fifo_packet_bytes;
   result.available = packets;
-  const std::uint32_t dt_ns = scale_.odr_dt_ns;
-  SORA_TRY(detail::drain_fifo(
-      bus, addr(Icm42688Reg::fifo_data), icm42688::fifo_packet_bytes, packets, out, result,
-      [dt_ns](const std::uint8_t* p, GyroSample& slot) {
+  SORA_TRY(detail::drain_fifo<icm42688::fifo_packet_bytes>(
+      bus, addr(Icm42688Reg::fifo_data), packets, scale_.odr_dt_ns, out, result,
+      [](const std::uint8_t* p, Vec3<std::int16_t>& raw) {
         // "FIFO empty" (§6.1) inside the count: either the chip ran dry (a
         // wrong count, a reset since it was read) or a corrupted header.
         // The burst's packets are popped either way, so this one and the
@@ -144,12 +143,12 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
         if ((p[0] & icm42688::header_msg) != 0) return detail::FrameKind::end;
         const bool gyro_only = (p[0] & (icm42688::header_accel | icm42688::header_gyro |
                                         icm42688::header_20)) == icm42688::header_gyro;
-        const Vec3<std::int16_t> raw{be16(p + 1), be16(p + 3), be16(p + 5)};
-        if (!gyro_only || raw.x == icm42688::fifo_invalid_sample ||
-            raw.y == icm42688::fifo_invalid_sample || raw.z == icm42688::fifo_invalid_sample) {
+        const Vec3<std::int16_t> v{be16(p + 1), be16(p + 3), be16(p + 5)};
+        if (!gyro_only || v.x == icm42688::fifo_invalid_sample ||
+            v.y == icm42688::fifo_invalid_sample || v.z == icm42688::fifo_invalid_sample) {
           return detail::FrameKind::invalid;
         }
-        slot = {raw, dt_ns};
+        raw = v;
         return detail::FrameKind::sample;
       }));
   return result.overflow ? Status::data_loss : Status::ok;

@@ -74,14 +74,13 @@ Status Lsm6dso::read_fifo(Span<GyroSample> out, ReadResult& result) {
       (static_cast<std::size_t>(lsm6dso::diff_fifo_high.decode(st[1])) << 8) | st[0];
   result.available = words;
   if (words == 0 && !result.overflow) return still_configured();
-  const std::uint32_t dt_ns = scale_.odr_dt_ns;
-  SORA_TRY(detail::drain_fifo(
-      bus_, addr(Lsm6dsoReg::fifo_data_out_tag), lsm6dso::fifo_word_bytes, words, out, result,
-      [dt_ns](const std::uint8_t* w, GyroSample& slot) {
+  SORA_TRY(detail::drain_fifo<lsm6dso::fifo_word_bytes>(
+      bus_, addr(Lsm6dsoReg::fifo_data_out_tag), words, scale_.odr_dt_ns, out, result,
+      [](const std::uint8_t* w, Vec3<std::int16_t>& raw) {
         if (lsm6dso::tag_sensor.decode(w[0]) != lsm6dso::tag_gyroscope_nc) {
           return detail::FrameKind::invalid;
         }
-        slot = {{le16(w + 1), le16(w + 3), le16(w + 5)}, dt_ns};
+        raw = {le16(w + 1), le16(w + 3), le16(w + 5)};
         return detail::FrameKind::sample;
       }));
   return result.overflow ? Status::data_loss : Status::ok;

@@ -198,14 +198,21 @@ constexpr const RateEntry<Code>* find_odr(const RateEntry<Code> (&table)[N], dou
 /// Code -> sensitivity (invalid for a code not in the table).
 template <typename Code, std::size_t N>
 constexpr Sensitivity sensitivity_of(const RangeEntry<Code> (&table)[N], Code code) {
-  const RangeEntry<Code>* e = find_code(table, code);
-  return e != nullptr ? e->sensitivity : Sensitivity{};
+  // A loop of its own rather than find_code(): GCC with -fsanitize cannot
+  // constant-evaluate a pointer into the table compared with nullptr, and
+  // is_valid() must stay usable in static_assert.
+  for (const RangeEntry<Code>& e : table) {
+    if (e.code == code) return e.sensitivity;
+  }
+  return {};
 }
 /// Code -> period in ns (0 for a code not in the table).
 template <typename Code, std::size_t N>
 constexpr std::uint32_t period_ns_of(const RateEntry<Code> (&table)[N], Code code) {
-  const RateEntry<Code>* e = find_code(table, code);
-  return e != nullptr ? e->period_ns : 0u;
+  for (const RateEntry<Code>& e : table) {  // no pointer: see sensitivity_of()
+    if (e.code == code) return e.period_ns;
+  }
+  return 0;
 }
 
 /// Bounds of a reset wait: `polls` reads of the done condition, `interval_us`
@@ -235,7 +242,7 @@ struct RegisterValue {
   std::uint8_t reg;
   std::uint8_t value;
   std::uint8_t readback_mask = 0xFF;
-  std::uint16_t settle_us = 0;
+  std::uint8_t settle_us = 0;  ///< at most 255 us (a byte keeps the entry 4 bytes)
 };
 
 /// Writes value, reads it back and compares under readback_mask. Returns
@@ -313,12 +320,13 @@ enum class FrameKind : std::uint8_t {
 };
 
 /// The one FIFO drain of every driver: reads up to `frames` frames of
-/// frame_bytes (at most sizeof(GyroSample)) from the FIFO port `reg`, in
+/// FrameBytes (at most sizeof(GyroSample)) from the FIFO port `reg`, in
 /// bursts of as many whole frames as bus.max_burst() carries, each burst at
 /// most the room left in `out`, until out is full, the frames are used up
 /// or a frame decodes as FrameKind::end. `decode(const std::uint8_t* frame,
-/// GyroSample& slot)` returns the frame's kind, reads the whole frame
-/// before it writes slot, and writes slot only for a sample. Adds to
+/// Vec3<std::int16_t>& raw)` returns the frame's kind, reads the whole
+/// frame before it writes raw, and writes raw only for a sample; the drain
+/// gives each sample dt_ns. Adds to
 /// result: samples (set), invalid, more (frames left and no end seen), and
 /// on a failed burst lost += its frames (they may have left the FIFO) with
 /// the bus status returned. Every frame read is thus a sample, invalid or
@@ -331,11 +339,16 @@ enum class FrameKind : std::uint8_t {
 /// bytes in, never passes the start of frame k + 1, 12 n - (n - k - 1) *
 /// frame_bytes bytes in, since frame_bytes <= 12 and k < n. The slots of
 /// `out` past result.samples are therefore left unspecified.
-template <typename Decode>
-Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frame_bytes, std::size_t frames,
+///
+/// FrameBytes is a template argument so that the burst split divides by a
+/// constant (a run-time divisor is a libgcc call on Cortex-M0).
+template <std::size_t FrameBytes, typename Decode>
+Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frames, std::uint32_t dt_ns,
                   Span<GyroSample> out, ReadResult& result, Decode decode) {
-  const std::size_t per_burst =
-      frame_bytes == 0 || frame_bytes > sizeof(GyroSample) ? 0 : bus.max_burst() / frame_bytes;
+  static_assert(FrameBytes >= 1 && FrameBytes <= sizeof(GyroSample),
+                "a frame must fit the output slot it is decoded into");
+  constexpr std::size_t frame_bytes = FrameBytes;
+  const std::size_t per_burst = bus.max_burst() / frame_bytes;
   std::size_t written = 0;
   bool ended = false;
   if (per_burst == 0 && frames > 0 && !out.empty()) return Status::failed_precondition;
@@ -354,9 +367,9 @@ Status drain_fifo(RegisterBus& bus, std::uint8_t reg, std::size_t frame_bytes, s
     }
     frames -= n;
     for (std::size_t i = 0; i < n; ++i) {
-      const FrameKind kind = decode(burst + i * frame_bytes, out[written]);
+      const FrameKind kind = decode(burst + i * frame_bytes, out[written].raw);
       if (kind == FrameKind::sample) {
-        ++written;
+        out[written++].dt_ns = dt_ns;
       } else if (kind == FrameKind::invalid) {
         ++result.invalid;
       } else {
