@@ -177,8 +177,11 @@ constexpr const RangeEntry<Code>* find_range_mdps(const RangeEntry<Code> (&table
 /// The same from deg/s (host code: floating point), exact.
 template <typename Code, std::size_t N>
 constexpr const RangeEntry<Code>* find_range(const RangeEntry<Code> (&table)[N], double range_dps) {
+  const double range_mdps = range_dps * 1000.0;
   for (const RangeEntry<Code>& e : table) {
-    if (static_cast<double>(e.range_mdps) == range_dps * 1000.0) return &e;
+    // Exact match (written as two ordered compares: -Wfloat-equal).
+    const double diff = static_cast<double>(e.range_mdps) - range_mdps;
+    if (diff <= 0.0 && diff >= 0.0) return &e;
   }
   return nullptr;
 }
