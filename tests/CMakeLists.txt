@@ -77,9 +77,14 @@ sora_add_test(core_tests SOURCES
   conventions_test.cpp
 )
 
+# The integrator contract (sora/integrator_contract.hpp) over every
+# integrator: float, double and fixed, single-sample and coning.
+sora_add_test(integrator_conformance_tests SOURCES integrator_conformance_test.cpp)
+
 # The fixed-point core (sora/fixed/*.hpp).
 sora_add_test(fixed_tests SOURCES
   fixed_q_test.cpp
+  fixed_rounding_test.cpp
   fixed_trig_test.cpp
   fixed_math_test.cpp
   fixed_integrator_test.cpp

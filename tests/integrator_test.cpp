@@ -27,6 +27,12 @@ constexpr double kPerStepEps = 8.0;
 // final rounding of the four products (<= 4 ulps).
 constexpr double kNormUlps = 4.0;
 
+// The raw scale k a RawScale {hi, lo} holds, rounded to one T.
+template <typename R>
+auto scale_sum(const R& k) {
+  return k.hi + k.lo;
+}
+
 template <typename T>
 class IntegratorTest : public ::testing::Test {};
 using IntegratorTypes = ::testing::Types<float, double>;
@@ -158,7 +164,7 @@ TYPED_TEST(IntegratorTest, RawFastPathIsScaleTimesCountsAndReportsClipping) {
   EXPECT_EQ(integ.set_raw_scale(std::numeric_limits<T>::quiet_NaN()), Status::invalid_argument);
   const T k = T(1.0642251536550792e-06);  // 2000 dps full scale at 1 kHz, rad per LSB
   ASSERT_EQ(integ.set_raw_scale(k), Status::ok);
-  EXPECT_EQ(integ.raw_scale(), k);
+  EXPECT_EQ(scale_sum(integ.raw_scale()), k);
   ASSERT_EQ(integ.update_raw(raw), Status::ok);
   const double kd = static_cast<double>(k);
   const Quat<double> truth = reference_exp(Vec3<double>{1000 * kd, -2000 * kd, 300 * kd});
@@ -195,7 +201,7 @@ TYPED_TEST(IntegratorTest, RawScaleIsSplitSoThatTheFirstProductIsExact) {
   EXPECT_EQ(integ.set_raw_scale(
                 typename SoraIntegrator<T>::RawScale{T(1), std::numeric_limits<T>::quiet_NaN()}),
             Status::invalid_argument);
-  EXPECT_EQ(static_cast<double>(integ.raw_scale()), static_cast<double>(split.hi + split.lo));
+  EXPECT_EQ(static_cast<double>(scale_sum(integ.raw_scale())), static_cast<double>(split.hi + split.lo));
 }
 
 // Issue 12, item 2: scales too small to split. detail_round_to_bits scaled
@@ -228,11 +234,11 @@ TYPED_TEST(IntegratorTest, RawScalesBelowTheSplitRangeAreRefused) {
   EXPECT_EQ(integ.set_raw_scale(std::nextafter(edge, T(0))), Status::invalid_argument);
   EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(1e-300)), Status::invalid_argument);
   EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(4.9e-324)), Status::invalid_argument);
-  EXPECT_EQ(integ.raw_scale(), T(0));  // nothing was set
+  EXPECT_EQ(scale_sum(integ.raw_scale()), T(0));  // nothing was set
   EXPECT_EQ(integ.set_raw_scale(edge), Status::ok);
-  EXPECT_EQ(integ.raw_scale(), edge);
+  EXPECT_EQ(scale_sum(integ.raw_scale()), edge);
   EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(static_cast<double>(edge))), Status::ok);
-  EXPECT_EQ(integ.raw_scale(), edge);
+  EXPECT_EQ(scale_sum(integ.raw_scale()), edge);
 }
 
 // A raw scale near T's largest value makes k * counts overflow: that is the
@@ -259,7 +265,7 @@ TYPED_TEST(IntegratorTest, RawStepThatOverflowsIsOutOfRange) {
 // past the series (low ODR) still takes the checked path, errors included.
 TYPED_TEST(IntegratorTest, RawPathEqualsApplyRotationVectorForEveryScale) {
   using T = TypeParam;
-  const double limit = std::sqrt(static_cast<double>(SoraIntegrator<T>::step_series_limit_sq));
+  const double limit = std::sqrt(SoraIntegrator<T>::series_limit_sq_rad2);
   const double k_edge = limit / (std::sqrt(3.0) * 32768.0);  // three -32768 counts: the limit
   const Vec3<std::int16_t> samples[] = {{1000, -2000, 300}, {-32768, -32768, -32768},
                                         {32767, -32768, 5}, {0, 0, 0}, {-1, 1, 32000}};
@@ -281,7 +287,7 @@ TYPED_TEST(IntegratorTest, RawPathEqualsApplyRotationVectorForEveryScale) {
       EXPECT_EQ(got, expected == Status::ok && rail ? Status::data_loss : expected) << k;
       ASSERT_EQ(raw.orientation(), by_phi.orientation()) << k;
       if (k < k_edge) {
-        EXPECT_LE(squared_norm(p), SoraIntegrator<T>::step_series_limit_sq) << "the proof's claim";
+        EXPECT_LE(static_cast<double>(squared_norm(p)), SoraIntegrator<T>::series_limit_sq_rad2) << "the proof's claim";
       }
     }
   }
@@ -326,7 +332,7 @@ TYPED_TEST(IntegratorTest, AnAttitudeReadBackContinuesBitForBit) {
 template <typename T>
 std::vector<T> large_step_angles() {
   std::vector<T> out;
-  const T max_angle = max_step_angle_rad<T> * (T(1) - T(8) * std::numeric_limits<T>::epsilon());
+  const T max_angle = static_cast<T>(SoraIntegrator<T>::max_step_angle_rad) * (T(1) - T(8) * std::numeric_limits<T>::epsilon());
   for (T a = T(0.3); a < max_angle; a *= T(1.3)) out.push_back(a);
   out.push_back(max_angle);
   for (int k = 1; k <= 3; ++k) {

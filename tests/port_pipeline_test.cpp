@@ -251,7 +251,7 @@ TEST(IntScale, FloatSplitIsExactAndHiIsShort) {
   const WideScale per_ns = int_scale::mul_div(int_scale::rad_per_deg_ns, 10, 164);
   for (const std::uint32_t dt : {1000000u, 1234567u, 125000u, 4000000000u}) {
     const FixedScale k = int_scale::times(per_ns, dt);
-    const auto split = detail::split_float<SoraIntegrator<float>::RawScale>(k, 9);
+    const auto split = SoraIntegrator<float>::make_raw_scale(k);
     EXPECT_EQ(static_cast<double>(split.hi) + static_cast<double>(split.lo), k.to_double());
     int e = 0;
     const double m = std::frexp(static_cast<double>(split.hi), &e) * 512.0;  // 9 bits
@@ -259,7 +259,7 @@ TEST(IntScale, FloatSplitIsExactAndHiIsShort) {
     EXPECT_GE(split.lo, 0.0f);
     EXPECT_LT(static_cast<double>(split.lo), std::ldexp(1.0, e - 9));
   }
-  EXPECT_EQ(detail::split_float<SoraIntegrator<float>::RawScale>(FixedScale{}, 9).hi, 0.0f);
+  EXPECT_EQ(SoraIntegrator<float>::make_raw_scale(FixedScale{}).hi, 0.0f);
 }
 
 // Bias from float rad/s to 1/256 LSB in integers, against the double
@@ -297,7 +297,7 @@ TEST(IntScale, BiasInQuarterLsbMatchesTheDoubleFormula) {
 template <typename I>
 class ConingPipelineTest : public ::testing::Test {};
 // A raw scale as a comparable value (FixedScale has no operator==).
-double scale_value(float k) { return static_cast<double>(k); }
+double scale_value(SoraIntegrator<float>::RawScale k) { return static_cast<double>(k.hi) + static_cast<double>(k.lo); }
 double scale_value(FixedScale k) { return k.to_double(); }
 using ConingIntegrators = ::testing::Types<ConingIntegrator<float, 3>, ConingIntegratorFixed<3>>;
 TYPED_TEST_SUITE(ConingPipelineTest, ConingIntegrators);

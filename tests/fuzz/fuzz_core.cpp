@@ -204,14 +204,15 @@ void fuzz_float_integrator(FuzzInput& in) {
       case 4: {
         const T k_t = in.take<T>();
         const double k_d = in.take<double>();
-        const T before = integ.raw_scale();
+        const auto before = integ.raw_scale();
         const Status s = op % 7 == 3 ? integ.set_raw_scale(k_t)
                                      : integ.set_raw_scale(sora::SoraIntegrator<T>::make_raw_scale(k_d));
         SORA_FUZZ_CHECK(is_one_of(s, {Status::ok, Status::invalid_argument}));
         if (s == Status::ok) {
-          SORA_FUZZ_CHECK(std::isfinite(integ.raw_scale()) && integ.raw_scale() >= T(0));
+          const T k = integ.raw_scale().hi + integ.raw_scale().lo;
+          SORA_FUZZ_CHECK(std::isfinite(k) && k >= T(0));
         } else {
-          SORA_FUZZ_CHECK(same_bits(integ.raw_scale(), before));
+          SORA_FUZZ_CHECK(same_bits(integ.raw_scale().hi, before.hi) && same_bits(integ.raw_scale().lo, before.lo));
         }
         if (op % 7 == 3 && !(k_t > T(0) && std::isfinite(k_t))) SORA_FUZZ_CHECK(s == Status::invalid_argument);
         break;

@@ -54,9 +54,16 @@ class ConingIntegrator {
   static_assert(Order >= 1 && Order <= 4, "ConingIntegrator: Order is 1, 2, 3 or 4");
 
  public:
+  // The members below are the integrator contract (sora/integrator_contract.hpp,
+  // which states units and every status once); comments here add what is
+  // particular to this integrator.
   using Scalar = T;
+  using Dt = T;
   static constexpr int order = Order;
   using RawScale = typename SoraIntegrator<T>::RawScale;
+  /// As SoraIntegrator<T>, for the interval's rotation vector.
+  static constexpr double max_step_angle_rad = SoraIntegrator<T>::max_step_angle_rad;
+  static constexpr double series_limit_sq_rad2 = SoraIntegrator<T>::series_limit_sq_rad2;
 
   /// Starts at the identity attitude with an empty history.
   constexpr ConingIntegrator() = default;
@@ -103,6 +110,7 @@ class ConingIntegrator {
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     return SoraIntegrator<T>::make_raw_scale(rad_per_lsb);
   }
+  static constexpr RawScale make_raw_scale(FixedScale k) { return SoraIntegrator<T>::make_raw_scale(k); }
   /// As SoraIntegrator::set_raw_scale. A new scale restarts the history
   /// of raw samples (their spacing changed).
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
@@ -112,13 +120,13 @@ class ConingIntegrator {
   }
   /// As above, with a scale from make_raw_scale(). The interval's rotation
   /// vector is formed from a combination of several samples, so this path
-  /// uses k = hi + lo rounded to T (raw_scale()), not the exact split.
+  /// uses k = hi + lo rounded to T, not the exact split.
   [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
     const Status s = base_.set_raw_scale(k);
     if (s == Status::ok && mode_ == Mode::raw) keep_newest_only();
     return s;
   }
-  constexpr T raw_scale() const { return base_.raw_scale(); }
+  constexpr RawScale raw_scale() const { return base_.raw_scale(); }
 
   /// One body-frame rate sample (rad/s) taken dt_s after the previous one.
   /// Returns ok; invalid_argument for a non-finite rate or a dt_s that is
@@ -176,7 +184,8 @@ class ConingIntegrator {
   }
 
   constexpr Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
-    const T k = base_.raw_scale();
+    const RawScale scale = base_.raw_scale();
+    const T k = scale.hi + scale.lo;  // one T: see set_raw_scale(const RawScale&)
     if (!(k > T(0))) return Status::failed_precondition;
     const std::uint8_t saved_count = count_;
     if (mode_ != Mode::raw || frame != frame_) count_ = 0;
@@ -213,16 +222,14 @@ class ConingIntegrator {
     if constexpr (Order == 1) {
       // SORA: the older sample held over the interval.
       if (count_ > 0) {
-        const Status s = apply(rule(&samples_[0], 1, scale, frame), frame);
-        if (s != Status::ok) return s;
+        SORA_TRY(apply(rule(&samples_[0], 1, scale, frame), frame));
       }
       samples_[0] = v;
       count_ = 1;
     } else {
       samples_[kNew] = v;
       if (count_ > 0) {
-        const Status s = apply(rule(&samples_[kNew - count_], count_ + 1, scale, frame), frame);
-        if (s != Status::ok) return s;
+        SORA_TRY(apply(rule(&samples_[kNew - count_], count_ + 1, scale, frame), frame));
       }
       for (int i = 0; i < kNew; ++i) samples_[i] = samples_[i + 1];
       if (count_ < kNew) ++count_;

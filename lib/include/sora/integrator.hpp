@@ -6,7 +6,7 @@
 // map (sora/conventions.hpp, item 5). The per-sample path has no sqrt, no
 // division and no trig call: cos(|phi|/2) and sin(|phi|/2)/|phi| come from
 // |phi|^2 by a short series (sora/half_angle.hpp), three terms for float;
-// only per-sample angles above sqrt(step_series_limit_sq) (0.334 rad float,
+// only per-sample angles above sqrt(series_limit_sq_rad2) (0.334 rad float,
 // 0.47 rad double) take the general path, out of line (half_angle: a longer
 // series, or sqrt + sincos).
 //
@@ -48,28 +48,15 @@
 #include <type_traits>
 
 #include "sora/conventions.hpp"
+#include "sora/detail/compiler.hpp"
+#include "sora/fixed/fixed_scale.hpp"
 #include "sora/half_angle.hpp"
+#include "sora/integrator_contract.hpp"
 #include "sora/quat.hpp"
 #include "sora/status.hpp"
 #include "sora/vec3.hpp"
 
-// Inlining control for the per-sample step (GCC and Clang; elsewhere the
-// compiler decides).
-#if defined(__GNUC__)
-#define SORA_DETAIL_ALWAYS_INLINE [[gnu::always_inline]] inline
-#define SORA_DETAIL_NOINLINE [[gnu::noinline]]
-#else
-#define SORA_DETAIL_ALWAYS_INLINE inline
-#define SORA_DETAIL_NOINLINE
-#endif
-
 namespace sora {
-
-/// Largest per-sample angle |phi| (rad) an update accepts. Far above any real
-/// gyro (a full turn per sample is already aliased); the limit keeps the
-/// argument reduction of the general path accurate.
-template <typename T>
-inline constexpr T max_step_angle_rad = T(1024) * Constants<T>::pi;
 
 /// True for a raw 16-bit gyro value at a rail (+32767 or -32768): the sensor
 /// clipped, so the true rate was at or beyond full scale.
@@ -80,7 +67,11 @@ class SoraIntegrator {
   static_assert(is_float_scalar_v<T>, "SoraIntegrator<T> needs float or double");
 
  public:
+  // The members below are the integrator contract (sora/integrator_contract.hpp,
+  // which states units and every status once); comments here add what is
+  // particular to this integrator.
   using Scalar = T;
+  using Dt = T;
 
   /// Starts at the identity attitude.
   constexpr SoraIntegrator() = default;
@@ -131,10 +122,35 @@ class SoraIntegrator {
   /// without a double FPU this is a soft-float call, never per sample). A k
   /// that set_raw_scale() refuses (<= 0, NaN, Inf, below min_raw_scale or
   /// beyond T's range) gives a RawScale it refuses too (invalid_argument).
+  /// hi is k rounded to nearest (ties up) to kScaleHiBits bits.
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     const double hi = detail_round_to_bits(rad_per_lsb, kScaleHiBits);
     return {static_cast<T>(hi), static_cast<T>(rad_per_lsb - hi)};
   }
+
+  /// The RawScale of k = mantissa 2^-shift exactly, with integer and T
+  /// operations only (the firmware pipeline's form: no soft double on a
+  /// single-precision or FPU-less core). hi + lo == k exactly: hi takes the
+  /// top kScaleHiBits bits of the 31-bit mantissa (truncated: the rest goes
+  /// to lo, which needs at most 31 - kScaleHiBits < digits bits, so both are
+  /// exact and their sum is k) and lo the remaining bits. {0, 0} (which
+  /// set_raw_scale() refuses) for an invalid k or one whose powers of two
+  /// leave T's normal range.
+  static constexpr RawScale make_raw_scale(FixedScale k) {
+    constexpr int lo_bits = kScaleHiBits < 31 ? 31 - kScaleHiBits : 0;
+    constexpr int max_e = std::numeric_limits<T>::max_exponent - 1;  // 127, 1023
+    constexpr int min_e = std::numeric_limits<T>::min_exponent - 1;  // -126, -1022
+    if (!k.valid() || lo_bits - k.shift < min_e || lo_bits - k.shift > max_e || -k.shift < min_e) {
+      return {T(0), T(0)};
+    }
+    const std::uint32_t hi_m = k.mantissa >> lo_bits;
+    const std::uint32_t lo_m = k.mantissa & ((std::uint32_t{1} << lo_bits) - 1u);
+    return {static_cast<T>(hi_m) * detail::pow2<T>(lo_bits - k.shift),
+            static_cast<T>(lo_m) * detail::pow2<T>(-k.shift)};
+  }
+
+  /// Largest per-sample angle |phi| (rad) an update accepts (contract).
+  static constexpr double max_step_angle_rad = sora::max_step_angle_rad;
 
   /// Applies one gyro sample: body-frame rate (rad/s) held for dt_s seconds.
   /// Returns ok; invalid_argument for a NaN/Inf rate or a dt_s that is NaN,
@@ -157,7 +173,7 @@ class SoraIntegrator {
     const T theta_sq = squared_norm(phi_rad);
     // False for NaN and Inf (a non-finite phi, or squares that overflowed):
     // those, and angles past the series, go to the general path.
-    if (theta_sq <= step_series_limit_sq) {
+    if (theta_sq <= kStepSeriesLimitSq) {
       step_series(phi_rad, theta_sq, frame);
       return Status::ok;
     }
@@ -183,15 +199,15 @@ class SoraIntegrator {
     raw_series_only_ = raw_scale_in_series_range(k);
     return Status::ok;
   }
-  /// k rounded to T (hi + lo).
-  constexpr T raw_scale() const { return raw_scale_.hi + raw_scale_.lo; }
+  /// The scale in use, {0, 0} until one is set.
+  constexpr RawScale raw_scale() const { return raw_scale_; }
 
   /// Fast path: one raw 16-bit gyro sample (body frame) with the scale from
   /// set_raw_scale(). Returns ok; failed_precondition (no scale set, state
   /// unchanged); out_of_range (state unchanged) when |k * raw| exceeds
   /// max_step_angle_rad or overflows T; or data_loss when a component sits
-  /// at a rail (+32767 or -32768: the sensor clipped): that sample is still integrated, as the
-  /// best value there is, and counted in clipped_samples().
+  /// at a rail (+32767 or -32768: the sensor clipped): that sample is still
+  /// integrated, as the best value there is, and counted in clipped_samples().
   [[nodiscard]] constexpr Status update_raw(const Vec3<std::int16_t>& raw) {
     return step_raw(raw, Frame::body);
   }
@@ -217,13 +233,16 @@ class SoraIntegrator {
   // angles take apply_general (sqrt + sincos, or half_angle's longer series).
   static constexpr int kStepSeriesTerms = std::is_same_v<T, float> ? 3 : detail::half_angle_terms<T>;
 
+  // The series limit in T, the per-sample compare's own constant.
+  static constexpr T kStepSeriesLimitSq = detail::series_theta_sq_limit<T, kStepSeriesTerms>();
+
  public:
   /// |phi|^2 (rad^2) up to which a step costs no sqrt, division or trig
   /// call: 0.1116 for float (0.334 rad), 0.22 for double (0.47 rad).
-  static constexpr T step_series_limit_sq = detail::series_theta_sq_limit<T, kStepSeriesTerms>();
+  static constexpr double series_limit_sq_rad2 = static_cast<double>(kStepSeriesLimitSq);
 
  private:
-  // The whole per-sample step for 0 <= theta_sq <= step_series_limit_sq
+  // The whole per-sample step for 0 <= theta_sq <= kStepSeriesLimitSq
   // (theta_sq = |phi|^2 as rounded by squared_norm): no check, no call.
   SORA_DETAIL_ALWAYS_INLINE constexpr void step_series(const Vec3<T>& phi, T theta_sq, Frame frame) {
     const HalfAngle<T> h = half_angle_series_n<T, kStepSeriesTerms>(theta_sq);
@@ -249,7 +268,9 @@ class SoraIntegrator {
   // per-sample path stays one compare and a branch).
   SORA_DETAIL_NOINLINE constexpr Status apply_general(const Vec3<T>& phi, T theta_sq, Frame frame) {
     if (!is_finite(phi)) return Status::invalid_argument;
-    constexpr T max_sq = max_step_angle_rad<T> * max_step_angle_rad<T>;
+    // 1024 pi in T is T(1024) * pi rounded: a power of two times T's pi.
+    constexpr T max_t = static_cast<T>(max_step_angle_rad);
+    constexpr T max_sq = max_t * max_t;
     if (!(theta_sq <= max_sq)) return Status::out_of_range;
     const HalfAngle<T> h = half_angle(theta_sq);
     step_then_renormalise(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
@@ -275,7 +296,7 @@ class SoraIntegrator {
     // dt_s > 0 and a theta_sq within the series imply every check of
     // step_checked: a NaN or Inf rate or dt_s (dt_s > 0) gives a NaN or Inf
     // phi, so a theta_sq that fails the compare.
-    if (dt_s > T(0) && theta_sq <= step_series_limit_sq) {
+    if (dt_s > T(0) && theta_sq <= kStepSeriesLimitSq) {
       step_series(phi_rad, theta_sq, frame);
       return Status::ok;
     }
@@ -316,8 +337,7 @@ class SoraIntegrator {
     // Finite scale times finite counts: a non-finite phi overflowed, as in
     // step_checked (not a NaN/Inf input, which invalid_argument means).
     if (!is_finite(phi_rad)) return Status::out_of_range;
-    const Status s = apply_rotation_vector(phi_rad, frame);
-    if (s != Status::ok) return s;
+    SORA_TRY(apply_rotation_vector(phi_rad, frame));
     return any_clipped(raw) ? count_clipped() : Status::ok;
   }
 
@@ -337,7 +357,7 @@ class SoraIntegrator {
     return is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z);
   }
 
-  // True when |k * counts|^2 as rounded stays within step_series_limit_sq
+  // True when |k * counts|^2 as rounded stays within kStepSeriesLimitSq
   // for every int16 count triple (the worst is three counts of -32768):
   // 3 (2^15 (|hi| + |lo|))^2 with a relative margin of 2^-20 for the
   // roundings of phi and of its squared norm (a few ulps of T). Evaluated in
@@ -346,7 +366,7 @@ class SoraIntegrator {
   // fit with the step's few ulps under the 2^-20 margin.
   static constexpr bool raw_scale_in_series_range(const RawScale& k) {
     const T m = T(32768) * (k.hi + abs(k.lo));
-    return T(3) * m * m * (T(1) + detail::pow2<T>(-20)) <= step_series_limit_sq;
+    return T(3) * m * m * (T(1) + detail::pow2<T>(-20)) <= kStepSeriesLimitSq;
   }
 
   // hi * counts must be exact for |counts| <= 2^15.

@@ -22,6 +22,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "sora/detail/compiler.hpp"
+
 namespace sora {
 
 template <typename T>
@@ -43,17 +45,12 @@ namespace detail {
 // a == b where exact floating-point equality is meant (a zero test, a
 // bit-for-bit comparison): the one place -Wfloat-equal is silenced, so the
 // headers stay clean under it and the comparison compiles as it is written.
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wfloat-equal"
-#endif
+SORA_DETAIL_FLOAT_EQUAL_BEGIN
 template <typename T>
 constexpr bool exactly_equal(T a, T b) {
   return a == b;
 }
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+SORA_DETAIL_FLOAT_EQUAL_END
 
 }  // namespace detail
 

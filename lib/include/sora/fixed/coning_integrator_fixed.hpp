@@ -7,41 +7,16 @@
 // the exp-map step is SoraIntegratorFixed's own, through
 // apply_scaled_rotation_vector.
 //
-// Arithmetic (docs/coning.md, sec. 5). For a window v_0 .. v_new (oldest
-// first) in the input's units, with d_i = v_i - v_new and the difference
-// form of sora/coning_rule.hpp on the integer numerators over the common
-// denominators 24 and 20160:
-//   phi / s = v_new + L / 24 + s X / 20160         (s: k, or dt 2^-F)
-//   L = sum_i B_i d_i
-//   X = v_new x (sum_i G_i d_i) + B,  B = sum C_ij d_i x d_j
-// with B evaluated as one cross product (coning_pair_terms below).
-// Raw counts (|v| <= 2^15): L (< 2^21) and X (< 2^44) are exact integers.
-// Q rates (|v| <= 2^31): L and G d are exact in int64 (< 2^36.7, 2^42.8);
-// v_new x G d takes both rounded to 30 significant bits, and B the exact
-// differences rounded to 21 bits at their own power of two (B is second
-// order in the differences, the smallest part). The commutation term is
-// itself small (|s X / 20160| is at most ~0.3 theta |v| for a step of theta
-// rad, 2^-8 |v| at 2000 deg/s and 1 kHz), so these roundings stay at or
-// below phi's own 31-bit rounding; the linear part keeps the full rates.
-// c = phi / s is then formed in int64 at 2^-S input units (S = 30 raw,
-// 27 rate): v_new 2^S exactly; L 2^S / 24 from L rounded to 30 significant
-// bits times round(2^31 / 3) (relative error 2^-30); s X 2^S / 20160 from X
-// rounded to 30 significant bits times a 31-bit mantissa of s / 20160.
-// Every drop of bits rounds to nearest. c is rounded to the fewest bits
-// that leave |c| <= 2^31, multiplied by the scale's mantissa (exact,
-// < 2^62) and handed over as
-// mantissa * 2^-shift. For a constant rate d = 0, L = X = 0, and c is
-// v_new 2^S: the step is the single-sample one bit for bit.
-//
-// Cost per update beyond the single-sample step (Order 4, steady state,
-// straight-line code with the weights folded in; measured in
-// docs/benchmark.md): counts: 9 subtractions, 18 small multiplies for L and
-// sum G d, 9 for the pair factors, 2 cross products (12 32 x 32 -> 64
-// products), 3 + 3 + 3 64-bit products for L / 24, the cross scale and the
-// scale mantissa, two bit-length searches. Q rates add 24 64-bit products
-// for the exact L and G d, two more bit-length searches and fifteen
-// roundings. State: Order - 1 samples (12 bytes each), one scratch slot,
-// the cross scale, the spacing, a count.
+// Arithmetic (docs/coning.md, sec. 5, which has the derivation and the
+// bounds): the difference form of sora/coning_rule.hpp on integer
+// numerators over the common denominators 24 and 20160,
+//   phi / s = v_new + L / 24 + s X / 20160         (s: k, or dt 2^-F),
+// L and X exact for raw counts; for Q rates the linear part is exact and the
+// commutation term (small: ~2^-8 of the rate at 2000 deg/s and 1 kHz) takes
+// operands rounded to 30 and 21 bits. Every drop of bits rounds to nearest
+// (sora/fixed/rounding.hpp). For a constant rate the step is the
+// single-sample one bit for bit. The per-update cost and state are counted
+// in docs/coning.md, sec. 5 ("Cost"), and measured in docs/benchmark.md.
 #pragma once
 
 #include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
@@ -51,191 +26,41 @@
 #include <type_traits>
 
 #include "sora/coning_rule.hpp"
+#include "sora/detail/compiler.hpp"
 #include "sora/fixed/fixed_scale.hpp"
+#include "sora/fixed/int_bits.hpp"
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/mul_wide.hpp"
 #include "sora/fixed/q.hpp"
+#include "sora/fixed/rounding.hpp"
+// The integer rule tables and cross products (implementation, below the API).
+#include "sora/fixed/coning_integrator_fixed_impl.hpp"
 #include "sora/quat.hpp"
 #include "sora/status.hpp"
 #include "sora/vec3.hpp"
 
-// Full unrolling of the short per-sample loops (components, window
-// samples): GCC -O2 keeps them as loops and spills their 64-bit values.
-#if defined(__GNUC__)
-#define SORA_DETAIL_UNROLL _Pragma("GCC unroll 4")
-#else
-#define SORA_DETAIL_UNROLL
-#endif
-
 namespace sora {
-
-namespace detail {
-
-// Integer numerators of one rule's difference form: B over 24, G and C
-// over 20160 (sora/coning_rule.hpp; exact: every denominator divides these).
-struct ConingIntRule {
-  std::int32_t b[3] = {};
-  std::int32_t bsum = 0;  ///< sum of b: L = sum b_i v_i - bsum v_new
-  std::int32_t g[3] = {};
-  std::int32_t c01 = 0, c02 = 0, c12 = 0;
-  std::int32_t gsum = 0;       ///< sum of g: sum G d = sum g_i v_i - gsum v_new
-  std::int32_t g_abs_sum = 0;  ///< sum |g_i|: bounds sum G d
-  std::int32_t c_abs_sum = 0;  ///< |c01| + |c02|: bounds the C weights of d_0
-  constexpr explicit ConingIntRule(int n) {
-    const ConingRule& r = coning_rules[n - 1];
-    for (int i = 0; i + 1 < n; ++i) {
-      b[i] = static_cast<std::int32_t>(r.b[i].num * (24 / r.b[i].den));
-      bsum += b[i];
-      const ConingRational gi = coning_g(r, i);
-      g[i] = static_cast<std::int32_t>(gi.num * (20160 / gi.den));
-      gsum += g[i];
-      g_abs_sum += g[i] < 0 ? -g[i] : g[i];
-    }
-    auto c = [&](int i, int j) {
-      return static_cast<std::int32_t>(r.c[i][j].num * (20160 / r.c[i][j].den));
-    };
-    if (n >= 3) c01 = c(0, 1);
-    if (n == 4) {
-      c02 = c(0, 2);
-      c12 = c(1, 2);
-    }
-    c_abs_sum = (c01 < 0 ? -c01 : c01) + (c02 < 0 ? -c02 : c02);
-  }
-};
-
-template <int N>
-inline constexpr ConingIntRule coning_int_rule{N};
-
-// Window entries are bounded by 2^19 (so d by 2^20) for the integer code
-// below: every sum that stays in 32 bits is checked here, for every rule.
-inline constexpr int kConingWindowBits = 19;
-template <int N>
-constexpr bool coning_int_rule_fits() {
-  constexpr ConingIntRule r{N};
-  constexpr std::int64_t d = std::int64_t{1} << (kConingWindowBits + 1);
-  constexpr std::int64_t ratio = N == 4 ? coning4_pair_ratio : 0;  // the pair factor d_0 - ratio d_2
-  return r.g_abs_sum * d < (std::int64_t{1} << 31) && r.c_abs_sum * d < (std::int64_t{1} << 31) &&
-         (1 + ratio) * d < (std::int64_t{1} << 31);
-}
-static_assert(coning_int_rule_fits<2>() && coning_int_rule_fits<3>() && coning_int_rule_fits<4>(),
-              "the coning rules' integer sums must fit 32 bits at the window bound");
-static_assert(coning_int_rule<4>.c12 == coning4_pair_ratio * coning_int_rule<4>.c01,
-              "the integer pair terms factor as in the float rule");
-
-// a x b for 32-bit a and b, exact: each component is a difference of two
-// products below 2^62 in magnitude.
-SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b)[3],
-                              std::int64_t (&out)[3]) {
-  out[0] = mul_wide(a[1], b[2]) - mul_wide(a[2], b[1]);
-  out[1] = mul_wide(a[2], b[0]) - mul_wide(a[0], b[2]);
-  out[2] = mul_wide(a[0], b[1]) - mul_wide(a[1], b[0]);
-}
-
-// The commutation numerator is X = v_new x (sum G_i d_i) + B, with the
-// pair terms B = sum_{i<j<n-1} C_ij d_i x d_j of the differences
-// d_i = v_i - v_new (oldest first). B is an antisymmetric bilinear form in
-// at most three vectors, so it is one cross product: with C = a b^T - b a^T,
-//   B = (sum a_i d_i) x (sum b_i d_i),
-// and for the 4-point rule a = (1, 0, -C_12 / C_01), b = (0, C_01, C_02)
-// (integers: C_12 = 471 = 157 C_01, coning4_pair_ratio). Check: a_0 b_1 - a_1 b_0 = C_01,
-// a_0 b_2 - a_2 b_0 = C_02, a_1 b_2 - a_2 b_1 = 157 C_01 = C_12. So
-//   B = (d_0 - 157 d_2) x (C_01 d_1 + C_02 d_2)
-// (3-point rule: B = (C_01 d_0) x d_1): one cross product (6 products)
-// instead of two. Exact for |d| <= 2^20 (the window bound): the factors are
-// below 2^27.4 and 2^26.8, their products below 2^54.2, and B itself, the
-// same value as the sum of pair terms, below 2^50.0 (raw counts: 2^41.2).
-template <int N>
-SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std::int64_t (&b)[3]) {
-  constexpr ConingIntRule r = coning_int_rule<N>;
-  if constexpr (N < 3) {
-    SORA_DETAIL_UNROLL
-    for (int k = 0; k < 3; ++k) b[k] = 0;
-  } else if constexpr (N == 3) {
-    const std::int32_t u[3] = {r.c01 * d[0][0], r.c01 * d[0][1], r.c01 * d[0][2]};
-    cross_mul_wide(u, d[1], b);
-  } else {
-    constexpr auto ratio = static_cast<std::int32_t>(coning4_pair_ratio);
-    std::int32_t u[3];
-    std::int32_t w[3];
-    SORA_DETAIL_UNROLL
-    for (int k = 0; k < 3; ++k) {
-      u[k] = d[0][k] - ratio * d[2][k];        // < 158 * 2^20
-      w[k] = r.c01 * d[1][k] + r.c02 * d[2][k];  // < 107 * 2^20
-    }
-    cross_mul_wide(u, w, b);
-  }
-}
-
-// Bits to drop so that a value of magnitude <= `largest` keeps `keep`
-// significant bits.
-constexpr int drop_to_bits(std::uint64_t largest, int keep) {
-  if (largest == 0) return 0;
-  const int bits = bit_length(largest);
-  return bits > keep ? bits - keep : 0;
-}
-
-// Roundings of the per-sample path, by the word: a 64-bit shift by a
-// run-time count is a branchy libcall-sized sequence on ARMv6-M/v7-M, and
-// the counts here are known to stay below 32, so each result is built from
-// the two 32-bit words (as round_up_shift_to_i32 in integrator_fixed.hpp,
-// here for 0 <= s < 32, s = 0 included: (hi << 1) << (31 - s) keeps every
-// shift count below 32). Ties go up (floor(x + 1/2)), as inside the
-// single-sample step; magnitudes (round_shift_mag) round ties away from 0.
-
-// floor(v 2^-s + 1/2) for 0 <= s < 32, |v| < 2^62, as int64.
-constexpr std::int64_t round_up_shift_lt32(std::int64_t v, int s) {
-  const std::uint64_t u = static_cast<std::uint64_t>(v) + ((std::uint32_t{1} << s) >> 1);
-  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
-  const std::uint32_t rlo = (lo >> s) | ((hi << 1) << (31 - s));
-  const std::int32_t rhi = floor_shift(static_cast<std::int32_t>(hi), s);
-  return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(rhi)) << 32) | rlo);
-}
-
-// The same when the result fits int32 (only the low word is formed).
-constexpr std::int32_t round_up_shift_lt32_to_i32(std::int64_t v, int s) {
-  const std::uint64_t u = static_cast<std::uint64_t>(v) + ((std::uint32_t{1} << s) >> 1);
-  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
-  return static_cast<std::int32_t>((lo >> s) | ((hi << 1) << (31 - s)));
-}
-
-// round(|v| 2^-s), ties away from zero, for 0 <= s < 32 when it fits 32 bits.
-constexpr std::uint32_t round_shift_mag(std::uint64_t mag, int s) {
-  const std::uint64_t u = mag + ((std::uint32_t{1} << s) >> 1);
-  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
-  return (lo >> s) | ((hi << 1) << (31 - s));
-}
-
-// floor(v 2^-s + 1/2) for any s >= 0 (0 once s >= 63), |v| < 2^62. For s >=
-// 32 the result fits 31 bits: floor(floor(v 2^-(s-1)) / 2 + 1/2), where the
-// inner floor is the high word shifted (s >= 33) or the top 33 bits (s = 32).
-constexpr std::int64_t round_up_shift_any(std::int64_t v, int s) {
-  if (s < 32) return round_up_shift_lt32(v, s);
-  if (s >= 63) return 0;
-  const auto u = static_cast<std::uint64_t>(v);
-  const auto hi = static_cast<std::int32_t>(static_cast<std::uint32_t>(u >> 32));
-  const std::int64_t t = s == 32 ? floor_shift(v, 31) : std::int64_t{floor_shift(hi, s - 33)};
-  return floor_shift<std::int64_t>(t + 1, 1);
-}
-
-// v 2^-s rounded as round_up_shift_any for s >= 0; v 2^-s exactly for
-// s < 0, where the caller guarantees it fits.
-constexpr std::int64_t scale_pow2(std::int64_t v, int s) {
-  if (s >= 0) return round_up_shift_any(v, s);
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) << -s);
-}
-
-}  // namespace detail
 
 template <int Order>
 class ConingIntegratorFixed {
   static_assert(Order >= 1 && Order <= 4, "ConingIntegratorFixed: Order is 1, 2, 3 or 4");
 
  public:
+  // The members below are the integrator contract (sora/integrator_contract.hpp,
+  // which states units and every status once); comments here add what is
+  // particular to this integrator.
   using Scalar = Q2_30;
+  using Dt = FixedScale;
   static constexpr int order = Order;
   using RawScale = FixedScale;
+  /// As SoraIntegratorFixed, for the interval's rotation vector.
+  static constexpr double max_step_angle_rad = SoraIntegratorFixed::max_step_angle_rad;
+  static constexpr double series_limit_sq_rad2 = SoraIntegratorFixed::series_limit_sq_rad2;
 
+  /// Starts at the identity attitude with an empty history.
   constexpr ConingIntegratorFixed() = default;
+  /// Starts at q0 normalised (as SoraIntegratorFixed) with an empty history.
+  explicit constexpr ConingIntegratorFixed(const Quat<Q2_30>& q0) : base_(q0) {}
 
   /// Sets the attitude (as SoraIntegratorFixed::reset) and empties the history.
   constexpr void reset(const Quat<Q2_30>& q0 = Quat<Q2_30>::identity()) {
@@ -271,13 +96,14 @@ class ConingIntegratorFixed {
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     return SoraIntegratorFixed::make_raw_scale(rad_per_lsb);
   }
+  static constexpr RawScale make_raw_scale(FixedScale k) { return k; }
   /// Sets k (rad per count per sample). Returns ok, or invalid_argument for
   /// an invalid scale or one above about 0.6 rad per count (a single count
   /// turning over half a radian per sample; the bound keeps the cross
   /// term's shift non-negative); every k < 0.5 is accepted. Nothing changes
   /// on error. A new scale keeps only the newest raw sample (the spacing
   /// changed).
-  [[nodiscard]] constexpr Status set_raw_scale(FixedScale k) {
+  [[nodiscard]] constexpr Status set_raw_scale(const FixedScale& k) {
     if (!k.valid()) return Status::invalid_argument;
     // kx = k 2^30 / 20160 = (m / 20160) 2^(30 - s): the mantissa m 2^15 /
     // 20160 lies in [2^30 * 1.6, 2^31 * 1.6): one more halving brings it
@@ -292,8 +118,7 @@ class ConingIntegratorFixed {
     // The cross term shifts X_r kx right by sx - xdown, xdown <= 14 for
     // raw X < 2^44 kept to 30 bits: sx >= 16 holds for every k < 2^-1.
     if (sx < 16) return Status::invalid_argument;
-    const Status s = base_.set_raw_scale(k);
-    if (s != Status::ok) return s;
+    SORA_TRY(base_.set_raw_scale(k));
     kx_ = {static_cast<std::uint32_t>(mx), sx};
     if (mode_ == Mode::raw) keep_newest_only();
     return Status::ok;
@@ -395,8 +220,7 @@ class ConingIntegratorFixed {
     if (!k.valid()) return Status::failed_precondition;
     const std::uint8_t saved_count = count_;
     if (mode_ != Mode::raw || frame != frame_) count_ = 0;
-    const Status s = take_sample(raw.x, raw.y, raw.z, saved_count, [&] { return step_raw(k, frame); });
-    if (s != Status::ok) return s;
+    SORA_TRY(take_sample(raw.x, raw.y, raw.z, saved_count, [&] { return step_raw(k, frame); }));
     mode_ = Mode::raw;
     frame_ = frame;
     if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
@@ -414,9 +238,7 @@ class ConingIntegratorFixed {
     } else if (dt.mantissa != dt_.mantissa || dt.shift != dt_.shift) {
       keep_newest_only();
     }
-    const Status s =
-        take_sample(rate[0], rate[1], rate[2], saved_count, [&] { return step_rate(f, dt, frame); });
-    if (s != Status::ok) return s;
+    SORA_TRY(take_sample(rate[0], rate[1], rate[2], saved_count, [&] { return step_rate(f, dt, frame); }));
     mode_ = Mode::rate;
     frame_ = frame;
     rate_f_ = static_cast<std::int8_t>(f);
@@ -541,10 +363,10 @@ class ConingIntegratorFixed {
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // Rounded to nearest: |v_new 2^-ev|, |G d 2^-eg| <= 2^30, |d 2^-ed| <= 2^20.
-      vs[a] = detail::round_up_shift_lt32_to_i32(vn[a], ev);
-      gs[a] = detail::round_up_shift_lt32_to_i32(gd[a], eg);
+      vs[a] = detail::shift_right_half_up_64to32_lt32(vn[a], ev);
+      gs[a] = detail::shift_right_half_up_64to32_lt32(gd[a], eg);
       SORA_DETAIL_UNROLL
-      for (int i = 0; i + 1 < N; ++i) ds[i][a] = detail::round_up_shift_lt32_to_i32(dw[i][a], ed);
+      for (int i = 0; i + 1 < N; ++i) ds[i][a] = detail::shift_right_half_up_64to32_lt32(dw[i][a], ed);
     }
     // X at the unit 2^ex: v_new x G d (< 2^61) at 2^(ev + eg), B (< 2^50)
     // at 2^(2 ed); the sum < 2^61.1.
@@ -556,8 +378,8 @@ class ConingIntegratorFixed {
     std::int64_t x[3];
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
-      x[a] = detail::round_up_shift_lt32(xa[a], ex - ev - eg) +
-             detail::round_up_shift_lt32(xb[a], ex - 2 * ed);  // shifts <= 26
+      x[a] = detail::shift_right_half_up_64_lt32(xa[a], ex - ev - eg) +
+             detail::shift_right_half_up_64_lt32(xb[a], ex - 2 * ed);  // shifts <= 26
     }
     const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
     // s / 20160 for s = dt 2^-F: kxm = round(dt_m 2^46 / 20160 / 2^32)
@@ -592,7 +414,7 @@ class ConingIntegratorFixed {
       // Only at absurd spacings (see update()): each X_r kx must fit 2^59 once scaled up.
       SORA_DETAIL_UNROLL
       for (int a = 0; a < 3; ++a) {
-        const std::int64_t xk = detail::mul_wide(detail::round_up_shift_lt32_to_i32(x[a], xdown),
+        const std::int64_t xk = detail::mul_wide(detail::shift_right_half_up_64to32_lt32(x[a], xdown),
                                                  static_cast<std::int32_t>(kxm));
         if (xk != 0 && (xshift < -59 || detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift)))) {
           return Status::out_of_range;
@@ -603,11 +425,11 @@ class ConingIntegratorFixed {
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       const std::int32_t lr = kRaw ? static_cast<std::int32_t>(lin[a])
-                                   : detail::round_up_shift_lt32_to_i32(lin[a], ldown);  // |.| <= 2^30
-      const std::int64_t lpart = detail::round_up_shift_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
-      const std::int32_t xr = detail::round_up_shift_lt32_to_i32(x[a], xdown);  // |.| <= 2^30
+                                   : detail::shift_right_half_up_64to32_lt32(lin[a], ldown);  // |.| <= 2^30
+      const std::int64_t lpart = detail::shift_right_half_up_64_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
+      const std::int32_t xr = detail::shift_right_half_up_64to32_lt32(x[a], xdown);  // |.| <= 2^30
       const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
-      const std::int64_t crs = detail::scale_pow2(xk, xshift);
+      const std::int64_t crs = detail::scale_pow2_half_up_64(xk, xshift);
       if (crs >= cross_limit || crs <= -cross_limit) return Status::out_of_range;
       // Reference frame: the commutation term changes sign.
       c[a] = std::int64_t{vn[a]} * (std::int64_t{1} << S) + lpart +
@@ -624,7 +446,7 @@ class ConingIntegratorFixed {
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // |c_r| <= 2^31 and m < 2^31: |p| < 2^62, formed as an unsigned product.
-      const std::uint64_t mag = detail::mul_wide_u(detail::round_shift_mag(detail::abs_u64(c[a]), down), m);
+      const std::uint64_t mag = detail::mul_wide_u(detail::shift_right_half_away_u64to32_lt32(detail::abs_u64(c[a]), down), m);
       p[a] = c[a] < 0 ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
     }
     return base_.apply_scaled_rotation_vector(p, p_shift + S - down, frame);

@@ -71,7 +71,7 @@ constexpr std::int64_t component(const QuatI64& q, int axis) {
 /// a dot product of a with a signed permutation of b, so every partial sum
 /// is bounded by |a| |b|; callers keep |a| |b| <= 2^62.5.
 constexpr QuatI64 hamilton_round(const QuatI64& a, const QuatI64& b, int shift) {
-  auto r = [shift](std::int64_t v) { return round_shift<std::int64_t>(v, shift); };
+  auto r = [shift](std::int64_t v) { return shift_right_half_away<std::int64_t>(v, shift); };
   return {r(a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z), r(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y),
           r(a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x), r(a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w)};
 }
@@ -92,7 +92,7 @@ constexpr QuatI64 axis_rotation_q31(int axis, std::uint32_t half) {
 /// binary angles, floor(a/2) + 1/2: sincos_bam32_fine takes the half LSB
 /// rather than dropping it (0.8 LSB of Q2.30).
 constexpr QuatI64 axis_rotation_bam(int axis, std::int32_t a) {
-  const std::int32_t h = floor_shift<std::int32_t>(a, 1);
+  const std::int32_t h = shift_right_floor<std::int32_t>(a, 1);
   const bool odd = std::int64_t{a} - 2 * std::int64_t{h} != 0;
   const SinCos64 sc = sincos_bam32_fine(static_cast<std::uint32_t>(h), odd ? 1 << 15 : 0);  // int32 -> uint32: mod 2^32
   QuatI64 q{sc.cos, 0, 0, 0};

@@ -157,8 +157,8 @@ constexpr std::uint32_t atan_first_octant(std::uint32_t big, std::uint32_t small
   std::int64_t z = 0;  // units 2^-56 turn
   for (int i = 0; i < kCordicSteps; ++i) {
     // x stays > 0 (the remaining angle is always below 90 degrees); y changes
-    // sign, so its shift goes through floor_shift.
-    const std::int64_t dx = floor_shift(y, i);
+    // sign, so its shift goes through shift_right_floor.
+    const std::int64_t dx = shift_right_floor(y, i);
     const std::int64_t dy = x >> i;
     const auto step = static_cast<std::int64_t>(kCordicAtan.entry[i]);
     if (y >= 0) {
@@ -173,7 +173,7 @@ constexpr std::uint32_t atan_first_octant(std::uint32_t big, std::uint32_t small
   }
   // To 2^-32 turn, nearest; z is within 0.32 LSB of an angle in [0, 2^29], so
   // the clamp only guards the contract.
-  const std::int64_t a = round_shift(z, kCordicAngleBits - 32);
+  const std::int64_t a = shift_right_half_away(z, kCordicAngleBits - 32);
   if (a < 0) return 0;
   if (a > (std::int64_t{1} << 29)) return std::uint32_t{1} << 29;
   return static_cast<std::uint32_t>(a);

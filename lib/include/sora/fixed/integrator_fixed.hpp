@@ -5,70 +5,25 @@
 // Same conventions and API shape as SoraIntegrator<T> (sora/integrator.hpp):
 // swap the type and keep the calls. State: the attitude as four Q2.30 words
 // (w = 1.0 is representable) with an 8-bit residual each, the raw-path scale
-// and a clipped-sample count, 32 bytes in all; no static or global state, so integrators for several
-// IMUs can run side by side.
+// and a clipped-sample count, 32 bytes in all; no static or global state,
+// so integrators for several IMUs can run side by side.
 //
-// One sample's rotation vector phi enters as exact products p_i * 2^-shift
-// (counts * k, or rate * dt), and is normalised to 31-bit mantissas with a
-// common exponent, so phi keeps 31 significant bits whatever the rate (a
-// plain fixed format would lose relative precision on slow rates, and the
-// rounding of a constant rate is the same every sample: it adds up).
+// Per sample: phi (exact products counts * k or rate * dt) is normalised to
+// 31-bit mantissas with a common exponent; for theta = |phi| <= 1/4 rad
+// (2000 deg/s down to 140 Hz) the step q <- q + q (x) (-a, v) takes
+// a = 1 - cos(theta/2) and v = sin(theta/2)/theta phi from three-term series
+// in theta^2 (no sqrt, division or table); larger steps take isqrt and the
+// quarter-wave sin/cos table, out of line. Every product is an exact
+// 32 x 32 -> 64 (detail::mul_wide); each component is formed at 2^-38 and
+// kept as the Q2.30 word plus an 8-bit residual (error feedback); a Newton
+// renormalisation runs every 16 steps and after every table step. Inside the
+// step ties round up (shift_right_half_up_*, sora/fixed/rounding.hpp); nothing
+// truncates, and the bound of every intermediate is stated where it is formed.
 //
-// Per sample, for theta = |phi| <= 1/4 rad (2000 deg/s down to 140 Hz),
-// no sqrt, no division, no table:
-//   t = theta^2                                                   (2^-32 units)
-//   u = 1 - 2 sin(theta/2)/theta = t/24 - t^2/1920 + t^3/322560   (2^-36 units)
-//   a = 1 - cos(theta/2)         = t/8 - t^2/384 + t^3/46080      (2^-38 units)
-//   v = sin(theta/2)/theta phi   = (phi - u phi)/2
-//   q <- q + q (x) (-a, v)             (body; (-a, v) (x) q for reference)
-// The series are cut where the first omitted term, theta^8/10321920 and
-// theta^8/92897280 at theta = 1/4, is below 2^-39, far under the 2^-30 LSB.
-// As in the float integrator the step is an increment: q times cos(theta/2),
-// a number a few LSB below 1, would round the same way sample after sample.
-// Above 1/4 rad (low output rates, fast spins, up to max_step_angle_rad) the
-// general path (out of line) takes theta = isqrt(theta^2), sin and cos of
-// theta/2 from the quarter-wave table (sora/fixed/trig.hpp), divides by
-// theta once per axis and adds q (x) (cos - 1, v) the same way.
-//
-// Cost. Every product has 32-bit operands and is exact (detail::mul_wide):
-// one SMULL/SMLAL on Cortex-M3/M4/M7, four MULS on Cortex-M0 (16-bit halves;
-// GCC would otherwise call a 64 x 64 __aeabi_lmul). Which products need 64
-// bits, and which need only 32:
-//   phi mantissas   3 x 32 x 32 (raw counts scaled to 16 bits first)
-//   theta^2         3 squares, 64-bit sum (t needs 2^-32 absolute: u = t/24
-//                   must be good to ~2^-36, since u's error is a coherent
-//                   relative error of the angle for a constant rate)
-//   t/480, u, a     3 high-word products with constants; the t^2 terms need
-//                   ~10 bits and come from (t/2^14)^2 in 32 bits
-//   u phi           3 products, rounded once to 1 unit of the 31-bit mantissa
-//   q (x) (-a, v)   16 multiply-accumulates, one rounding per component
-// a rides in the Hamilton product as its scalar part; its error only scales
-// q (a norm error) and the renormalisation below removes it. The shifts on
-// the way to the state are constant except the one, per component, from
-// phi's exponent to 2^-38, which mostly needs the high word only.
-//
-// Error feedback: each new component is formed at 2^-38 and split into the
-// Q2.30 word and an 8-bit residual that the next step starts from. Without
-// it, the rounding to 2^-30 repeats itself whenever the motion does (a
-// constant spin revisits the same attitudes every two turns) and adds up
-// coherently: 1.1e-5 rad after 1000 turns, against 6.3e-7 with it.
-//
-// Renormalisation every 16 steps (kRenormInterval) and after every table
-// step: q <- q - q (|q|^2 - 1)/2, one Newton step on 1/|q| from 1, at the
-// same 2^-38 resolution. The exact step preserves |q|; what moves |q|^2 per
-// step is a's error, a pure scaling (series < 2^-35.4, plus d0's rounding in
-// the units of v, < 2^-35 for theta in [1/8, 1/4], < 2^-36 below), and four
-// roundings of 2^-39. So between two runs |q|^2 drifts by < 16 * 2^-33 =
-// 2^-29 (1 LSB of 2^-30) in the worst case (theta near 1/4 every sample)
-// and by ~2^-33 at gyro rates (a's error is then the 2^-39 rounding);
-// |q|^2 stays within a few LSB of 1 indefinitely.
-//
-// Rounding: every product is rounded to nearest; nothing truncates. Inside
-// the step, ties go up (floor(x + 1/2), detail::round_up_shift): a tie is
-// rare (one in 2^shift) and moves a value by half a unit at or below 2^-38,
-// and skipping the sign test of ties-away-from-zero is worth it on the
-// per-sample path. No operation can overflow: the bound of every
-// intermediate is stated where it is formed.
+// The derivation (series and their cut, the product count per sample and
+// which products need 64 bits, the error-feedback and renormalisation
+// bounds, the rounding policy) is in docs/fixed_point.md, "The step in
+// detail".
 #pragma once
 
 #include "sora/detail/require_cxx17.hpp"  // first: a clear error below C++17
@@ -76,137 +31,34 @@
 #include <cstdint>
 
 #include "sora/conventions.hpp"
+#include "sora/detail/compiler.hpp"
 #include "sora/fixed/fixed_math.hpp"
 #include "sora/fixed/fixed_scale.hpp"
+#include "sora/fixed/int_bits.hpp"
 #include "sora/fixed/mul_wide.hpp"
 #include "sora/fixed/q.hpp"
+#include "sora/fixed/rounding.hpp"
 #include "sora/fixed/trig.hpp"
 #include "sora/integrator.hpp"
+#include "sora/integrator_contract.hpp"
 #include "sora/quat.hpp"
 #include "sora/status.hpp"
 #include "sora/vec3.hpp"
 
 namespace sora {
 
-namespace detail {
-
-// floor(v / 2^s + 1/2) for 0 < s < 32 when the result fits int32, from the
-// two 32-bit words of v + 2^(s-1): ties up, like round_up_shift.
-constexpr std::int32_t round_up_shift_to_i32(std::int64_t v, int s) {
-  const auto u = static_cast<std::uint64_t>(v + std::int64_t{std::int32_t{1} << (s - 1)});
-  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
-  return static_cast<std::int32_t>((lo >> s) | (hi << (32 - s)));
-}
-
-// The same for 0 < s <= 32: the low word is shifted in two steps, so s = 32
-// needs no branch (and no 64-bit variable shift).
-constexpr std::int32_t round_up_shift_to_i32_le32(std::int64_t v, int s) {
-  const auto u = static_cast<std::uint64_t>(v + (std::int64_t{1} << (s - 1)));
-  const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
-  return static_cast<std::int32_t>(((lo >> 1) >> (s - 1)) | (hi << (32 - s)));
-}
-
-// a + b saturated to the int32 range.
-constexpr std::int32_t add_saturate(std::int32_t a, std::int32_t b) {
-#if defined(__GNUC__)
-  std::int32_t sum = 0;
-  if (__builtin_add_overflow(a, b, &sum)) return b < 0 ? INT32_MIN : INT32_MAX;
-  return sum;
-#else
-  return saturate<std::int32_t>(std::int64_t{a} + b);
-#endif
-}
-
-/// |v| as unsigned, defined for every v.
-constexpr std::uint32_t abs_u32(std::int32_t v) {
-  return v < 0 ? 0u - static_cast<std::uint32_t>(v) : static_cast<std::uint32_t>(v);
-}
-
-/// max(|v_0|, |v_1|, |v_2|) of a 64-bit triple, defined for every value.
-constexpr std::uint64_t max_abs3(const std::int64_t (&v)[3]) {
-  std::uint64_t m = abs_u64(v[0]);
-  if (abs_u64(v[1]) > m) m = abs_u64(v[1]);
-  if (abs_u64(v[2]) > m) m = abs_u64(v[2]);
-  return m;
-}
-
-constexpr std::uint64_t round_shift_unsigned(std::uint64_t v, int s) {
-  if (s >= 64) return 0;
-  if (s == 0) return v;
-  return (v >> s) + ((v >> (s - 1)) & 1u);
-}
-
-// floor(n / d) for d > 0 and n < d 2^32 (so the quotient fits 32 bits):
-// shift-subtract in 32-bit words, one quotient bit per step. Off the
-// per-sample path (the table step and exact normalisation); it replaces
-// libgcc's 64-bit division, which on Cortex-M0 adds ~470 bytes of flash.
-constexpr std::uint32_t div_u64_u32(std::uint64_t n, std::uint32_t d) {
-  auto rem = static_cast<std::uint32_t>(n >> 32);  // < d
-  auto quo = static_cast<std::uint32_t>(n);
-  for (int i = 0; i < 32; ++i) {
-    // (rem:quo) << 1; the bit shifted out of rem makes the remainder >= 2^32 > d.
-    const bool carry = (rem >> 31) != 0;
-    rem = (rem << 1) | (quo >> 31);
-    quo <<= 1;
-    if (carry || rem >= d) {
-      rem -= d;  // wraps back into [0, d) when carry is set
-      quo |= 1u;
-    }
-  }
-  return quo;
-}
-
-// num / d rounded to nearest (ties away from zero), for 0 < d < 2^32 and
-// |num| + d/2 < d 2^32 (the rounded quotient fits 32 bits): exactly
-// floor((|num| + floor(d/2)) / d) with its sign.
-constexpr std::int64_t round_div(std::int64_t num, std::uint32_t d) {
-  const std::int64_t mag = div_u64_u32(abs_u64(num) + d / 2, d);
-  return num < 0 ? -mag : mag;
-}
-
-// Number of significant bits of v > 0 (1..64). With GCC/Clang on cores
-// with a CLZ instruction this is one CLZ; Cortex-M0 has none (libgcc's
-// __clzsi2 costs ~80 instructions there), so it is a binary search. Both
-// are constexpr.
-#if defined(__GNUC__) && !defined(__ARM_ARCH_6M__)
-constexpr int bit_length(std::uint64_t v) { return 64 - __builtin_clzll(v); }
-constexpr int bit_length32(std::uint32_t v) { return 32 - __builtin_clz(v); }
-#else
-constexpr int bit_length32(std::uint32_t v) {
-  int n = 1;
-  if (v >> 16) { v >>= 16; n += 16; }
-  if (v >> 8) { v >>= 8; n += 8; }
-  if (v >> 4) { v >>= 4; n += 4; }
-  if (v >> 2) { v >>= 2; n += 2; }
-  if (v >> 1) n += 1;
-  return n;
-}
-constexpr int bit_length(std::uint64_t v) {
-  const auto hi = static_cast<std::uint32_t>(v >> 32);
-  return hi != 0 ? 32 + bit_length32(hi) : bit_length32(static_cast<std::uint32_t>(v));
-}
-#endif
-
-// floor(v / 2^s + 1/2), 0 <= s < 63 and |v| + 2^(s-1) < 2^63: round to
-// nearest with ties up. Used inside the integrator's step, where a tie
-// (probability 2^-s per rounding) moves a value by half a unit far below
-// the 2^-38 state resolution either way; it saves the sign test of
-// round_shift (ties away from zero), which matters on the per-sample path.
-constexpr std::int64_t round_up_shift(std::int64_t v, int s) {
-  if (s == 0) return v;
-  return floor_shift<std::int64_t>(v + (std::int64_t{1} << (s - 1)), s);
-}
-
-}  // namespace detail
-
 class SoraIntegratorFixed {
  public:
+  // The members below are the integrator contract (sora/integrator_contract.hpp,
+  // which states units and every status once); comments here add what is
+  // particular to this integrator.
   using Scalar = Q2_30;
+  using Dt = FixedScale;
 
   /// Largest per-sample angle accepted (rad), as in the float integrator.
-  static constexpr double max_step_angle_rad = 1024.0 * 3.14159265358979323846;
-  /// Per-sample angle (rad) up to which the series path is used.
-  static constexpr double series_limit_rad = 0.25;
+  static constexpr double max_step_angle_rad = sora::max_step_angle_rad;
+  /// |phi|^2 (rad^2) up to which the series path is used: theta <= 1/4 rad.
+  static constexpr double series_limit_sq_rad2 = 0.0625;
 
   /// Starts at the identity attitude, with no raw scale.
   constexpr SoraIntegratorFixed() = default;
@@ -241,11 +93,12 @@ class SoraIntegratorFixed {
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     return FixedScale::from_double(rad_per_lsb);
   }
+  /// k given exactly: it is the RawScale already.
+  static constexpr RawScale make_raw_scale(FixedScale k) { return k; }
 
   /// Current attitude, body -> reference, |q|^2 within a few LSB of 1.
   constexpr const Quat<Q2_30>& orientation() const { return q_; }
 
-  /// The attitude converted to float or double (exact for double).
   /// The attitude converted to float or double, with the sub-LSB residual
   /// the integrator carries (see the file comment); exact for double.
   template <typename T>
@@ -261,12 +114,13 @@ class SoraIntegratorFixed {
   /// Sets the fast path's scale k = (rad/s per LSB) * dt in rad per LSB
   /// (build it with FixedScale::from_double(k), ideally constexpr). Returns
   /// ok, or invalid_argument for an invalid scale (the old one is kept).
-  [[nodiscard]] constexpr Status set_raw_scale(FixedScale rad_per_lsb) {
+  [[nodiscard]] constexpr Status set_raw_scale(const FixedScale& rad_per_lsb) {
     if (!rad_per_lsb.valid()) return Status::invalid_argument;
     k_mantissa_ = rad_per_lsb.mantissa;
     k_shift_ = static_cast<std::int16_t>(rad_per_lsb.shift);  // [-31, 192]
     return Status::ok;
   }
+  /// The scale in use (invalid, mantissa 0, until one is set).
   constexpr FixedScale raw_scale() const { return {k_mantissa_, k_shift_}; }
 
   /// Fast path: one raw 16-bit body-frame gyro sample, phi = k * raw exactly
@@ -338,8 +192,7 @@ class SoraIntegratorFixed {
 
   constexpr Status step_raw(const Vec3<std::int16_t>& raw, Frame frame) {
     if (k_mantissa_ == 0) return Status::failed_precondition;
-    const Status s = apply_raw(raw, frame);
-    if (s != Status::ok) return s;
+    SORA_TRY(apply_raw(raw, frame));
     if (is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z)) {
       ++clipped_samples_;
       return Status::data_loss;
@@ -379,16 +232,16 @@ class SoraIntegratorFixed {
     if ((rounded_hi >> (down - 1)) != 0) ++down;
     const auto km = static_cast<std::int32_t>(k_mantissa_);
     const std::int32_t scale = std::int32_t{1} << up;  // raw 2^up < 2^16
-    const std::int32_t m[3] = {detail::round_up_shift_to_i32(detail::mul_wide(rx * scale, km), down),
-                               detail::round_up_shift_to_i32(detail::mul_wide(ry * scale, km), down),
-                               detail::round_up_shift_to_i32(detail::mul_wide(rz * scale, km), down)};
+    const std::int32_t m[3] = {detail::shift_right_half_up_64to32(detail::mul_wide(rx * scale, km), down),
+                               detail::shift_right_half_up_64to32(detail::mul_wide(ry * scale, km), down),
+                               detail::shift_right_half_up_64to32(detail::mul_wide(rz * scale, km), down)};
     return apply_mantissas(m, k_shift_ + up - down, frame);
 #endif
   }
 
   // phi_i = p_i * 2^-p_shift exactly, |p_i| < 2^62. Normalises phi to
   // mantissas m_i with a common exponent e, phi_i = m_i 2^-e, rounded to
-  // nearest (ties up, see round_up_shift) with max |m_i| in [2^30, 2^31):
+  // nearest (ties up, see shift_right_half_up_64) with max |m_i| in [2^30, 2^31):
   // 31 significant bits at any rate.
   // The rule depends on phi alone, so every entry (raw, rate, rotation
   // vector) that gives the same phi takes the same step.
@@ -410,7 +263,7 @@ class SoraIntegratorFixed {
       up = 31 - bits;
     }
     auto mantissa = [&](std::int64_t v) {
-      return down > 0 ? detail::round_up_shift_to_i32_le32(v, down)
+      return down > 0 ? detail::shift_right_half_up_64to32_le32(v, down)
                       : static_cast<std::int32_t>(v) * (std::int32_t{1} << up);  // exact, < 2^31
     };
     const std::int32_t m[3] = {mantissa(p[0]), mantissa(p[1]), mantissa(p[2])};
@@ -431,8 +284,7 @@ class SoraIntegratorFixed {
     if (series) {
       series_step(m, e, s_sum, frame);
     } else {
-      const Status st = general_step(m, e, s_sum, frame);
-      if (st != Status::ok) return st;
+      SORA_TRY(general_step(m, e, s_sum, frame));
       renorm_countdown_ = 0;  // a large step: renormalise now
     }
     if (renorm_countdown_ == 0) {
@@ -493,13 +345,13 @@ class SoraIntegratorFixed {
 #ifdef SORA_OPAQUE_I32
     // GCC 12 knows ui >= 0 and then forms m ui as UMULL plus a sign
     // correction (3 instructions); hiding that makes each one SMULL.
-    if (!__builtin_is_constant_evaluated()) ui = detail::opaque_i32(ui);
+    if (!detail::is_constant_evaluated()) ui = detail::opaque_i32(ui);
 #endif
     using detail::mul_wide;
-    using detail::round_up_shift;
-    const auto v0 = static_cast<std::int32_t>(m[0] - round_up_shift(mul_wide(m[0], ui), 36));
-    const auto v1 = static_cast<std::int32_t>(m[1] - round_up_shift(mul_wide(m[1], ui), 36));
-    const auto v2 = static_cast<std::int32_t>(m[2] - round_up_shift(mul_wide(m[2], ui), 36));
+    using detail::shift_right_half_up_64;
+    const auto v0 = static_cast<std::int32_t>(m[0] - shift_right_half_up_64(mul_wide(m[0], ui), 36));
+    const auto v1 = static_cast<std::int32_t>(m[1] - shift_right_half_up_64(mul_wide(m[1], ui), 36));
+    const auto v2 = static_cast<std::int32_t>(m[2] - shift_right_half_up_64(mul_wide(m[2], ui), 36));
     // q <- q + q (x) (-a, v), at 2^-(e+1): shift e + 1 - 8 to 2^-38.
     add_increment(d0, v0, v1, v2, e - 7, frame);
   }
@@ -528,21 +380,17 @@ class SoraIntegratorFixed {
 
   // Large steps, theta > 1/4: isqrt, the sine table and one division per
   // axis. Kept out of line so the per-sample path stays small.
-#if defined(__GNUC__)
-  __attribute__((noinline))
-#endif
-  constexpr Status general_step(const std::int32_t (&m)[3], int e, std::uint64_t s_sum, Frame frame) {
+  SORA_DETAIL_NOINLINE constexpr Status general_step(const std::int32_t (&m)[3], int e, std::uint64_t s_sum, Frame frame) {
     // theta = theta_m 2^-e, theta_m in [2^30, 2^31.8).
     const std::uint64_t theta_m = isqrt64_rounded(s_sum);
     // theta <= max_step  <=>  theta_m 2^(40 - e) <= max_step 2^40 (e >= 18).
-    constexpr auto max_theta_2p40 = static_cast<std::uint64_t>(1024.0 * 3.14159265358979323846 *
-                                                               1099511627776.0);
+    constexpr auto max_theta_2p40 = static_cast<std::uint64_t>(max_step_angle_rad * 1099511627776.0);
     if (e < 40 && (theta_m << (40 - e)) > max_theta_2p40) return Status::out_of_range;
     // Binary angle of theta/2 (full turn 2^32): theta/(4 pi) 2^32 =
     // theta_m (2^32/pi) 2^-(e + 2); the product is below 2^31.8 * 2^30.4.
     constexpr std::uint32_t inv_pi_q32 = 1367130551u;  // round(2^32 / pi)
     const auto half_angle_bam = static_cast<std::uint32_t>(
-        detail::round_shift_unsigned(detail::mul_wide_u(static_cast<std::uint32_t>(theta_m), inv_pi_q32), e + 2) &
+        detail::shift_right_half_away_u64(detail::mul_wide_u(static_cast<std::uint32_t>(theta_m), inv_pi_q32), e + 2) &
         0xFFFFFFFFu);
     const SinCosQ31 sc = sincos_bam32(half_angle_bam);
     // The increment q (x) (cos - 1, v) in Q2.30 (|(cos - 1, v)| <= 2,
@@ -556,11 +404,11 @@ class SoraIntegratorFixed {
     const auto tm = static_cast<std::uint32_t>(theta_m);
     auto v = [s, tm](std::int32_t mi) {
       const std::int64_t num = detail::mul_wide(s, mi);
-      const std::uint32_t q2 = detail::div_u64_u32(detail::abs_u64(num) + tm, tm) >> 1;
+      const std::uint32_t q2 = detail::div_floor_u64_u32(detail::abs_u64(num) + tm, tm) >> 1;
       return num < 0 ? -static_cast<std::int32_t>(q2) : static_cast<std::int32_t>(q2);
     };
     const std::int32_t d0 = static_cast<std::int32_t>(
-        detail::round_shift<std::int64_t>(std::int64_t{sc.cos.raw()} - (std::int64_t{1} << 31), 1));
+        detail::shift_right_half_away<std::int64_t>(std::int64_t{sc.cos.raw()} - (std::int64_t{1} << 31), 1));
     add_increment(d0, v(m[0]), v(m[1]), v(m[2]), 22, frame);
     return Status::ok;
   }
@@ -582,14 +430,14 @@ class SoraIntegratorFixed {
       // so U fits 32 bits: the usual case (theta below ~2^-7 rad).
       // A shift past 31 gives floor(hi / 2^31) = -1 or 0 for |hi| < 2^30, as
       // any larger one would: clamping it keeps one shift and no branch.
-      const auto hi = static_cast<std::int32_t>(detail::floor_shift<std::int64_t>(b, 32));
-      const std::int32_t t = detail::floor_shift<std::int32_t>(hi, shift - 33 < 31 ? shift - 33 : 31);
+      const auto hi = static_cast<std::int32_t>(detail::shift_right_floor<std::int64_t>(b, 32));
+      const std::int32_t t = detail::shift_right_floor<std::int32_t>(hi, shift - 33 < 31 ? shift - 33 : 31);
       const std::int32_t u = t + 2 * residual + 257;
-      dw = detail::floor_shift<std::int32_t>(u, 9);
+      dw = detail::shift_right_floor<std::int32_t>(u, 9);
       u_low = static_cast<std::uint32_t>(u);
     } else {
-      const std::int64_t u = detail::floor_shift<std::int64_t>(b, shift - 1) + 2 * residual + 257;
-      dw = static_cast<std::int32_t>(detail::floor_shift<std::int64_t>(u, 9));
+      const std::int64_t u = detail::shift_right_floor<std::int64_t>(b, shift - 1) + 2 * residual + 257;
+      dw = static_cast<std::int32_t>(detail::shift_right_floor<std::int64_t>(u, 9));
       u_low = static_cast<std::uint32_t>(u);
     }
     residual = static_cast<std::int8_t>(static_cast<std::int32_t>((u_low >> 1) & 0xFFu) - 128);
@@ -611,7 +459,7 @@ class SoraIntegratorFixed {
     // eps = |q|^2 - 1 at 2^-40; clamp sq first so sq 2^8 cannot overflow.
     constexpr std::int64_t limit = std::int64_t{1} << 50;
     const std::int64_t sq_c = sq > limit ? limit : (sq < -limit ? -limit : sq);
-    const std::int64_t eps = detail::round_shift<std::int64_t>(sq_c * kResidualOne + 2 * qr, 28);
+    const std::int64_t eps = detail::shift_right_half_away<std::int64_t>(sq_c * kResidualOne + 2 * qr, 28);
     if (eps > (std::int64_t{1} << 28) || eps < -(std::int64_t{1} << 28)) {
       normalise_exactly();  // |q|^2 off by > 2^-12: never after a valid step
       return;
@@ -630,7 +478,7 @@ class SoraIntegratorFixed {
     bool large = false;
     for (std::int32_t v : c) large = large || v >= (std::int32_t{1} << 30) || v <= -(std::int32_t{1} << 30);
     if (large) {
-      for (std::int32_t& v : c) v = detail::floor_shift<std::int32_t>(v, 1);
+      for (std::int32_t& v : c) v = detail::shift_right_floor<std::int32_t>(v, 1);
     }
     // Small inputs: doubled (exact) until the largest |c_j| is in [2^29,
     // 2^30], so r below has 30 or more significant bits and its rounding
@@ -655,7 +503,7 @@ class SoraIntegratorFixed {
     const auto r = static_cast<std::uint32_t>(isqrt64_rounded(n2));
     auto scaled = [r](std::int32_t cj) {
       const std::int64_t num = std::int64_t{cj} * (std::int64_t{1} << 30);  // |num| <= 2^60
-      return Q2_30::from_raw(detail::saturate<std::int32_t>(detail::round_div(num, r)));
+      return Q2_30::from_raw(detail::saturate<std::int32_t>(detail::div_half_away_64_u32(num, r)));
     };
     q_ = {scaled(c[0]), scaled(c[1]), scaled(c[2]), scaled(c[3])};
   }

@@ -10,7 +10,8 @@
 
 #include <cstdint>
 
-#include "sora/fixed/q.hpp"
+#include "sora/detail/compiler.hpp"
+#include "sora/fixed/rounding.hpp"
 
 namespace sora {
 namespace detail {
@@ -29,19 +30,11 @@ inline constexpr bool kMulHalves = true;
 inline constexpr bool kMulHalves = false;
 #endif
 
-// On ARMv6-M the halves product is kept out of line: inlined 20-odd times
-// it exhausts the eight low registers and spills more than the call costs.
-#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
-#define SORA_MUL_HALVES_ATTR __attribute__((noinline))
-#else
-#define SORA_MUL_HALVES_ATTR
-#endif
-
-SORA_MUL_HALVES_ATTR constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) {
+SORA_DETAIL_MUL_HALVES_ATTR constexpr std::int64_t mul_wide_halves(std::int32_t a, std::int32_t b) {
   const std::uint32_t al = static_cast<std::uint32_t>(a) & 0xFFFFu;
   const std::uint32_t bl = static_cast<std::uint32_t>(b) & 0xFFFFu;
-  const std::int32_t ah = floor_shift<std::int32_t>(a, 16);
-  const std::int32_t bh = floor_shift<std::int32_t>(b, 16);
+  const std::int32_t ah = shift_right_floor<std::int32_t>(a, 16);
+  const std::int32_t bh = shift_right_floor<std::int32_t>(b, 16);
   // hi:lo = ah bh 2^32 + al bl, then each cross term t = ah bl, al bh
   // (|t| < 2^31) added as t 2^16 with the carry out of the low word.
   std::uint32_t lo = al * bl;
@@ -51,13 +44,13 @@ SORA_MUL_HALVES_ATTR constexpr std::int64_t mul_wide_halves(std::int32_t a, std:
     const std::uint32_t add = static_cast<std::uint32_t>(t) << 16;
     const std::uint32_t sum = lo + add;
     // |hi| stays below 2^31: the exact product is below 2^62.
-    hi += floor_shift<std::int32_t>(t, 16) + (sum < lo ? 1 : 0);
+    hi += shift_right_floor<std::int32_t>(t, 16) + (sum < lo ? 1 : 0);
     lo = sum;
   }
   return static_cast<std::int64_t>((std::uint64_t{static_cast<std::uint32_t>(hi)} << 32) | lo);
 }
 
-SORA_MUL_HALVES_ATTR constexpr std::uint64_t mul_wide_halves_u(std::uint32_t a, std::uint32_t b) {
+SORA_DETAIL_MUL_HALVES_ATTR constexpr std::uint64_t mul_wide_halves_u(std::uint32_t a, std::uint32_t b) {
   const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
   // As above, unsigned: the cross terms are below 2^32.
   std::uint32_t lo = al * bl;
@@ -78,8 +71,7 @@ SORA_MUL_HALVES_ATTR constexpr std::uint64_t mul_wide_halves_u(std::uint32_t a, 
 //   lo += t << 16, hi += (t >> 16) + carry.
 // Used outside constant evaluation only; the tests check the C form above
 // on the host and the target tests check these results against the host's.
-#if defined(__ARM_ARCH_6M__) && defined(__GNUC__) && !defined(SORA_MUL_HALVES)
-#define SORA_THUMB1_MUL 1
+#ifdef SORA_THUMB1_MUL
 inline std::int64_t mul_wide_thumb1(std::int32_t a, std::int32_t b) {
   std::int32_t ah = 0, bh = 0;
   std::uint32_t lo = 0;
@@ -140,7 +132,7 @@ inline std::uint64_t mul_wide_u_thumb1(std::uint32_t a, std::uint32_t b) {
 constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) {
   if constexpr (kMulHalves) {
 #ifdef SORA_THUMB1_MUL
-    if (!__builtin_is_constant_evaluated()) return mul_wide_thumb1(a, b);
+    if (!is_constant_evaluated()) return mul_wide_thumb1(a, b);
 #endif
     return mul_wide_halves(a, b);
   } else {
@@ -151,7 +143,7 @@ constexpr std::int64_t mul_wide(std::int32_t a, std::int32_t b) {
 constexpr std::uint64_t mul_wide_u(std::uint32_t a, std::uint32_t b) {
   if constexpr (kMulHalves) {
 #ifdef SORA_THUMB1_MUL
-    if (!__builtin_is_constant_evaluated()) return mul_wide_u_thumb1(a, b);
+    if (!is_constant_evaluated()) return mul_wide_u_thumb1(a, b);
 #endif
     return mul_wide_halves_u(a, b);
   } else {
@@ -167,8 +159,7 @@ constexpr std::uint32_t mul_hi_round(std::uint32_t a, std::uint32_t b) {
 // v, with everything the compiler knew about its value forgotten (no code):
 // keeps GCC on Thumb-2 from turning a product with a known non-negative
 // operand into UMULL plus a sign correction instead of one SMULL.
-#if defined(__GNUC__) && defined(__thumb2__)
-#define SORA_OPAQUE_I32 1
+#ifdef SORA_OPAQUE_I32
 inline std::int32_t opaque_i32(std::int32_t v) {
   __asm__("" : "+r"(v));
   return v;

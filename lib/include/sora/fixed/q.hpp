@@ -14,7 +14,7 @@
 //     rail. Nothing wraps, nothing traps, and no operation has undefined
 //     behaviour for any input (UBSan-clean): sums and products are formed in
 //     the wide type where they are exact, and every shift of a possibly
-//     negative value goes through detail::floor_shift, which is defined
+//     negative value goes through detail::shift_right_floor, which is defined
 //     without relying on the implementation-defined >> of negative numbers.
 //     Left shifts are only ever applied to non-negative values; scaling a
 //     possibly negative value up is written as a multiplication.
@@ -33,6 +33,9 @@
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+
+#include "sora/fixed/int_bits.hpp"
+#include "sora/fixed/rounding.hpp"
 
 namespace sora {
 
@@ -56,40 +59,6 @@ template <typename A, typename B>
 using QProductWide =
     std::conditional_t<std::is_same_v<A, std::int16_t> && std::is_same_v<B, std::int16_t>,
                        std::int32_t, std::int64_t>;
-
-/// floor(v / 2^s) for any v and 0 <= s < bits(W). For v < 0 it uses
-/// ~v = -1 - v >= 0 and floor(v / 2^s) = -1 - floor(~v / 2^s), so only
-/// non-negative values are ever shifted (no implementation-defined behaviour;
-/// GCC and Clang compile it to one arithmetic shift).
-template <typename W>
-constexpr W floor_shift(W v, int s) {
-  return v >= 0 ? static_cast<W>(v >> s) : static_cast<W>(-1 - ((-1 - v) >> s));
-}
-
-/// v / 2^s rounded to nearest, ties away from zero, for 0 <= s < bits(W).
-/// Precondition: |v| + 2^(s-1) is representable in W (the callers below
-/// leave at least one bit of headroom; see the static_asserts in Q).
-template <typename W>
-constexpr W round_shift(W v, int s) {
-  if (s == 0) return v;
-  const W half = static_cast<W>(W(1) << (s - 1));
-  // v >= 0: floor((v + half) / 2^s). v < 0: floor((v + half - 1) / 2^s),
-  // which moves exact ties (v = -(2k+1) * half) down, i.e. away from zero.
-  return v >= 0 ? static_cast<W>((v + half) >> s) : floor_shift(static_cast<W>(v + (half - 1)), s);
-}
-
-/// |v| as unsigned, defined for every v (INT64_MIN gives 2^63).
-constexpr std::uint64_t abs_u64(std::int64_t v) {
-  return v < 0 ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
-}
-
-/// v clamped to the range of S.
-template <typename S, typename W>
-constexpr S saturate(W v) {
-  if (v > static_cast<W>(std::numeric_limits<S>::max())) return std::numeric_limits<S>::max();
-  if (v < static_cast<W>(std::numeric_limits<S>::min())) return std::numeric_limits<S>::min();
-  return static_cast<S>(v);
-}
 
 }  // namespace detail
 
@@ -155,7 +124,7 @@ class Q {
   /// The nearest integer, ties away from zero (Q16_16 2.5 -> 3, -2.5 -> -3).
   /// Always fits: |result| <= 2^(int_bits-1).
   constexpr std::int32_t to_int() const {
-    return static_cast<std::int32_t>(detail::round_shift<wide_type>(raw_, FracBits));
+    return static_cast<std::int32_t>(detail::shift_right_half_away<wide_type>(raw_, FracBits));
   }
 
   /// Saturating sum and difference (exact unless a rail is hit).
@@ -173,7 +142,7 @@ class Q {
   /// that saturates in Q1_31 / Q1_15 is min() * min() (= +1) -> max().
   friend constexpr Q operator*(Q a, Q b) {
     const wide_type p = static_cast<wide_type>(wide_type(a.raw_) * wide_type(b.raw_));
-    return from_raw(detail::saturate<Storage>(detail::round_shift<wide_type>(p, FracBits)));
+    return from_raw(detail::saturate<Storage>(detail::shift_right_half_away<wide_type>(p, FracBits)));
   }
 
   constexpr Q& operator+=(Q b) { return *this = *this + b; }
@@ -264,7 +233,7 @@ constexpr R mul(Q<SA, FA> a, Q<SB, FB> b) {
   using W = detail::QProductWide<SA, SB>;
   const W p = static_cast<W>(W(a.raw()) * W(b.raw()));
   return R::from_raw(detail::saturate<typename R::storage_type>(
-      detail::round_shift<W>(p, FA + FB - R::frac_bits)));
+      detail::shift_right_half_away<W>(p, FA + FB - R::frac_bits)));
 }
 
 /// x converted to the format R: rounded to nearest (ties away from zero) when
@@ -277,7 +246,7 @@ constexpr R q_cast(Q<S, F> x) {
   constexpr int shift = F - R::frac_bits;
   if constexpr (shift >= 0) {
     return R::from_raw(
-        detail::saturate<typename R::storage_type>(detail::round_shift<W>(W(x.raw()), shift)));
+        detail::saturate<typename R::storage_type>(detail::shift_right_half_away<W>(W(x.raw()), shift)));
   } else {
     // |raw| <= 2^31 and -shift <= 31: the product fits int64 (and int32 for
     // 16-bit to 16-bit, where |raw| <= 2^15 and -shift <= 15).

@@ -97,12 +97,12 @@ constexpr Scaled<N> prescale(const std::int64_t (&v)[N], std::uint64_t max_mag =
     ++s;
     m = 0;
     for (std::int64_t x : v) {
-      const std::uint64_t a = abs_u64(round_shift<std::int64_t>(x, s));
+      const std::uint64_t a = abs_u64(shift_right_half_away<std::int64_t>(x, s));
       m = a > m ? a : m;
     }
   }
   if (s > 0) {
-    for (std::size_t i = 0; i < N; ++i) out.c[i] = round_shift<std::int64_t>(v[i], s);
+    for (std::size_t i = 0; i < N; ++i) out.c[i] = shift_right_half_away<std::int64_t>(v[i], s);
     out.shift = -s;
     return out;
   }
@@ -146,9 +146,9 @@ constexpr std::uint32_t atan2_bam32_wide(std::int64_t y, std::int64_t x) {
   // m < 2^(msb + 1); after a shift by msb - 30 both are <= 2^31 - 1 rounded,
   // i.e. <= 2^31: one more bit when rounding reached 2^31.
   int r = msb_index64(m) - 30;
-  if (round_shift<std::int64_t>(static_cast<std::int64_t>(m), r) > 0x7FFFFFFF) ++r;
-  return atan2_bam32(static_cast<std::int32_t>(round_shift<std::int64_t>(y, r)),
-                     static_cast<std::int32_t>(round_shift<std::int64_t>(x, r)));
+  if (shift_right_half_away<std::int64_t>(static_cast<std::int64_t>(m), r) > 0x7FFFFFFF) ++r;
+  return atan2_bam32(static_cast<std::int32_t>(shift_right_half_away<std::int64_t>(y, r)),
+                     static_cast<std::int32_t>(shift_right_half_away<std::int64_t>(x, r)));
 }
 
 /// u as a two's-complement int32 (u >= 2^31 -> u - 2^32) without the
@@ -231,7 +231,7 @@ constexpr SinCos64 sincos_bam32_fine(std::uint32_t a, std::int32_t frac) {
   // v delta in Q1.31 = v frac pi / 2^47 = ((v frac) / 2^16) (pi 2^29) / 2^60;
   // |v frac| <= 2^47, so the first factor is <= 2^31 and the product < 2^62.
   auto turn = [frac](std::int64_t v) {
-    return round_shift<std::int64_t>(round_shift<std::int64_t>(v * frac, 16) * kPiQ29, 60);
+    return shift_right_half_away<std::int64_t>(shift_right_half_away<std::int64_t>(v * frac, 16) * kPiQ29, 60);
   };
   auto clamp = [](std::int64_t v) {
     constexpr std::int64_t one = std::int64_t{1} << 31;
@@ -342,7 +342,7 @@ constexpr Quat<Q2_30> quat_from_rotation_vector(const Vec3<Q4_28>& phi_rad) {
   // q_i = sin * c_i / |c|, Q1.31 -> Q2.30: / (2|c|), |c| to nearest (a
   // relative error below 2^-32, < 0.25 LSB). |sin * c_i| <= 2^31 (2^32 - 1) < 2^63.
   Quat<Q2_30> out;
-  out.w = detail::q2_30_raw(detail::round_shift<std::int64_t>(sc.cos, 1));
+  out.w = detail::q2_30_raw(detail::shift_right_half_away<std::int64_t>(sc.cos, 1));
   out.x = detail::q2_30_raw(detail::div_round(sc.sin * p.c[0], 2 * r_nearest));
   out.y = detail::q2_30_raw(detail::div_round(sc.sin * p.c[1], 2 * r_nearest));
   out.z = detail::q2_30_raw(detail::div_round(sc.sin * p.c[2], 2 * r_nearest));
@@ -455,7 +455,7 @@ constexpr Quat<Q2_30> quat_from_matrix(const Mat3<Q2_30>& r) {
     for (std::int64_t& v : q) v = -v;
   }
   const detail::UnitQ31 u = detail::unit_q31(q);
-  auto c = [](std::int64_t v) { return detail::q2_30_raw(detail::round_shift<std::int64_t>(v, 1)); };
+  auto c = [](std::int64_t v) { return detail::q2_30_raw(detail::shift_right_half_away<std::int64_t>(v, 1)); };
   return {c(u.w), c(u.x), c(u.y), c(u.z)};
 }
 

@@ -6,10 +6,11 @@
 //
 // Works with any driver exposing read_available(Span<GyroSample>,
 // ReadResult&), scale() and configured() (all five in sora/port/drivers),
-// and any integrator exposing set_raw_scale(k) and update_raw(Vec3<int16_t>)
-// (sora::SoraIntegrator<float/double>, sora::SoraIntegratorFixed): the
-// per-sample path is the integrators' raw fast path, integer calibration,
-// no float conversion of counts in the pipeline.
+// and any integrator meeting the integrator contract
+// (sora/integrator_contract.hpp: SoraIntegrator<float/double>,
+// SoraIntegratorFixed and the coning integrators; checked at compile time):
+// the per-sample path is the integrators' raw fast path, integer
+// calibration, no float conversion of counts in the pipeline.
 //
 // No double arithmetic for the fixed and float integrators (issue 13): the
 // scale k = (rad/s per LSB) * dt and the bias are formed in integers from the
@@ -20,10 +21,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <type_traits>
 
 #include "sora/fixed/fixed_scale.hpp"
+#include "sora/integrator_contract.hpp"
 #include "sora/port/calibration.hpp"
 #include "sora/port/gyro.hpp"
 #include "sora/port/int_scale.hpp"
@@ -33,43 +34,6 @@
 
 namespace sora::port {
 namespace detail {
-
-/// How the pipeline hands k to an integrator, by its RawScale type.
-enum class ScaleForm { fixed, split_float, other };
-template <typename Integrator>
-constexpr ScaleForm scale_form() {
-  using R = typename Integrator::RawScale;
-  if constexpr (std::is_same_v<R, FixedScale>) {
-    return ScaleForm::fixed;
-  } else if constexpr (std::is_same_v<decltype(R::hi), float>) {
-    return ScaleForm::split_float;
-  } else {
-    return ScaleForm::other;
-  }
-}
-
-/// 2^e as a float for e in [-126, 127] (built from its bits, no arithmetic).
-constexpr float pow2f(int e) {
-  return __builtin_bit_cast(float, static_cast<std::uint32_t>(e + 127) << 23);
-}
-
-/// k = m 2^-s (a FixedScale) as the float integrator's RawScale {hi, lo}
-/// with hi + lo == k exactly: hi takes the top `hi_bits` bits of the
-/// mantissa (so hi * counts stays exact, the integrator's contract) and lo
-/// the remaining 31 - hi_bits (< 2^24: exact in a float). Float and integer
-/// operations only. {0, 0} (which the integrator refuses) for an invalid k
-/// or one whose powers of two leave the normal float range.
-template <typename RawScale>
-constexpr RawScale split_float(FixedScale k, int hi_bits) {
-  const int lo_bits = 31 - hi_bits;
-  if (!k.valid() || k.shift - lo_bits > 126 || k.shift - lo_bits < -127 || k.shift > 126) {
-    return {0.0f, 0.0f};
-  }
-  const std::uint32_t hi_m = k.mantissa >> lo_bits;
-  const std::uint32_t lo_m = k.mantissa & ((std::uint32_t{1} << lo_bits) - 1u);
-  return {static_cast<float>(hi_m) * pow2f(lo_bits - k.shift),
-          static_cast<float>(lo_m) * pow2f(-k.shift)};
-}
 
 constexpr bool is_clipped(const Vec3<std::int16_t>& v) {
   for (int i = 0; i < 3; ++i) {
@@ -96,6 +60,9 @@ struct PipelineCounters {
 template <typename Driver, typename Integrator, std::size_t BatchSize = 16>
 class GyroPipeline {
   static_assert(BatchSize >= 1, "a batch holds at least one sample");
+  static_assert(sora::is_integrator_v<Integrator>,
+                "GyroPipeline<Driver, Integrator>: Integrator must meet the integrator contract "
+                "of sora/integrator_contract.hpp (set_raw_scale, make_raw_scale, update_raw, ...)");
 
  public:
   /// Upper bound on driver reads per poll(), so one call has a bounded cost
@@ -276,24 +243,19 @@ class GyroPipeline {
     return s;
   }
 
-  // k for dt_ns in the integrator's raw-scale form: a FixedScale for the
-  // fixed integrators and a float {hi, lo} split of it, both from the
-  // integer per-ns scale; other integrators (double) get their own
-  // make_raw_scale of k formed in their own arithmetic.
-  static auto raw_scale_for(const WideScale& per_ns, std::uint32_t dt_ns) {
-    constexpr ScaleForm form = detail::scale_form<Integrator>();
-    if constexpr (form == ScaleForm::fixed) {
-      return int_scale::times(per_ns, dt_ns);
-    } else if constexpr (form == ScaleForm::split_float) {
-      return detail::split_float<typename Integrator::RawScale>(
-          int_scale::times(per_ns, dt_ns), std::numeric_limits<float>::digits - 15);
-    } else {
-      // Double integrators: k in double from the same exact ratio.
+  // k for dt_ns in the integrator's raw-scale form. The integer per-ns
+  // scale times dt is exact to 31 bits (a FixedScale), which the fixed and
+  // float integrators take with integer and float operations only
+  // (make_raw_scale(FixedScale)). A double integrator runs where double is
+  // cheap and holds k to 53 bits, so it gets k formed in double from the
+  // same exact ratio.
+  static typename Integrator::RawScale raw_scale_for(const WideScale& per_ns, std::uint32_t dt_ns) {
+    if constexpr (std::is_same_v<typename Integrator::Scalar, double>) {
       return Integrator::make_raw_scale(int_scale::to_double(per_ns) * static_cast<double>(dt_ns));
+    } else {
+      return Integrator::make_raw_scale(int_scale::times(per_ns, dt_ns));
     }
   }
-
-  using ScaleForm = detail::ScaleForm;
 
   Driver& driver_;
   Integrator& integrator_;
