@@ -184,8 +184,7 @@ class ConingIntegrator {
   }
 
   constexpr Status update_raw_in(const Vec3<std::int16_t>& raw, Frame frame) {
-    const RawScale scale = base_.raw_scale();
-    const T k = scale.hi + scale.lo;  // one T: see set_raw_scale(const RawScale&)
+    const T k = base_.raw_scale_rounded();  // one T: see set_raw_scale(const RawScale&)
     if (!(k > T(0))) return Status::failed_precondition;
     const std::uint8_t saved_count = count_;
     if (mode_ != Mode::raw || frame != frame_) count_ = 0;

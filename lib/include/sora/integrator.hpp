@@ -201,6 +201,9 @@ class SoraIntegrator {
   }
   /// The scale in use, {0, 0} until one is set.
   constexpr RawScale raw_scale() const { return raw_scale_; }
+  /// k = hi + lo rounded to one T (0 until a scale is set): the form the
+  /// coning integrator's window rule multiplies by.
+  constexpr T raw_scale_rounded() const { return raw_scale_.hi + raw_scale_.lo; }
 
   /// Fast path: one raw 16-bit gyro sample (body frame) with the scale from
   /// set_raw_scale(). Returns ok; failed_precondition (no scale set, state
