@@ -244,7 +244,8 @@ TEST(BroadTraceChip, EveryChipMatchesAnIdealQuantiserAtItsOwnScaleAndRate) {
     const ReplayReport b = replay_through(k05, ideal, path->odr_hz());
     ASSERT_FALSE(a.firmware_path);
     ASSERT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.lane(IntegratorKind::fixed).final_attitude, b.lane(IntegratorKind::fixed).final_attitude);
+    EXPECT_EQ(a.lane(IntegratorKind::fixed).final_attitude,
+              b.lane(IntegratorKind::fixed).final_attitude);
     EXPECT_EQ(a.lane(IntegratorKind::float32).final_attitude,
               b.lane(IntegratorKind::float32).final_attitude);
     // The exact lane dequantises with each path's own rad/s per LSB; the

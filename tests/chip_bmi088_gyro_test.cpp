@@ -33,15 +33,14 @@ constexpr std::uint8_t kChipId = 0x00, kRateXLsb = 0x02, kIntStat1 = 0x0A, kRang
                        kFifoConfig1 = 0x3E, kFifoData = 0x3F;
 // FIFO_CONFIG_1 fifo_mode (bits [7:6]): 0x40 FIFO (stop when full), 0x80 STREAM.
 constexpr std::uint8_t kModeFifo = 0x40, kModeStream = 0x80;
-constexpr std::uint8_t kOverrun = 0x80;          // FIFO_STATUS bit 7
-constexpr int kFifoFrames = 100;                  // gyro FIFO depth, frames of X, Y, Z
+constexpr std::uint8_t kOverrun = 0x80;  // FIFO_STATUS bit 7
+constexpr int kFifoFrames = 100;         // gyro FIFO depth, frames of X, Y, Z
 // §5.5.4: +-2000, 1000, 500, 250, 125 deg/s for codes 0..4; 32768 LSB per range.
 constexpr double kRangeDps[5] = {2000.0, 1000.0, 500.0, 250.0, 125.0};
 
 std::int16_t expected_counts(double rate_dps, double range_dps) {
   return rounded_counts(rate_dps * 32768.0 / range_dps);
 }
-
 
 struct Rig {
   VirtualClock clock;

@@ -9,12 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "firmware_cases.hpp"
+#include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/q.hpp"
 #include "sora/rotation.hpp"
 #include "sora/sim/chip/firmware_run.hpp"
 #include "sora/sim/motion.hpp"
 #include "sora/sim/quantize.hpp"
-#include "sora/fixed/integrator_fixed.hpp"
 
 namespace sora::sim::chip {
 namespace {

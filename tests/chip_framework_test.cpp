@@ -216,8 +216,8 @@ TEST(ChipFramework, BiasScaleAndLag) {
   for (int n = 1; n <= 6; ++n) {
     rate.set({0.0, 10.0 * kRadPerDeg, n * kRadPerDeg});
     ASSERT_TRUE(fe.next_due(static_cast<std::uint64_t>(n) * 1000u, rate, s));
-    EXPECT_EQ(s.counts[0], 100);                // 1 deg/s bias at 100 LSB/dps
-    EXPECT_EQ(s.counts[1], 1010);               // 10 deg/s * 1.01
+    EXPECT_EQ(s.counts[0], 100);   // 1 deg/s bias at 100 LSB/dps
+    EXPECT_EQ(s.counts[1], 1010);  // 10 deg/s * 1.01
     EXPECT_EQ(s.counts[2], 100 * (n > 2 ? n - 2 : 1));
   }
 }

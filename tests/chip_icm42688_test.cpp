@@ -100,7 +100,7 @@ struct Rig {
       wr(kFifoConfig1, 0x06);  // FIFO_TEMP_EN | FIFO_GYRO_EN
       wr(kFifoConfig, 0x40);   // stream
     }
-    wr(kPwrMgmt0, 0x0C);       // GYRO_MODE = low-noise
+    wr(kPwrMgmt0, 0x0C);  // GYRO_MODE = low-noise
     return clock.now_ns() + kStartUpNs;
   }
   void set_dps(double x, double y, double z) {
@@ -125,7 +125,8 @@ TEST(Icm42688Model, PowerOnResetValuesOfBank0) {
                       {0x60, 0x00}, {0x61, 0x00}, {0x62, 0x10}, {0x63, 0x00}, {0x64, 0x10},
                       {0x65, 0x10}, {0x6C, 0x00}, {0x6D, 0x00}, {0x75, 0x47}, {0x76, 0x00},
                       {0x2E, 0x00}, {0x2F, 0x00}, {0x30, 0xFF}, {0x34, 0x04}};
-  for (const Row& row : rows) EXPECT_EQ(r.rd(row.reg), row.value) << "register 0x" << std::hex << int(row.reg);
+  for (const Row& row : rows)
+    EXPECT_EQ(r.rd(row.reg), row.value) << "register 0x" << std::hex << int(row.reg);
   // GYRO_DATA_X1..Z0 reset 0x80, 0x00 each: -32768, "no data".
   std::uint8_t g[6] = {};
   r.burst(kGyroDataX1, g, 6);
@@ -254,7 +255,8 @@ TEST(Icm42688Model, EveryGyroOdrCodeTicksAtItsRate) {
     (void)r.rd(kIntStatus);
     EXPECT_EQ(r.chip.sensor().samples(), kTicks) << o.hz << " Hz";
   }
-  for (const std::uint8_t code : {std::uint8_t{0}, std::uint8_t{12}, std::uint8_t{13}, std::uint8_t{14}}) {  // not gyro rates
+  for (const std::uint8_t code :
+       {std::uint8_t{0}, std::uint8_t{12}, std::uint8_t{13}, std::uint8_t{14}}) {  // not gyro rates
     Rig r;
     r.start(code, false);
     r.clock.advance_ns(kStartUpNs + 1000 * kMs);
@@ -416,7 +418,8 @@ TEST(Icm42688Model, StreamOverflowDropsTheOldestAndCountsLostPackets) {
   std::uint8_t p[8] = {};
   ASSERT_EQ(chip.read_registers(kFifoData, port::ByteSpan(p, 8)), Status::ok);
   const std::uint64_t oldest_kept = first + (kSamples - kCapacityPackets) * kMs;
-  EXPECT_EQ(be(p + 1), expected_counts(ramp.rate_dps(oldest_kept).x, 16.4)) << "the newest 256 kept";
+  EXPECT_EQ(be(p + 1), expected_counts(ramp.rate_dps(oldest_kept).x, 16.4))
+      << "the newest 256 kept";
   EXPECT_EQ(chip.samples_read() + chip.samples_held() + chip.samples_dropped(), kSamples);
 }
 
@@ -473,7 +476,7 @@ TEST(Icm42688Model, OdrChangeWhileRunningSetsHeaderOdrGyroOnce) {
   Rig r;
   const std::uint64_t on = r.start(0x06);
   r.clock.advance_to_ns(on + 1 * kMs);
-  r.wr(kGyroConfig0, 0x05);  // 2 kHz
+  r.wr(kGyroConfig0, 0x05);     // 2 kHz
   r.clock.advance_ns(1 * kMs);  // two 2 kHz samples
   std::uint8_t p[24] = {};
   r.burst(kFifoData, p, 24);
@@ -563,7 +566,8 @@ struct E2e {
   port::Icm42688 driver;
 
   E2e(Transport t, RateInput& in)
-      : chip(clock, in), driver(t == Transport::spi ? static_cast<port::RegisterBus&>(spi) : i2c, delay) {}
+      : chip(clock, in),
+        driver(t == Transport::spi ? static_cast<port::RegisterBus&>(spi) : i2c, delay) {}
   // held is constructed before chip (declaration order); chip only keeps the reference.
   explicit E2e(Transport t) : E2e(t, held) {}
 

@@ -40,7 +40,6 @@ std::int16_t expected_counts(double rate_dps, double so_mdps) {
   return rounded_counts(rate_dps * 1000.0 / so_mdps);
 }
 
-
 struct Rig {
   VirtualClock clock;
   RecordingRate rate;

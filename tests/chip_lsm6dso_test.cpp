@@ -61,14 +61,19 @@ class RampRate final : public RateInput {
  public:
   RampRate(double base_dps, double step_dps, std::uint64_t t0_ns, std::uint64_t period_ns)
       : base_(base_dps), step_(step_dps), t0_(t0_ns), period_(period_ns) {}
-  static double x_dps(double base, double step, std::uint64_t n) { return base + step * static_cast<double>(n); }
+  static double x_dps(double base, double step, std::uint64_t n) {
+    return base + step * static_cast<double>(n);
+  }
   double x_at(std::uint64_t n) const { return x_dps(base_, step_, n); }
   Vec3d rate_rad_s(std::uint64_t t_ns) override {
     const std::uint64_t n = (t_ns - t0_ + period_ / 2) / period_;
     const double x = x_at(n);
     return {x * kRadPerDeg, -0.5 * x * kRadPerDeg, 3.0 * kRadPerDeg};
   }
-  void restart(std::uint64_t t0_ns, std::uint64_t p_ns) { t0_ = t0_ns; period_ = p_ns; }
+  void restart(std::uint64_t t0_ns, std::uint64_t p_ns) {
+    t0_ = t0_ns;
+    period_ = p_ns;
+  }
 
  private:
   double base_, step_;
@@ -91,7 +96,8 @@ struct Rig {
 };
 
 void expect_accounted(Lsm6dsoModel& chip) {
-  EXPECT_EQ(chip.samples_generated(), chip.samples_read() + chip.samples_held() + chip.samples_dropped())
+  EXPECT_EQ(chip.samples_generated(),
+            chip.samples_read() + chip.samples_held() + chip.samples_dropped())
       << "generated = read + held + dropped";
 }
 
@@ -105,8 +111,8 @@ TEST(Lsm6dsoModel, ResetValuesAndReadOnlyWhoAmI) {
   EXPECT_EQ(r.rd(kCtrl3C), 0x04) << "CTRL3_C resets with IF_INC = 1";
   EXPECT_EQ(r.rd(kPinCtrl), 0x3F);
   EXPECT_EQ(r.rd(kCtrl9Xl), 0xE0);
-  for (std::uint8_t reg : {kFuncCfg, kFifoCtrl1, kFifoCtrl2, kFifoCtrl3, kFifoCtrl4, kCtrl2G, kStatus,
-                           kFifoStatus1, kFifoStatus2}) {
+  for (std::uint8_t reg : {kFuncCfg, kFifoCtrl1, kFifoCtrl2, kFifoCtrl3, kFifoCtrl4, kCtrl2G,
+                           kStatus, kFifoStatus1, kFifoStatus2}) {
     EXPECT_EQ(r.rd(reg), 0x00) << "register 0x" << std::hex << int{reg};
   }
   r.wr(kStatus, 0xFF);
@@ -161,7 +167,7 @@ TEST(Lsm6dsoModel, FuncCfgAccessSwitchesToPagesWithTheirOwnRegisters) {
   Rig r;
   r.wr(kFuncCfg, 0x80);  // embedded functions page
   EXPECT_NE(r.rd(kWhoAmI), 0x6C) << "user registers are not visible in the embedded page";
-  r.wr(kCtrl2G, 0x55);   // lands in the page, not in CTRL2_G
+  r.wr(kCtrl2G, 0x55);  // lands in the page, not in CTRL2_G
   EXPECT_EQ(r.rd(kCtrl2G), 0x55);
   r.wr(kFuncCfg, 0x40);  // sensor-hub page: a third file
   EXPECT_EQ(r.rd(kCtrl2G), 0x00);
@@ -251,7 +257,7 @@ void split_read(bool bdu, std::int16_t expect_x_second, std::int16_t& x, std::in
   Rig r;
   r.wr(kCtrl3C, static_cast<std::uint8_t>((bdu ? kBdu : 0) | kIfInc));
   r.rate.set({1.0 * kRadPerDeg, 0.0, 2.0 * kRadPerDeg});  // 1000/8.75: x = 114, z = 229
-  r.wr(kCtrl2G, 0x40);  // 104 Hz, 250 dps
+  r.wr(kCtrl2G, 0x40);                                    // 104 Hz, 250 dps
   r.clock.advance_ns(period_ns(4));
   std::uint8_t b[6] = {};
   ASSERT_EQ(r.chip.read_registers(kOutXLG, port::ByteSpan(b, 1)), Status::ok);
@@ -323,7 +329,9 @@ struct FifoRig {
     return static_cast<std::size_t>(st[0]) | (static_cast<std::size_t>(st[1] & 0x03) << 8);
   }
   /// X counts of the n-th sample (from 1).
-  std::int16_t x_of(std::uint64_t n) const { return expected_counts(RampRate::x_dps(5.0, 1.0, n), 70.0); }
+  std::int16_t x_of(std::uint64_t n) const {
+    return expected_counts(RampRate::x_dps(5.0, 1.0, n), 70.0);
+  }
 };
 
 TEST(Lsm6dsoModel, FifoWordIsTagThenLittleEndianData) {
@@ -377,9 +385,11 @@ TEST(Lsm6dsoModel, FifoModeStopsWhenFullAndLatchesTheOverrun) {
   f.samples(kFifoWords - 2);
   EXPECT_EQ(f.rd(kFifoStatus2) & (kOvrIa | kFullIa), 0);
   f.samples(1);
-  EXPECT_EQ(f.rd(kFifoStatus2) & (kOvrIa | kFullIa | kOvrLatched), kFullIa) << "full at the next ODR";
+  EXPECT_EQ(f.rd(kFifoStatus2) & (kOvrIa | kFullIa | kOvrLatched), kFullIa)
+      << "full at the next ODR";
   f.samples(1);
-  EXPECT_EQ(f.rd(kFifoStatus2) & (kOvrIa | kOvrLatched), kOvrIa) << "completely filled, nothing lost";
+  EXPECT_EQ(f.rd(kFifoStatus2) & (kOvrIa | kOvrLatched), kOvrIa)
+      << "completely filled, nothing lost";
   f.samples(8);
   std::uint8_t st[2] = {};
   ASSERT_EQ(f.chip.read_registers(kFifoStatus1, st), Status::ok);
@@ -476,7 +486,8 @@ TEST_P(Lsm6dsoDriver, RegisterSamplesEqualTheQuantisedRamp) {
   const std::uint64_t p = period_ns(5);  // 208 Hz
   DriverRig r(GetParam(), -40.0, 7.3, p);
   RampRate& rate = r.rate;
-  const std::uint64_t t_on = r.bring_up({port::Lsm6dsoFullScale::dps500, port::Lsm6dsoOdr::hz208, false});
+  const std::uint64_t t_on =
+      r.bring_up({port::Lsm6dsoFullScale::dps500, port::Lsm6dsoOdr::hz208, false});
   rate.restart(t_on, p);
   r.clock.advance_to_ns(t_on);
   for (std::uint64_t n = 1; n <= 20; ++n) {
@@ -496,7 +507,7 @@ TEST_P(Lsm6dsoDriver, RegisterSamplesEqualTheQuantisedRamp) {
 }
 
 TEST_P(Lsm6dsoDriver, FifoSamplesEqualTheQuantisedRampAndSaturate) {
-  const std::uint64_t p = period_ns(7);  // 833 Hz
+  const std::uint64_t p = period_ns(7);      // 833 Hz
   DriverRig r(GetParam(), 2200.0, 25.0, p);  // crosses the rail, 32767 * 70 mdps = 2293.7 dps
   RampRate& rate = r.rate;
   const std::uint64_t t_on = r.bring_up({});  // 2000 dps, 833 Hz, FIFO

@@ -25,7 +25,6 @@ namespace {
 
 using namespace test;  // chip_test_util.hpp
 
-
 // Datasheet facts, written out here independently of the model and driver.
 constexpr std::uint8_t kWhoAmI = 0x75, kPwrMgmt1 = 0x6B, kSmplrtDiv = 0x19, kConfig = 0x1A,
                        kGyroConfig = 0x1B, kIntPinCfg = 0x37, kIntEnable = 0x38, kIntStatus = 0x3A,
@@ -38,7 +37,6 @@ std::int16_t expected_counts(double rate_dps, double lsb_per_dps) {
   // ties away from zero, as the chip rounds here
   return rounded_counts(rate_dps * lsb_per_dps);
 }
-
 
 struct Rig {
   explicit Rig(Mpu6xxxPart part) : chip(clock, rate, part) {}

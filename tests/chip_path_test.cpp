@@ -335,10 +335,10 @@ TEST(BareQuantiserPath, EqualsTheIntegratorApiFedDirectly) {
         ASSERT_EQ(fixed.update(Vec3<RateQ>{RateQ(w.x), RateQ(w.y), RateQ(w.z)},
                                FixedScale::from_double(dt)),
                   Status::ok);
-        ASSERT_EQ(f32.update({static_cast<float>(w.x), static_cast<float>(w.y),
-                              static_cast<float>(w.z)},
-                             static_cast<float>(dt)),
-                  Status::ok);
+        ASSERT_EQ(
+            f32.update({static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z)},
+                       static_cast<float>(dt)),
+            Status::ok);
         ASSERT_EQ(f64.update(w, dt), Status::ok);
       } else {
         // The replay's raw path: dt within ReplayConfig::dt_tolerance of the first.

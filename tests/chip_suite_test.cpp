@@ -144,11 +144,11 @@ std::vector<port::GyroSample> collect(Rig<T>& r, std::uint32_t period_ns, std::s
 /// within quantisation.
 template <typename T>
 void expect_recovered(const std::vector<port::GyroSample>& samples, const port::GyroScale& scale,
-                      const RangeRow<typename T::Fs>& r, const Vec3d& truth_dps,
-                      const char* what) {
+                      const RangeRow<typename T::Fs>& r, const Vec3d& truth_dps, const char* what) {
   const double lsb_per_dps = static_cast<double>(r.lsb) / static_cast<double>(r.dps);
   const double tol_dps = (kRoundingLsb + kRoundTripSlackLsb) / lsb_per_dps;
-  const double smallest_dps = std::fabs(kAxisFraction[2]) * static_cast<double>(r.full_scale_mdps) * 1e-3;
+  const double smallest_dps =
+      std::fabs(kAxisFraction[2]) * static_cast<double>(r.full_scale_mdps) * 1e-3;
   ASSERT_LT(tol_dps, kToleranceShareOfMutation * kMutation * smallest_dps)
       << T::name << ": the tolerance would hide a 0.1 % error";
   ASSERT_TRUE(scale.sensitivity.valid());
@@ -165,9 +165,9 @@ void expect_recovered(const std::vector<port::GyroSample>& samples, const port::
 template <typename T>
 class ChipSuite : public ::testing::Test {};
 
-using Chips = ::testing::Types<Icm42688Spi, Icm42688I2c, Lsm6dsoSpi, Lsm6dsoI2c, Bmi088GyroSpi,
-                               Bmi088GyroI2c, Mpu6500Spi, Mpu6500I2c, Mpu6050I2c, L3gd20hSpi,
-                               L3gd20hI2c>;
+using Chips =
+    ::testing::Types<Icm42688Spi, Icm42688I2c, Lsm6dsoSpi, Lsm6dsoI2c, Bmi088GyroSpi, Bmi088GyroI2c,
+                     Mpu6500Spi, Mpu6500I2c, Mpu6050I2c, L3gd20hSpi, L3gd20hI2c>;
 class ChipNames {
  public:
   template <typename T>
@@ -270,7 +270,8 @@ TYPED_TEST(ChipSuite, ResetRestoresTheDatasheetResetValuesAndUnconfigures) {
   EXPECT_FALSE(r.driver.configured());
   expect_unscaled(r.driver.scale());
   for (const RegisterValue& rv : T::reset_values()) {
-    EXPECT_EQ(peek(r.chip, rv.reg), rv.value) << T::name << " register 0x" << std::hex << int(rv.reg);
+    EXPECT_EQ(peek(r.chip, rv.reg), rv.value)
+        << T::name << " register 0x" << std::hex << int(rv.reg);
   }
   EXPECT_TRUE(r.accounted());
 }
@@ -376,7 +377,8 @@ TYPED_TEST(ChipSuite, ACorruptedByteDuringConfigureNeverPassesForAConfiguration)
         EXPECT_EQ(c.divider, odr.divider) << T::name << " transaction " << k;
       } else {
         ++refused;
-        EXPECT_FALSE(r.driver.configured()) << T::name << " transaction " << k << ": " << to_string(s);
+        EXPECT_FALSE(r.driver.configured())
+            << T::name << " transaction " << k << ": " << to_string(s);
         expect_unscaled(r.driver.scale());
       }
     }
@@ -500,9 +502,10 @@ TYPED_TEST(ChipSuite, ResetMidStreamIsFailedPreconditionAndRecovers) {
 TYPED_TEST(ChipSuite, ACorruptFrameIsSkippedNotPassedOn) {
   using T = TypeParam;
   if (!T::tagged_frames) {
-    GTEST_SKIP() << T::name << ": its samples carry no header or tag, so a flipped data bit "
-                               "cannot be told from motion (the corrupted configure and probe "
-                               "cases cover its bytes)";
+    GTEST_SKIP() << T::name
+                 << ": its samples carry no header or tag, so a flipped data bit "
+                    "cannot be told from motion (the corrupted configure and probe "
+                    "cases cover its bytes)";
   }
   const auto range = T::ranges().front();
   const auto odr = e2e_odr<T>();

@@ -4,8 +4,8 @@
 // wire framing, and the sample-accounting identity every model keeps.
 #pragma once
 
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include <gtest/gtest.h>

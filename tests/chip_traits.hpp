@@ -96,11 +96,11 @@ struct RegisterValue {
 
 template <typename Fs>
 struct RangeRow {
-  Fs api;                        ///< the driver's enum for this range
-  std::uint8_t code;             ///< the register code (see each trait's decode)
-  std::uint32_t lsb;             ///< sensitivity lsb / dps LSB per (deg/s), exact
+  Fs api;             ///< the driver's enum for this range
+  std::uint8_t code;  ///< the register code (see each trait's decode)
+  std::uint32_t lsb;  ///< sensitivity lsb / dps LSB per (deg/s), exact
   std::uint32_t dps;
-  std::uint32_t full_scale_mdps; ///< +-full scale, millidegrees per second
+  std::uint32_t full_scale_mdps;  ///< +-full scale, millidegrees per second
 };
 
 template <typename Odr>
@@ -131,7 +131,8 @@ inline std::uint8_t peek(ChipModel& chip, std::uint8_t reg) {
 
 inline void poke(ChipModel& chip, std::uint8_t reg, std::uint8_t value) {
   const std::uint8_t v[1] = {value};
-  EXPECT_EQ(chip.write_registers(reg, v), Status::ok) << "model write of 0x" << std::hex << int(reg);
+  EXPECT_EQ(chip.write_registers(reg, v), Status::ok)
+      << "model write of 0x" << std::hex << int(reg);
 }
 
 // ------------------------------------------------------------ ICM-42688-P
@@ -155,25 +156,31 @@ struct Icm42688Base {
   static std::vector<RegisterValue> reset_values() {
     // §13: DEVICE_CONFIG, FIFO_CONFIG, INTF_CONFIG0, PWR_MGMT0, GYRO_CONFIG0,
     // FIFO_CONFIG1, FIFO_LOST_PKT0/1, WHO_AM_I, REG_BANK_SEL.
+    // clang-format off
     return {{0x11, 0x00}, {0x16, 0x00}, {0x4C, 0x30}, {0x4E, 0x00}, {0x4F, 0x06},
             {0x5F, 0x00}, {0x6C, 0x00}, {0x6D, 0x00}, {0x75, 0x47}, {0x76, 0x00}};
+    // clang-format on
   }
   static std::vector<RangeRow<Fs>> ranges() {
     // Table 1: 16.4, 32.8, 65.5, 131, 262, 524.3, 1048.6, 2097.2 LSB/(deg/s).
+    // clang-format off
     return {{Fs::dps2000, 0, 164, 10, 2000000},    {Fs::dps1000, 1, 328, 10, 1000000},
             {Fs::dps500, 2, 655, 10, 500000},      {Fs::dps250, 3, 131, 1, 250000},
             {Fs::dps125, 4, 262, 1, 125000},       {Fs::dps62_5, 5, 5243, 10, 62500},
             {Fs::dps31_25, 6, 10486, 10, 31250},   {Fs::dps15_625, 7, 20972, 10, 15625}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
     // §14 GYRO_CONFIG0 GYRO_ODR: 0001 32 kHz ... 1011 12.5 Hz, 1111 500 Hz
     // (1100..1110 are accelerometer-only rates).
+    // clang-format off
     return {{Odr::hz32000, 1, 0, 32000, 31250},     {Odr::hz16000, 2, 0, 16000, 62500},
             {Odr::hz8000, 3, 0, 8000, 125000},      {Odr::hz4000, 4, 0, 4000, 250000},
             {Odr::hz2000, 5, 0, 2000, 500000},      {Odr::hz1000, 6, 0, 1000, 1000000},
             {Odr::hz200, 7, 0, 200, 5000000},       {Odr::hz100, 8, 0, 100, 10000000},
             {Odr::hz50, 9, 0, 50, 20000000},        {Odr::hz25, 10, 0, 25, 40000000},
             {Odr::hz12_5, 11, 0, 12.5, 80000000},   {Odr::hz500, 15, 0, 500, 2000000}};
+    // clang-format on
   }
   static Codes decode(Model& chip) {
     // GYRO_CONFIG0 and PWR_MGMT0 are bank 0 registers; REG_BANK_SEL (0x76)
@@ -193,9 +200,7 @@ struct Icm42688Base {
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
     return Driver(bus, delay);
   }
-  static Model make_model(VirtualClock& clock, RateInput& rate) {
-    return Model(clock, rate, 0x68);
-  }
+  static Model make_model(VirtualClock& clock, RateInput& rate) { return Model(clock, rate, 0x68); }
 };
 struct Icm42688Spi : Icm42688Base {
   static constexpr const char* name = "ICM-42688-P/SPI";
@@ -233,22 +238,28 @@ struct Lsm6dsoBase {
 
   static std::vector<RegisterValue> reset_values() {
     // §8: FIFO_CTRL3 09h, FIFO_CTRL4 0Ah, WHO_AM_I 0Fh, CTRL2_G 11h, CTRL3_C 12h.
+    // clang-format off
     return {{0x09, 0x00}, {0x0A, 0x00}, {0x0F, 0x6C}, {0x11, 0x00}, {0x12, 0x04}};
+    // clang-format on
   }
   static std::vector<RangeRow<Fs>> ranges() {
     // Table 2 G_So in mdps/LSB, so LSB/(deg/s) = 1000 / G_So.
+    // clang-format off
     return {{Fs::dps125, 0b001, 1000000, 4375, 125000},
             {Fs::dps250, 0b000, 100000, 875, 250000},
             {Fs::dps500, 0b010, 10000, 175, 500000},
             {Fs::dps1000, 0b100, 1000, 35, 1000000},
             {Fs::dps2000, 0b110, 1000, 70, 2000000}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
+    // clang-format off
     return {{Odr::hz12_5, 1, 0, 12.5, 80000000}, {Odr::hz26, 2, 0, 26, 38461538},
             {Odr::hz52, 3, 0, 52, 19230769},     {Odr::hz104, 4, 0, 104, 9615385},
             {Odr::hz208, 5, 0, 208, 4807692},    {Odr::hz416, 6, 0, 416, 2403846},
             {Odr::hz833, 7, 0, 833, 1200480},    {Odr::hz1660, 8, 0, 1660, 602410},
             {Odr::hz3330, 9, 0, 3330, 300300},   {Odr::hz6660, 10, 0, 6660, 150150}};
+    // clang-format on
   }
   static Codes decode(Model& chip) {
     const std::uint8_t ctrl2_g = peek(chip, 0x11);
@@ -297,16 +308,21 @@ struct Bmi088GyroBase {
                         tagged_frames = false;
 
   static std::vector<RegisterValue> reset_values() {
+    // clang-format off
     return {{0x00, 0x0F}, {0x0F, 0x00}, {0x10, 0x80}, {0x11, 0x00}, {0x15, 0x00}};
+    // clang-format on
   }
   static std::vector<RangeRow<Fs>> ranges() {
+    // clang-format off
     return {{Fs::dps2000, 0x00, 16384, 1000, 2000000},
             {Fs::dps1000, 0x01, 32768, 1000, 1000000},
             {Fs::dps500, 0x02, 65536, 1000, 500000},
             {Fs::dps250, 0x03, 131072, 1000, 250000},
             {Fs::dps125, 0x04, 262144, 1000, 125000}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
+    // clang-format off
     return {{Odr::odr2000_bw532, 0x00, 0, 2000, 500000},
             {Odr::odr2000_bw230, 0x01, 0, 2000, 500000},
             {Odr::odr1000_bw116, 0x02, 0, 1000, 1000000},
@@ -315,6 +331,7 @@ struct Bmi088GyroBase {
             {Odr::odr100_bw12, 0x05, 0, 100, 10000000},
             {Odr::odr200_bw64, 0x06, 0, 200, 5000000},
             {Odr::odr100_bw32, 0x07, 0, 100, 10000000}};
+    // clang-format on
   }
   static Codes decode(Model& chip) {
     if (peek(chip, 0x11) != 0x00) return {kNotConfigured, kNotConfigured, 0};  // not normal mode
@@ -327,9 +344,7 @@ struct Bmi088GyroBase {
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
     return Driver(bus, delay);
   }
-  static Model make_model(VirtualClock& clock, RateInput& rate) {
-    return Model(clock, rate, 0x68);
-  }
+  static Model make_model(VirtualClock& clock, RateInput& rate) { return Model(clock, rate, 0x68); }
 };
 struct Bmi088GyroSpi : Bmi088GyroBase {
   static constexpr const char* name = "BMI088 gyro/SPI";
@@ -365,14 +380,16 @@ struct Mpu6xxxBase {
                         tagged_frames = false;
 
   static std::vector<RangeRow<Fs>> ranges() {
+    // clang-format off
     return {{Fs::dps250, 0, 131, 1, 250000},
             {Fs::dps500, 1, 655, 10, 500000},
             {Fs::dps1000, 2, 328, 10, 1000000},
             {Fs::dps2000, 3, 164, 10, 2000000}};
+    // clang-format on
   }
   static Codes decode(Model& chip) {
     const std::uint8_t gyro_config = peek(chip, 0x1B);
-    if ((gyro_config & 0x03) != 0) return {kNotConfigured, kNotConfigured, 0};  // FCHOICE_B
+    if ((gyro_config & 0x03) != 0) return {kNotConfigured, kNotConfigured, 0};       // FCHOICE_B
     if ((peek(chip, 0x6B) & 0x40) != 0) return {kNotConfigured, kNotConfigured, 0};  // SLEEP
     return {static_cast<std::uint8_t>((gyro_config >> 3) & 0x03),
             static_cast<std::uint8_t>(peek(chip, 0x1A) & 0x07), peek(chip, 0x19)};
@@ -384,15 +401,19 @@ struct Mpu6xxxBase {
 struct Mpu6050Base : Mpu6xxxBase {
   static constexpr std::uint8_t who_am_i = 0x68;
   static std::vector<RegisterValue> reset_values() {
+    // clang-format off
     return {{0x19, 0x00}, {0x1A, 0x00}, {0x1B, 0x00}, {0x38, 0x00}, {0x6B, 0x40}, {0x75, 0x68}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
     // 8 kHz / (1 + div) at DLPF_CFG 0 and 7, 1 kHz / (1 + div) at 1..6.
+    // clang-format off
     return {{0, 0, 0, 8000, 125000},     {1, 1, 0, 1000, 1000000},   {2, 2, 0, 1000, 1000000},
             {3, 3, 0, 1000, 1000000},    {4, 4, 0, 1000, 1000000},   {5, 5, 0, 1000, 1000000},
             {6, 6, 0, 1000, 1000000},    {7, 7, 0, 8000, 125000},    {0, 0, 3, 2000, 500000},
             {0, 0, 7, 1000, 1000000},    {7, 7, 1, 4000, 250000},    {1, 1, 9, 100, 10000000},
             {3, 3, 4, 200, 5000000},     {6, 6, 255, 1000.0 / 256.0, 256000000}};
+    // clang-format on
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
     return Driver(bus, delay, port::Mpu6xxxVariant::mpu6050);
@@ -404,15 +425,19 @@ struct Mpu6050Base : Mpu6xxxBase {
 struct Mpu6500Base : Mpu6xxxBase {
   static constexpr std::uint8_t who_am_i = 0x70;
   static std::vector<RegisterValue> reset_values() {
+    // clang-format off
     return {{0x19, 0x00}, {0x1A, 0x00}, {0x1B, 0x00}, {0x38, 0x00}, {0x6B, 0x01}, {0x75, 0x70}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
     // As the 6050, but the divider does nothing at DLPF_CFG 0 and 7.
+    // clang-format off
     return {{0, 0, 0, 8000, 125000},     {1, 1, 0, 1000, 1000000},   {2, 2, 0, 1000, 1000000},
             {3, 3, 0, 1000, 1000000},    {4, 4, 0, 1000, 1000000},   {5, 5, 0, 1000, 1000000},
             {6, 6, 0, 1000, 1000000},    {7, 7, 0, 8000, 125000},    {0, 0, 3, 8000, 125000},
             {0, 0, 7, 8000, 125000},     {7, 7, 1, 8000, 125000},    {1, 1, 9, 100, 10000000},
             {3, 3, 4, 200, 5000000},     {6, 6, 255, 1000.0 / 256.0, 256000000}};
+    // clang-format on
   }
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
     return Driver(bus, delay, port::Mpu6xxxVariant::mpu6500);
@@ -457,18 +482,24 @@ struct L3gd20hBase {
                         tagged_frames = false;
 
   static std::vector<RegisterValue> reset_values() {
+    // clang-format off
     return {{0x0F, 0xD7}, {0x20, 0x07}, {0x23, 0x00}, {0x39, 0x00}};
+    // clang-format on
   }
   static std::vector<RangeRow<Fs>> ranges() {
+    // clang-format off
     return {{Fs::dps245, 0, 100000, 875, 245000},
             {Fs::dps500, 1, 10000, 175, 500000},
             {Fs::dps2000, 2, 1000, 70, 2000000}};
+    // clang-format on
   }
   static std::vector<OdrRow<Odr>> odrs() {
+    // clang-format off
     return {{Odr::hz100, 0, 0, 100, 10000000},
             {Odr::hz200, 1, 0, 200, 5000000},
             {Odr::hz400, 2, 0, 400, 2500000},
             {Odr::hz800, 3, 0, 800, 1250000}};
+    // clang-format on
   }
   static Codes decode(Model& chip) {
     const std::uint8_t ctrl1 = peek(chip, 0x20);
@@ -483,9 +514,7 @@ struct L3gd20hBase {
   static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
     return Driver(bus, delay);
   }
-  static Model make_model(VirtualClock& clock, RateInput& rate) {
-    return Model(clock, rate, 0x6B);
-  }
+  static Model make_model(VirtualClock& clock, RateInput& rate) { return Model(clock, rate, 0x6B); }
 };
 struct L3gd20hSpi : L3gd20hBase {
   static constexpr const char* name = "L3GD20H/SPI";

@@ -20,8 +20,12 @@ using RateQ = Q<std::int32_t, 24>;  // Q8.24 rad/s
 constexpr double kPi = 3.14159265358979323846;
 constexpr FixedScale kDt = FixedScale::from_double(1e-3);
 
-Vec3<RateQ> q_rate(const Vec3<double>& w) { return vec3_cast<RateQ>(w); }
-Vec3<double> as_double(const Vec3<RateQ>& w) { return vec3_cast<double>(w); }
+Vec3<RateQ> q_rate(const Vec3<double>& w) {
+  return vec3_cast<RateQ>(w);
+}
+Vec3<double> as_double(const Vec3<RateQ>& w) {
+  return vec3_cast<double>(w);
+}
 
 template <int Order, int F>
 void expect_constant_rate_equals_single_sample(const Vec3<Q<std::int32_t, F>>& w, FixedScale dt,
@@ -35,7 +39,8 @@ void expect_constant_rate_equals_single_sample(const Vec3<Q<std::int32_t, F>>& w
     ASSERT_EQ(step_c(), Status::ok);
     ASSERT_EQ(step_s(), Status::ok);
     ASSERT_EQ(c.orientation(), s.orientation()) << "order " << Order << " step " << k;
-    ASSERT_EQ(c.template orientation_as<double>(), s.orientation_as<double>()) << "residuals differ";
+    ASSERT_EQ(c.template orientation_as<double>(), s.orientation_as<double>())
+        << "residuals differ";
   }
 }
 
@@ -50,8 +55,9 @@ TEST(ConingFixedRate, ConstantRateEqualsTheSingleSampleStepBitForBit) {
       {RateQ::from_raw(INT32_MIN), RateQ::from_raw(0), RateQ::from_raw(0)}};
   for (const auto& w : rates) {
     for (Frame frame : {Frame::body, Frame::reference}) {
-      SCOPED_TRACE(testing::Message() << "rate words " << w.x.raw() << " " << w.y.raw() << " "
-                                      << w.z.raw() << (frame == Frame::body ? " body" : " reference"));
+      SCOPED_TRACE(testing::Message()
+                   << "rate words " << w.x.raw() << " " << w.y.raw() << " " << w.z.raw()
+                   << (frame == Frame::body ? " body" : " reference"));
       expect_constant_rate_equals_single_sample<1>(w, kDt, frame);
       expect_constant_rate_equals_single_sample<2>(w, kDt, frame);
       expect_constant_rate_equals_single_sample<3>(w, kDt, frame);
@@ -126,8 +132,10 @@ TEST(ConingFixedRate, TracksTheDoubleRuleOnTheSameRates) {
     EXPECT_LT(e2, tol);
     EXPECT_LT(e3, tol);
     EXPECT_LT(e4, tol);
-    std::printf("  20 deg cone, 10 Hz, %s: fixed vs double %.2e / %.2e / %.2e rad (orders 2/3/4;"
-                " bound %.1e)\n", frame == Frame::body ? "body" : "reference", e2, e3, e4, tol);
+    std::printf(
+        "  20 deg cone, 10 Hz, %s: fixed vs double %.2e / %.2e / %.2e rad (orders 2/3/4;"
+        " bound %.1e)\n",
+        frame == Frame::body ? "body" : "reference", e2, e3, e4, tol);
   }
   const sim::Coning fast{40.0 * kPi / 180.0, 2.0 * kPi * 8.0, Quat<double>::identity()};
   EXPECT_LT(fixed_vs_double_rad<4>(fast, 3000, Frame::body), rate_path_floor_rad(fast, 3000));
@@ -157,8 +165,10 @@ TEST(ConingFixedRate, ConingDriftMeetsTheTargetsOnQ824Rates) {
     EXPECT_LE(d_fixed, target) << hz << " Hz";
     EXPECT_LE(std::fabs(d_fixed - d_double), 2.0 * std::fabs(d_float - d_double) + kFloorRadS)
         << hz << " Hz";
-    std::printf("  %g Hz coning, Q8.24 rates: double %.3e  float %.3e  fixed %.3e rad/s"
-                " (target %.0e)\n", hz, d_double, d_float, d_fixed, target);
+    std::printf(
+        "  %g Hz coning, Q8.24 rates: double %.3e  float %.3e  fixed %.3e rad/s"
+        " (target %.0e)\n",
+        hz, d_double, d_float, d_fixed, target);
   }
 }
 
@@ -226,9 +236,9 @@ TEST(ConingFixedRate, ExtremeRatesAndSpacingsStayDefined) {
   for (int k = 0; k < 64; ++k) {
     const std::int32_t a = (k & 1) ? INT32_MAX : INT32_MIN;
     const std::int32_t b = (k & 2) ? INT32_MAX : INT32_MIN;
-    EXPECT_EQ(f.update(Vec3<RateQ>{RateQ::from_raw(a), RateQ::from_raw(b), RateQ::from_raw(-a - 1)},
-                       kDt),
-              Status::ok)
+    EXPECT_EQ(
+        f.update(Vec3<RateQ>{RateQ::from_raw(a), RateQ::from_raw(b), RateQ::from_raw(-a - 1)}, kDt),
+        Status::ok)
         << k;
   }
   const Quat<double> q = f.orientation_as<double>();
@@ -240,7 +250,8 @@ TEST(ConingFixedRate, ExtremeRatesAndSpacingsStayDefined) {
   ConingIntegratorFixed<4> big;
   const FixedScale dt10 = FixedScale::from_double(10.0);
   const Vec3<RateQ> hi{RateQ::from_raw(INT32_MAX), RateQ::from_raw(INT32_MIN), RateQ::from_raw(0)};
-  const Vec3<RateQ> lo{RateQ::from_raw(INT32_MIN), RateQ::from_raw(INT32_MAX), RateQ::from_raw(INT32_MAX)};
+  const Vec3<RateQ> lo{RateQ::from_raw(INT32_MIN), RateQ::from_raw(INT32_MAX),
+                       RateQ::from_raw(INT32_MAX)};
   ASSERT_EQ(big.update(hi, dt10), Status::ok);
   ASSERT_EQ(big.update(hi, dt10), Status::ok);
   const Quat<Q2_30> before = big.orientation();
@@ -254,9 +265,10 @@ TEST(ConingFixedRate, ExtremeRatesAndSpacingsStayDefined) {
   const FixedScale dt_tiny = FixedScale::from_double(1e-30);
   for (int k = 0; k < 16; ++k) {
     const std::int32_t a = (k & 1) ? INT32_MAX : INT32_MIN;
-    EXPECT_EQ(tiny.update(Vec3<RateQ>{RateQ::from_raw(a), RateQ::from_raw(-a - 1), RateQ::from_raw(a)},
-                          dt_tiny),
-              Status::ok);
+    EXPECT_EQ(
+        tiny.update(Vec3<RateQ>{RateQ::from_raw(a), RateQ::from_raw(-a - 1), RateQ::from_raw(a)},
+                    dt_tiny),
+        Status::ok);
   }
 }
 

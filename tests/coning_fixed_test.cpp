@@ -19,8 +19,9 @@ namespace {
 // Raw words in hex and decimal, for failure messages.
 std::string words(const Quat<Q2_30>& q) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "[%08" PRIx32 " %08" PRIx32 " %08" PRIx32 " %08" PRIx32
-                "] = [%" PRId32 " %" PRId32 " %" PRId32 " %" PRId32 "]",
+  std::snprintf(buf, sizeof buf,
+                "[%08" PRIx32 " %08" PRIx32 " %08" PRIx32 " %08" PRIx32 "] = [%" PRId32 " %" PRId32
+                " %" PRId32 " %" PRId32 "]",
                 static_cast<std::uint32_t>(q.w.raw()), static_cast<std::uint32_t>(q.x.raw()),
                 static_cast<std::uint32_t>(q.y.raw()), static_cast<std::uint32_t>(q.z.raw()),
                 q.w.raw(), q.x.raw(), q.y.raw(), q.z.raw());
@@ -37,7 +38,8 @@ void expect_constant_rate_equals_single_sample(const Vec3<std::int16_t>& raw) {
   SoraIntegratorFixed s;
   ASSERT_EQ(c.set_raw_scale(FixedScale::from_double(kK)), Status::ok);
   ASSERT_EQ(s.set_raw_scale(FixedScale::from_double(kK)), Status::ok);
-  const bool rail = is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z);
+  const bool rail =
+      is_clipped_sample(raw.x) || is_clipped_sample(raw.y) || is_clipped_sample(raw.z);
   const Status expected = rail ? Status::data_loss : Status::ok;
   ASSERT_EQ(c.update_raw(raw), expected);  // history only
   for (int k = 0; k < 2000; ++k) {
@@ -46,7 +48,8 @@ void expect_constant_rate_equals_single_sample(const Vec3<std::int16_t>& raw) {
     ASSERT_EQ(c.orientation(), s.orientation())
         << "order " << Order << " step " << k << ": " << words(c.orientation()) << " vs "
         << words(s.orientation());
-    ASSERT_EQ(c.template orientation_as<double>(), s.orientation_as<double>()) << "residuals differ";
+    ASSERT_EQ(c.template orientation_as<double>(), s.orientation_as<double>())
+        << "residuals differ";
   }
 }
 
@@ -131,9 +134,10 @@ TEST(ConingFixed, ConingDriftWithinTwiceFloatOnTheSameCounts) {
     const double fixed_excess = std::fabs(d_fixed - d_double);
     const double float_excess = std::fabs(d_float - d_double);
     EXPECT_LE(fixed_excess, 2.0 * float_excess + floor) << hz << " Hz";
-    std::printf("  %g Hz coning, same counts: double %.5e  float %.5e  fixed %.5e rad/s"
-                " (float - double %.1e, fixed - double %.1e)\n",
-                hz, d_double, d_float, d_fixed, d_float - d_double, d_fixed - d_double);
+    std::printf(
+        "  %g Hz coning, same counts: double %.5e  float %.5e  fixed %.5e rad/s"
+        " (float - double %.1e, fixed - double %.1e)\n",
+        hz, d_double, d_float, d_fixed, d_float - d_double, d_fixed - d_double);
   }
 }
 
@@ -149,8 +153,8 @@ TEST(ConingFixed, StartUpGapAndScaleChange) {
   ConingIntegrator<double, 4> d;
   ASSERT_EQ(d.set_raw_scale(kK), Status::ok);
   ASSERT_EQ(d.update_raw({100, 200, 300}), Status::ok);
-  const Vec3<std::int16_t> seq[] = {{900, -300, 50}, {-2000, 400, 700}, {3000, 3000, -3000},
-                                    {0, 0, 0},       {5, -5, 5}};
+  const Vec3<std::int16_t> seq[] = {
+      {900, -300, 50}, {-2000, 400, 700}, {3000, 3000, -3000}, {0, 0, 0}, {5, -5, 5}};
   for (const auto& r : seq) {
     ASSERT_EQ(c.update_raw(r), Status::ok);
     ASSERT_EQ(d.update_raw(r), Status::ok);
@@ -233,8 +237,9 @@ TEST(ConingFixed, ReferenceFrameTracksTheDoubleRuleOnTheSameCounts) {
   ASSERT_EQ(body.set_raw_scale(ConingIntegrator<double, 4>::make_raw_scale(kK)), Status::ok);
   for (int k = 0; k < 2000; ++k) {
     const double t = k * 1e-3;
-    ASSERT_EQ(body.update_raw(sim::counts_of(rotate(cone.attitude_at(t), cone.rate_at(t)), kLsbRadS)),
-              Status::ok);
+    ASSERT_EQ(
+        body.update_raw(sim::counts_of(rotate(cone.attitude_at(t), cone.rate_at(t)), kLsbRadS)),
+        Status::ok);
   }
   EXPECT_GT(angle_between(body.orientation(), d.orientation()), 100 * kTolRad);
 }

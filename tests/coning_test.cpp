@@ -82,14 +82,12 @@ TEST(ConingRule, CoefficientsMatchFineQuadratureOfTheLagrangeBasis) {
 // A smooth body rate: a cubic in t with random-looking vector coefficients.
 struct CubicRate {
   Vec3<double> a[4];
-  Vec3<double> operator()(double t) const {
-    return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
-  }
+  Vec3<double> operator()(double t) const { return a[0] + t * (a[1] + t * (a[2] + t * a[3])); }
 };
 
 TEST(ConingRule, RotationVectorOfACubicRateMatchesFineIntegration) {
-  const CubicRate rate{{{0.3, -1.2, 0.7}, {40.0, 25.0, -30.0}, {-900.0, 1500.0, 400.0},
-                        {2e4, -3e4, 5e4}}};
+  const CubicRate rate{
+      {{0.3, -1.2, 0.7}, {40.0, 25.0, -30.0}, {-900.0, 1500.0, 400.0}, {2e4, -3e4, 5e4}}};
   const double h = 2e-3;
   for (int n = 2; n <= 4; ++n) {
     Vec3<double> v[4];
@@ -135,7 +133,8 @@ TYPED_TEST_SUITE(ConingTyped, Scalars);
 
 template <typename T, int Order>
 void expect_constant_rate_equals_single_sample() {
-  const Vec3<T> rates[] = {{T(0.3), T(-1.7), T(2.9)}, {T(34.9), T(0), T(0)}, {T(1e-6), T(2e-6), T(-3e-6)}};
+  const Vec3<T> rates[] = {
+      {T(0.3), T(-1.7), T(2.9)}, {T(34.9), T(0), T(0)}, {T(1e-6), T(2e-6), T(-3e-6)}};
   for (const Vec3<T>& w : rates) {
     ConingIntegrator<T, Order> c(Quat<T>{T(0.8), T(0.2), T(-0.3), T(0.4)});
     SoraIntegrator<T> s(Quat<T>{T(0.8), T(0.2), T(-0.3), T(0.4)});
@@ -261,8 +260,11 @@ Quat<T> stepped(const Quat<T>& q, const Vec3<T>& phi) {
 
 TYPED_TEST(ConingTyped, StartUpRampsTheOrderWithTheSamplesAtHand) {
   using T = TypeParam;
-  const Vec3<T> w[5] = {{T(1), T(2), T(3)}, {T(1.5), T(1), T(2)}, {T(2), T(-1), T(0.5)},
-                        {T(0), T(0.5), T(-1)}, {T(-1), T(1), T(1)}};
+  const Vec3<T> w[5] = {{T(1), T(2), T(3)},
+                        {T(1.5), T(1), T(2)},
+                        {T(2), T(-1), T(0.5)},
+                        {T(0), T(0.5), T(-1)},
+                        {T(-1), T(1), T(1)}};
   const T h = T(0.01);
   ConingIntegrator<T, 4> c;
   ASSERT_EQ(c.update(w[0], h), Status::ok);
@@ -295,9 +297,11 @@ TYPED_TEST(ConingTyped, AGapIsNotIntegratedAndRestartsTheHistory) {
 
 TYPED_TEST(ConingTyped, AChangedSpacingFallsBackToTwoPointsAtTheTrueLength) {
   using T = TypeParam;
+  // clang-format off
   const Vec3<T> w[7] = {{T(1), T(2), T(3)},   {T(1.5), T(1), T(2)}, {T(2), T(-1), T(0.5)},
                         {T(0), T(0.5), T(-1)}, {T(-1), T(1), T(1)},  {T(0.5), T(0), T(2)},
                         {T(1), T(1), T(1)}};
+  // clang-format on
   const T h = T(0.01), h2 = T(0.02);  // e.g. one dropped sample: the true spacing
   ConingIntegrator<T, 4> c;
   for (int k = 0; k < 4; ++k) ASSERT_EQ(c.update(w[k], h), Status::ok);
@@ -330,7 +334,8 @@ TYPED_TEST(ConingTyped, ErrorsChangeNothing) {
   EXPECT_EQ(c.history_size(), 3);
   // The history survived: the next sample uses all four points.
   ASSERT_EQ(c.update({T(3), T(1), T(2)}, h), Status::ok);
-  const Vec3<T> v[4] = {{T(0), T(1), T(2)}, {T(1), T(1), T(2)}, {T(2), T(1), T(2)}, {T(3), T(1), T(2)}};
+  const Vec3<T> v[4] = {
+      {T(0), T(1), T(2)}, {T(1), T(1), T(2)}, {T(2), T(1), T(2)}, {T(3), T(1), T(2)}};
   EXPECT_EQ(c.orientation(), stepped(q, coning_rotation_vector(v, 4, h)));
 }
 
@@ -396,7 +401,8 @@ double reference_drift_rad_s(int order, double coning_hz) {
   for (int k = -3; k <= 1000; ++k) {
     const double t = k * h;
     const Vec3<double> w_ref = rotate(cone.attitude_at(t), cone.rate_at(t));
-    EXPECT_EQ(order == 1 ? c1.update_reference(w_ref, h) : c4.update_reference(w_ref, h), Status::ok);
+    EXPECT_EQ(order == 1 ? c1.update_reference(w_ref, h) : c4.update_reference(w_ref, h),
+              Status::ok);
     if (k == 0) {
       c1.set_orientation(Quat<double>::identity());
       c4.set_orientation(Quat<double>::identity());

@@ -99,8 +99,8 @@ TEST(ConingTraces, HigherOrderIsNoWorseThanSingleSampleAgainstTruth) {
     coning_fixed.set_orientation_to(rows[j].truth);
     Errors e_sora, e_coning, e_sora_fixed, e_coning_fixed;
     for (std::size_t k = j; k + 1 < rows.size(); ++k) {
-      ASSERT_EQ(sora.update(rate(k), dt), Status::ok);         // now at t_{k+1}
-      ASSERT_EQ(coning.update(rate(k + 1), dt), Status::ok);   // now at t_{k+1}
+      ASSERT_EQ(sora.update(rate(k), dt), Status::ok);        // now at t_{k+1}
+      ASSERT_EQ(coning.update(rate(k + 1), dt), Status::ok);  // now at t_{k+1}
       ASSERT_EQ(sora_fixed.update(rate_q(k), dt_fixed), Status::ok);
       ASSERT_EQ(coning_fixed.update(rate_q(k + 1), dt_fixed), Status::ok);
       const Quat<double>& truth = rows[k + 1].truth;

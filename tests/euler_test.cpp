@@ -157,9 +157,12 @@ TEST(EulerTest, NearGimbalLockStillReproducesTheRotation) {
 
 TEST(EulerTest, BodySequenceEqualsReversedReferenceSequence) {
   const EulerAngles<double> e{0.3, -0.8, 2.1};
-  const struct { EulerAxes body, reference; } pairs[] = {
-      {EulerAxes::xyz, EulerAxes::zyx}, {EulerAxes::xzy, EulerAxes::yzx},
-      {EulerAxes::yxz, EulerAxes::zxy}, {EulerAxes::zxz, EulerAxes::zxz}};
+  const struct {
+    EulerAxes body, reference;
+  } pairs[] = {{EulerAxes::xyz, EulerAxes::zyx},
+               {EulerAxes::xzy, EulerAxes::yzx},
+               {EulerAxes::yxz, EulerAxes::zxy},
+               {EulerAxes::zxz, EulerAxes::zxz}};
   for (const auto& p : pairs) {
     const Quat<double> a = quat_from_euler(e, {p.body, EulerFrame::body});
     const Quat<double> b = quat_from_euler(EulerAngles<double>{e.a3, e.a2, e.a1},
@@ -172,8 +175,8 @@ TEST(EulerTest, AerospaceYawPitchRollIsBodyZyx) {
   // Yaw 90 deg, then pitch 30 deg nose-up about the new body y: the nose
   // (body x) points along reference +y, tilted by pitch.
   const double pitch = M_PI / 6;
-  const Quat<double> q =
-      quat_from_euler(EulerAngles<double>{M_PI / 2, -pitch, 0.0}, {EulerAxes::zyx, EulerFrame::body});
+  const Quat<double> q = quat_from_euler(EulerAngles<double>{M_PI / 2, -pitch, 0.0},
+                                         {EulerAxes::zyx, EulerFrame::body});
   const Vec3<double> nose = rotate(q, Vec3<double>{1, 0, 0});
   EXPECT_NEAR(nose.x, 0.0, kRoundTrip);
   EXPECT_NEAR(nose.y, std::cos(pitch), kRoundTrip);
@@ -207,14 +210,18 @@ TEST(EulerTest, FloatRoundTrip) {
       const Quat<float> q = quat_cast<float>(qd);
       const EulerAngles<float> e = euler_from_quat(q, conv);
       EXPECT_LE(reference_angle_between(qd, quat_cast<double>(quat_from_euler(e, conv))),
-                kFloatRoundTrip) << name(c);
+                kFloatRoundTrip)
+          << name(c);
     }
     for (double lock : lock_angles(c.axes)) {
-      const Quat<float> q = quat_from_euler(EulerAngles<float>{0.5f, static_cast<float>(lock), 0.2f}, conv);
+      const Quat<float> q =
+          quat_from_euler(EulerAngles<float>{0.5f, static_cast<float>(lock), 0.2f}, conv);
       const EulerAngles<float> e = euler_from_quat(q, conv);
       EXPECT_FALSE(std::isnan(e.a1) || std::isnan(e.a2) || std::isnan(e.a3)) << name(c);
-      EXPECT_LE(reference_angle_between(quat_cast<double>(q), quat_cast<double>(quat_from_euler(e, conv))),
-                kFloatRoundTrip) << name(c);
+      EXPECT_LE(reference_angle_between(quat_cast<double>(q),
+                                        quat_cast<double>(quat_from_euler(e, conv))),
+                kFloatRoundTrip)
+          << name(c);
     }
   }
 }

@@ -85,7 +85,8 @@ struct StatusCounts {
 
 bool documented_bus_status(Status s) {
   return s == Status::ok || s == Status::unavailable || s == Status::deadline_exceeded ||
-         s == Status::data_loss || s == Status::failed_precondition || s == Status::invalid_argument;
+         s == Status::data_loss || s == Status::failed_precondition ||
+         s == Status::invalid_argument;
 }
 
 bool unit(const Quat<Q2_30>& q) {
@@ -97,8 +98,8 @@ bool unit(const Quat<Q2_30>& q) {
 struct CampaignResult {
   std::uint64_t transactions = 0, faults_fired = 0, polls = 0, bring_ups = 0, windows = 0;
   std::uint64_t generated = 0, integrated = 0, skipped = 0, lost = 0, held = 0;
-  std::int64_t phantom = 0;  // negative: a sample vanished (a failure)
-  std::uint64_t driver_lost = 0;  // the pipeline's own estimate of chip losses
+  std::int64_t phantom = 0;         // negative: a sample vanished (a failure)
+  std::uint64_t driver_lost = 0;    // the pipeline's own estimate of chip losses
   std::uint64_t silent_stalls = 0;  // watchdog re-bring-ups: polls said ok, nothing arrived
   StatusCounts poll_status, bring_up_status;
 };
@@ -113,7 +114,8 @@ CampaignResult run_campaign(Model& chip, VirtualClock& clock, FaultInjector& fau
   CampaignResult r;
   std::int64_t phantom = 0;
   // Failures of this campaign only (a test runs one per bus).
-  const ::testing::TestResult& result = *::testing::UnitTest::GetInstance()->current_test_info()->result();
+  const ::testing::TestResult& result =
+      *::testing::UnitTest::GetInstance()->current_test_info()->result();
   const int failures_before = result.total_part_count();
   auto failed = [&]() { return result.total_part_count() > failures_before; };
 
@@ -177,7 +179,8 @@ CampaignResult run_campaign(Model& chip, VirtualClock& clock, FaultInjector& fau
       // Only a corrupted byte (a write the chip took wrongly and the driver
       // does not read back) may leave a configured driver silent; a reset
       // must be detected by the driver itself.
-      EXPECT_TRUE(window_corrupts) << "the driver stayed configured and silent without a corrupted byte";
+      EXPECT_TRUE(window_corrupts)
+          << "the driver stayed configured and silent without a corrupted byte";
     }
     if (!driver.configured() || !pipeline.started() || silent) {
       bring_up();
@@ -213,16 +216,22 @@ CampaignResult run_campaign(Model& chip, VirtualClock& clock, FaultInjector& fau
     for (std::size_t i = 0; i < n_faults; ++i) {
       const std::uint64_t at = t0 + below(span);
       switch (below(5)) {
-        case 0: faults.fail_transaction(at, Status::unavailable); break;  // NACK / bus error
-        case 1: faults.fail_transaction(at, Status::deadline_exceeded); break;
+        case 0:
+          faults.fail_transaction(at, Status::unavailable);
+          break;  // NACK / bus error
+        case 1:
+          faults.fail_transaction(at, Status::deadline_exceeded);
+          break;
         case 2:
           if (resetting) faults.reset_chip_before(at);
           break;
         case 3:
-          if (below(8) == 0) faults.fail_from(at, Status::unavailable);  // a dead bus for the window
+          if (below(8) == 0)
+            faults.fail_from(at, Status::unavailable);  // a dead bus for the window
           break;
         default:
-          if (corrupting) faults.corrupt_byte(at, below(16), static_cast<std::uint8_t>(1u << below(8)));
+          if (corrupting)
+            faults.corrupt_byte(at, below(16), static_cast<std::uint8_t>(1u << below(8)));
           break;
       }
     }
@@ -255,7 +264,8 @@ CampaignResult run_campaign(Model& chip, VirtualClock& clock, FaultInjector& fau
     EXPECT_TRUE(unit(attitude.orientation()));
     if (failed()) {  // one report, not thousands
       std::printf("campaign stopped in window %llu (seed %llu)\n",
-                  static_cast<unsigned long long>(r.windows), static_cast<unsigned long long>(seed));
+                  static_cast<unsigned long long>(r.windows),
+                  static_cast<unsigned long long>(seed));
       break;
     }
   }
@@ -268,7 +278,8 @@ CampaignResult run_campaign(Model& chip, VirtualClock& clock, FaultInjector& fau
 void print(const char* name, const CampaignResult& r) {
   std::printf(
       "campaign %-14s transactions %8llu faults %6llu windows %5llu polls %7llu bring-ups %5llu\n"
-      "  generated %8llu = integrated %8llu + skipped %5llu + lost %6llu + held %2llu - phantom %3lld"
+      "  generated %8llu = integrated %8llu + skipped %5llu + lost %6llu + held %2llu - phantom "
+      "%3lld"
       " (driver-reported lost %llu)\n"
       "  watchdog re-bring-ups after a silent stall %llu\n"
       "  poll statuses: ok %llu, data_loss %llu, unavailable %llu, deadline_exceeded %llu,"
@@ -279,12 +290,14 @@ void print(const char* name, const CampaignResult& r) {
       static_cast<unsigned long long>(r.generated), static_cast<unsigned long long>(r.integrated),
       static_cast<unsigned long long>(r.skipped), static_cast<unsigned long long>(r.lost),
       static_cast<unsigned long long>(r.held), static_cast<long long>(r.phantom),
-      static_cast<unsigned long long>(r.driver_lost), static_cast<unsigned long long>(r.silent_stalls),
+      static_cast<unsigned long long>(r.driver_lost),
+      static_cast<unsigned long long>(r.silent_stalls),
       static_cast<unsigned long long>(r.poll_status.n[static_cast<int>(Status::ok)]),
       static_cast<unsigned long long>(r.poll_status.n[static_cast<int>(Status::data_loss)]),
       static_cast<unsigned long long>(r.poll_status.n[static_cast<int>(Status::unavailable)]),
       static_cast<unsigned long long>(r.poll_status.n[static_cast<int>(Status::deadline_exceeded)]),
-      static_cast<unsigned long long>(r.poll_status.n[static_cast<int>(Status::failed_precondition)]));
+      static_cast<unsigned long long>(
+          r.poll_status.n[static_cast<int>(Status::failed_precondition)]));
   std::fflush(stdout);
 }
 

@@ -63,9 +63,26 @@ TEST(FixedScaleTest, HoldsThirtyOneSignificantBitsAtAnyMagnitude) {
 // used on Cortex-M0 must equal the plain 64-bit product everywhere (it is
 // what makes the M0 results bit-identical to the host's).
 TEST(FixedIntegratorTest, HalvesProductsAreExact) {
-  constexpr std::int32_t kEdges[] = {0, 1, -1, 2, -2, 0xFFFF, -0xFFFF, 0x10000, -0x10000, 0x7FFF, -0x8000,
-                                     0x8000, 0x40000000, -0x40000000, INT32_MAX, INT32_MIN, INT32_MAX - 1,
-                                     INT32_MIN + 1, 0x12345678, -0x12345678};
+  constexpr std::int32_t kEdges[] = {0,
+                                     1,
+                                     -1,
+                                     2,
+                                     -2,
+                                     0xFFFF,
+                                     -0xFFFF,
+                                     0x10000,
+                                     -0x10000,
+                                     0x7FFF,
+                                     -0x8000,
+                                     0x8000,
+                                     0x40000000,
+                                     -0x40000000,
+                                     INT32_MAX,
+                                     INT32_MIN,
+                                     INT32_MAX - 1,
+                                     INT32_MIN + 1,
+                                     0x12345678,
+                                     -0x12345678};
   for (const std::int32_t a : kEdges) {
     for (const std::int32_t b : kEdges) {
       ASSERT_EQ(detail::mul_wide_halves(a, b), std::int64_t{a} * b) << a << " * " << b;
@@ -83,7 +100,8 @@ TEST(FixedIntegratorTest, HalvesProductsAreExact) {
     ASSERT_EQ(detail::mul_wide_halves_u(ua, ub), std::uint64_t{ua} * ub) << ua << " * " << ub;
   }
   static_assert(detail::mul_wide_halves(INT32_MIN, INT32_MIN) == std::int64_t{1} << 62);
-  static_assert(detail::mul_wide_halves(INT32_MIN, INT32_MAX) == std::int64_t{INT32_MIN} * INT32_MAX);
+  static_assert(detail::mul_wide_halves(INT32_MIN, INT32_MAX) ==
+                std::int64_t{INT32_MIN} * INT32_MAX);
 }
 
 // Step results are the same whichever product implementation is used (a
@@ -97,7 +115,8 @@ TEST(FixedIntegratorTest, StepIsUsableInConstantExpressions) {
   }();
   SoraIntegratorFixed f;
   ASSERT_EQ(f.set_raw_scale(FixedScale::from_double(kK2000dps1kHz)), Status::ok);
-  for (int i = 0; i < 40; ++i) ASSERT_EQ(f.update_raw(Vec3<std::int16_t>{1200, -3400, 25000}), Status::ok);
+  for (int i = 0; i < 40; ++i)
+    ASSERT_EQ(f.update_raw(Vec3<std::int16_t>{1200, -3400, 25000}), Status::ok);
   EXPECT_EQ(f.orientation(), q);
 }
 
@@ -112,8 +131,8 @@ TEST(FixedIntegratorTest, StateIsSmallAndStartsAtIdentity) {
 TEST(FixedIntegratorTest, ConstantRateEqualsTheClosedForm) {
   const FixedScale k = FixedScale::from_double(kK2000dps1kHz);
   const double k_exact = k.to_double();
-  const Vec3<std::int16_t> raws[] = {{1, 0, 0}, {0, -3, 7}, {1000, -2000, 3000},
-                                     {32000, 12000, -9000}, {-17, 25000, 4}};
+  const Vec3<std::int16_t> raws[] = {
+      {1, 0, 0}, {0, -3, 7}, {1000, -2000, 3000}, {32000, 12000, -9000}, {-17, 25000, 4}};
   for (const Vec3<std::int16_t>& raw : raws) {
     for (int steps : {1, 10, 1000, 20000}) {
       SoraIntegratorFixed body, ref;
@@ -136,11 +155,12 @@ TEST(FixedIntegratorTest, ConstantRateEqualsTheClosedForm) {
 
 TEST(FixedIntegratorTest, GeneralPathCoversLargeAnglesUpToAndBeyondPi) {
   const Vec3<double> axis{0.48, -0.6, 0.64};
-  for (double angle : {0.2499, 0.2501, 0.3, 1.0, 2.0, 3.0, 3.14159265358979, 3.2, 5.0, 6.3, 12.0,
-                       100.0, 3000.0}) {
+  for (double angle :
+       {0.2499, 0.2501, 0.3, 1.0, 2.0, 3.0, 3.14159265358979, 3.2, 5.0, 6.3, 12.0, 100.0, 3000.0}) {
     for (Frame frame : {Frame::body, Frame::reference}) {
       SoraIntegratorFixed f(SoraIntegratorFixed::to_fixed(Quat<double>{0.5, 0.5, -0.5, 0.5}));
-      const Vec3<Q16_16> phi{Q16_16(angle * axis.x), Q16_16(angle * axis.y), Q16_16(angle * axis.z)};
+      const Vec3<Q16_16> phi{Q16_16(angle * axis.x), Q16_16(angle * axis.y),
+                             Q16_16(angle * axis.z)};
       ASSERT_EQ(f.apply_rotation_vector(phi, frame), Status::ok) << angle;
       const Vec3<double> phid{static_cast<double>(phi.x), static_cast<double>(phi.y),
                               static_cast<double>(phi.z)};
@@ -210,7 +230,8 @@ TEST(FixedIntegratorTest, RawPathEqualsTheScaledRotationVectorOfItsProducts) {
       }
       const Vec3<std::int16_t> raw{c[0], c[1], c[2]};
       const Frame frame = (i & 1) ? Frame::reference : Frame::body;
-      const Status s = frame == Frame::body ? raw_path.update_raw(raw) : raw_path.update_raw_reference(raw);
+      const Status s =
+          frame == Frame::body ? raw_path.update_raw(raw) : raw_path.update_raw_reference(raw);
       ASSERT_TRUE(s == Status::ok || s == Status::data_loss);
       const auto km = static_cast<std::int64_t>(k.mantissa);
       const std::int64_t p[3] = {raw.x * km, raw.y * km, raw.z * km};
@@ -228,8 +249,10 @@ TEST(FixedIntegratorTest, TinyRatesKeepTheirRelativePrecision) {
   SoraIntegratorFixed f;
   ASSERT_EQ(f.set_raw_scale(k), Status::ok);
   constexpr int kSteps = 1'000'000;
-  for (int i = 0; i < kSteps; ++i) ASSERT_EQ(f.update_raw(Vec3<std::int16_t>{1, 0, -1}), Status::ok);
-  const Vec3<double> total = static_cast<double>(kSteps) * phi_of(Vec3<std::int16_t>{1, 0, -1}, k.to_double());
+  for (int i = 0; i < kSteps; ++i)
+    ASSERT_EQ(f.update_raw(Vec3<std::int16_t>{1, 0, -1}), Status::ok);
+  const Vec3<double> total =
+      static_cast<double>(kSteps) * phi_of(Vec3<std::int16_t>{1, 0, -1}, k.to_double());
   const double angle = std::sqrt(dot(total, total));
   EXPECT_LE(reference_angle_between(f.orientation_as<double>(), reference_exp(total)),
             angle * kRelativeScale + kStepLsb * kLsb * std::sqrt(kSteps) * 4);
@@ -244,9 +267,9 @@ TEST(FixedIntegratorTest, BadInputIsReportedAndLeavesTheStateUnchanged) {
   EXPECT_EQ(f.update(Vec3<Q16_16>{Q16_16(1), Q16_16(0), Q16_16(0)}, FixedScale{}),
             Status::invalid_argument);
   // A step past max_step_angle_rad (1024 pi): 30000 rad/s for 1 s.
-  EXPECT_EQ(f.update(Vec3<Q16_16>{Q16_16(30000), Q16_16(0), Q16_16(0)},
-                     FixedScale::from_double(1.0)),
-            Status::out_of_range);
+  EXPECT_EQ(
+      f.update(Vec3<Q16_16>{Q16_16(30000), Q16_16(0), Q16_16(0)}, FixedScale::from_double(1.0)),
+      Status::out_of_range);
   // A huge k: 32767 counts * 1 rad per count.
   ASSERT_EQ(f.set_raw_scale(FixedScale::from_double(1.0)), Status::ok);
   EXPECT_EQ(f.update_raw(Vec3<std::int16_t>{32000, 0, 0}), Status::out_of_range);
@@ -284,15 +307,21 @@ TEST(FixedIntegratorTest, ResetOfSmallRawComponentsIsUnit) {
   // case is compared with its direction computed in double: the rounding of
   // r (< 2^-30 relative) and of each quotient (1/2 LSB) bound the error.
   constexpr double kResetLsb = 1.5;
-  const std::int32_t cases[][4] = {{3, 0, 0, 1}, {1, 0, 0, 0}, {0, -1, 1, 0}, {-1, 1, -1, 1},
-                                   {7, -5, 3, 2}, {1000, 0, -2, 1}, {(1 << 28) + 1, 3, 0, -1}};
+  const std::int32_t cases[][4] = {{3, 0, 0, 1},
+                                   {1, 0, 0, 0},
+                                   {0, -1, 1, 0},
+                                   {-1, 1, -1, 1},
+                                   {7, -5, 3, 2},
+                                   {1000, 0, -2, 1},
+                                   {(1 << 28) + 1, 3, 0, -1}};
   for (const auto& c : cases) {
     SoraIntegratorFixed f(Quat<Q2_30>{Q2_30::from_raw(c[0]), Q2_30::from_raw(c[1]),
                                       Q2_30::from_raw(c[2]), Q2_30::from_raw(c[3])});
     const Quat<double> q = f.orientation_as<double>();
     const double n = std::sqrt(double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2] +
                                double(c[3]) * c[3]);
-    EXPECT_NEAR(q.w, c[0] / n, kResetLsb * kLsb) << c[0] << " " << c[1] << " " << c[2] << " " << c[3];
+    EXPECT_NEAR(q.w, c[0] / n, kResetLsb * kLsb)
+        << c[0] << " " << c[1] << " " << c[2] << " " << c[3];
     EXPECT_NEAR(q.x, c[1] / n, kResetLsb * kLsb);
     EXPECT_NEAR(q.y, c[2] / n, kResetLsb * kLsb);
     EXPECT_NEAR(q.z, c[3] / n, kResetLsb * kLsb);
@@ -322,9 +351,11 @@ TEST(FixedIntegratorTest, NormStaysWithinAFewLsbForEver) {
     ASSERT_TRUE(s == Status::ok || s == Status::data_loss) << to_string(s);
     if ((i & 1023) == 0 || i == kSteps - 1) {
       const Quat<Q2_30>& q = f.orientation();
-      const std::int64_t n2 = std::int64_t{q.w.raw()} * q.w.raw() + std::int64_t{q.x.raw()} * q.x.raw() +
-                              std::int64_t{q.y.raw()} * q.y.raw() + std::int64_t{q.z.raw()} * q.z.raw();
-      worst = std::max(worst, std::fabs(static_cast<double>(n2 - (std::int64_t{1} << 60))) / 0x1p30);
+      const std::int64_t n2 =
+          std::int64_t{q.w.raw()} * q.w.raw() + std::int64_t{q.x.raw()} * q.x.raw() +
+          std::int64_t{q.y.raw()} * q.y.raw() + std::int64_t{q.z.raw()} * q.z.raw();
+      worst =
+          std::max(worst, std::fabs(static_cast<double>(n2 - (std::int64_t{1} << 60))) / 0x1p30);
     }
   }
   EXPECT_LE(worst, kNormLsb) << "worst |q|^2 - 1 in LSB of 2^-30";

@@ -40,7 +40,9 @@ constexpr int kRandomCases = 1 << 20;
 
 // ------------------------------------------------------------ integer sqrt
 
-bool is_floor_sqrt(u128 n, u128 r) { return r * r <= n && n < (r + 1) * (r + 1); }
+bool is_floor_sqrt(u128 n, u128 r) {
+  return r * r <= n && n < (r + 1) * (r + 1);
+}
 // r is the nearest integer to sqrt(n): |r - sqrt(n)| < 1/2  <=>  (2r-1)^2 < 4n < (2r+1)^2.
 bool is_nearest_sqrt(u128 n, u128 r) {
   const u128 lo = r == 0 ? 0 : (2 * r - 1) * (2 * r - 1);
@@ -68,11 +70,11 @@ TEST(FixedMath, IsqrtEdgeValues) {
   EXPECT_EQ(sora::isqrt32(3), 1u);
   EXPECT_EQ(sora::isqrt32(4), 2u);
   EXPECT_EQ(sora::isqrt32(0xFFFFFFFFu), 65535u);
-  EXPECT_EQ(sora::isqrt32_rounded(2), 1u);  // 1.414
-  EXPECT_EQ(sora::isqrt32_rounded(3), 2u);  // 1.732
-  EXPECT_EQ(sora::isqrt32_rounded(6), 2u);  // 2.449
-  EXPECT_EQ(sora::isqrt32_rounded(7), 3u);  // 2.646
-  EXPECT_EQ(sora::isqrt32_rounded(0xFFFFFFFFu), 65536u);  // 65535.99999: needs 17 bits
+  EXPECT_EQ(sora::isqrt32_rounded(2), 1u);                             // 1.414
+  EXPECT_EQ(sora::isqrt32_rounded(3), 2u);                             // 1.732
+  EXPECT_EQ(sora::isqrt32_rounded(6), 2u);                             // 2.449
+  EXPECT_EQ(sora::isqrt32_rounded(7), 3u);                             // 2.646
+  EXPECT_EQ(sora::isqrt32_rounded(0xFFFFFFFFu), 65536u);               // 65535.99999: needs 17 bits
   EXPECT_EQ(sora::isqrt32_rounded(65535u * 65535u + 65535u), 65535u);  // 65535.4999962
   EXPECT_EQ(sora::isqrt32_rounded(65535u * 65535u + 65536u), 65536u);  // 65535.5000038
   EXPECT_EQ(sora::isqrt64(kU64Max), 0xFFFFFFFFu);
@@ -95,7 +97,8 @@ TEST(FixedMath, Isqrt32AtEveryTransition) {
     check_isqrt32(sq + r);
     check_isqrt32(sq + r + 1);
   }
-  for (std::uint64_t n = 0; n <= 0xFFFFFFFFu; n += 4093) check_isqrt32(static_cast<std::uint32_t>(n));
+  for (std::uint64_t n = 0; n <= 0xFFFFFFFFu; n += 4093)
+    check_isqrt32(static_cast<std::uint32_t>(n));
 }
 
 TEST(FixedMath, Isqrt64RandomAndNearSquares) {
@@ -127,7 +130,8 @@ void check_q_sqrt(QT x) {
 }
 
 TEST(FixedMath, QSqrtIsNearest) {
-  for (std::int32_t r = 0; r <= 0x7FFF; ++r) check_q_sqrt(Q1_15::from_raw(static_cast<std::int16_t>(r)));
+  for (std::int32_t r = 0; r <= 0x7FFF; ++r)
+    check_q_sqrt(Q1_15::from_raw(static_cast<std::int16_t>(r)));
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<std::int32_t> dist(0, kI32Max);
   for (int i = 0; i < kRandomCases; ++i) {
@@ -198,7 +202,7 @@ struct Atan2Stats {
     const std::uint32_t a = sora::atan2_bam32(y, x);
     const double ref = std::atan2(static_cast<double>(y), static_cast<double>(x)) /
                        (2.0 * std::acos(-1.0)) * 0x1p32;  // in (-2^31, 2^31]
-    double err = static_cast<double>(a) - ref;           // compare mod 2^32
+    double err = static_cast<double>(a) - ref;            // compare mod 2^32
     err -= 0x1p32 * std::round(err / 0x1p32);
     err = std::fabs(err);
     sum_sq += err * err;
@@ -212,8 +216,8 @@ struct Atan2Stats {
   }
   std::string describe() const {
     return "max " + std::to_string(max_lsb) + " LSB, rms " + std::to_string(rms()) + " LSB over " +
-           std::to_string(count) + " inputs; worst at y = " + raw_str(worst_y) + ", x = " +
-           raw_str(worst_x) + " -> " + uraw_str(worst_result);
+           std::to_string(count) + " inputs; worst at y = " + raw_str(worst_y) +
+           ", x = " + raw_str(worst_x) + " -> " + uraw_str(worst_result);
   }
   double rms() const { return count == 0 ? 0.0 : std::sqrt(sum_sq / static_cast<double>(count)); }
 };
@@ -265,8 +269,8 @@ TEST(FixedMath, Atan2AxesDiagonalsAndZero) {
   };
   for (const Case& c : cases) {
     EXPECT_EQ(sora::atan2_bam32(c.y, c.x), c.want)
-        << "atan2(" << raw_str(c.y) << ", " << raw_str(c.x) << ") = " << uraw_str(sora::atan2_bam32(c.y, c.x))
-        << ", want " << uraw_str(c.want);
+        << "atan2(" << raw_str(c.y) << ", " << raw_str(c.x)
+        << ") = " << uraw_str(sora::atan2_bam32(c.y, c.x)) << ", want " << uraw_str(c.want);
   }
   // INT32_MIN against everything else: within the bound.
   Atan2Stats s;

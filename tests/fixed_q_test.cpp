@@ -140,7 +140,7 @@ TEST(FixedQ, FromDoubleRoundsTiesAwayFromZero) {
 TEST(FixedQ, FromDoubleSaturatesAndMapsNanToZero) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_Q_RAW(Q1_31(1.0), kI32Max);  // +1 is not representable in Q1.31
+  EXPECT_Q_RAW(Q1_31(1.0), kI32Max);                         // +1 is not representable in Q1.31
   EXPECT_Q_RAW(Q1_31(1.0 - std::ldexp(1.0, -32)), kI32Max);  // max + 1/2 LSB rounds up to the rail
   EXPECT_Q_RAW(Q1_31(1.0 - std::ldexp(1.0, -31)), kI32Max);  // exactly max
   EXPECT_Q_RAW(Q1_31(-1.0 - std::ldexp(1.0, -32)), kI32Min);
@@ -169,7 +169,8 @@ void check_random_doubles(std::mt19937_64& rng) {
     const QT q(x);
     ASSERT_EQ(q.raw(), ref_from_double<QT>(x)) << "x = " << x << ", got " << show(q);
     // A double that is exactly a raw value converts back and forth exactly.
-    ASSERT_EQ(static_cast<double>(QT::from_raw(q.raw())), std::ldexp(double(q.raw()), -QT::frac_bits));
+    ASSERT_EQ(static_cast<double>(QT::from_raw(q.raw())),
+              std::ldexp(double(q.raw()), -QT::frac_bits));
   }
 }
 
@@ -335,11 +336,11 @@ TEST(FixedQ, MultiplyMatchesRoundedExactProduct) {
 // give 2 for 2.5 LSB, truncation would give 0 for 0.5 LSB.
 TEST(FixedQ, MultiplyRoundsTiesAwayFromZero) {
   const Q1_31 half(0.5);
-  EXPECT_Q_RAW(Q1_31::from_raw(1) * half, 1);    // 0.5 LSB
-  EXPECT_Q_RAW(Q1_31::from_raw(-1) * half, -1);  // -0.5 LSB
-  EXPECT_Q_RAW(Q1_31::from_raw(3) * half, 2);    // 1.5 LSB
-  EXPECT_Q_RAW(Q1_31::from_raw(5) * half, 3);    // 2.5 LSB
-  EXPECT_Q_RAW(Q1_31::from_raw(-5) * half, -3);  // -2.5 LSB
+  EXPECT_Q_RAW(Q1_31::from_raw(1) * half, 1);         // 0.5 LSB
+  EXPECT_Q_RAW(Q1_31::from_raw(-1) * half, -1);       // -0.5 LSB
+  EXPECT_Q_RAW(Q1_31::from_raw(3) * half, 2);         // 1.5 LSB
+  EXPECT_Q_RAW(Q1_31::from_raw(5) * half, 3);         // 2.5 LSB
+  EXPECT_Q_RAW(Q1_31::from_raw(-5) * half, -3);       // -2.5 LSB
   EXPECT_Q_RAW(Q1_31::from_raw(1) * Q1_31(0.25), 0);  // 0.25 LSB
   EXPECT_Q_RAW(Q1_31::from_raw(3) * Q1_31(0.25), 1);  // 0.75 LSB
   EXPECT_Q_RAW(Q1_15::from_raw(5) * Q1_15(0.5), 3);
@@ -392,7 +393,7 @@ TEST(FixedQ, MixedFormatMultiply) {
     // Two Q1.15 make an exact Q2.30 (no rounding at all).
     ASSERT_EQ((sora::mul<Q2_30>(c, c)).raw(), std::int64_t{c.raw()} * c.raw()) << show(c);
   }
-  EXPECT_Q_RAW(sora::mul<Q1_31>(Q1_31::min(), Q2_30::min()), kI32Max);  // (-1)(-2) = 2
+  EXPECT_Q_RAW(sora::mul<Q1_31>(Q1_31::min(), Q2_30::min()), kI32Max);     // (-1)(-2) = 2
   EXPECT_Q_RAW(sora::mul<Q2_30>(Q1_31::min(), Q1_31::min()), 0x40000000);  // +1 fits Q2.30
 }
 

@@ -39,8 +39,8 @@ using sora_test::raw_str;
 using sora_test::show;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kQ30 = 0x1p30;             // Q2.30 raw units per 1
-constexpr double kQ28 = 0x1p28;             // Q4.28 raw units per rad
+constexpr double kQ30 = 0x1p30;  // Q2.30 raw units per 1
+constexpr double kQ28 = 0x1p28;  // Q4.28 raw units per rad
 constexpr double kBamPerRad = 0x1p32 / (2 * kPi);
 constexpr std::int32_t kI32Min = std::numeric_limits<std::int32_t>::min();
 constexpr std::int32_t kI32Max = std::numeric_limits<std::int32_t>::max();
@@ -92,18 +92,25 @@ static_assert(sora::rotation_vector_from_quat(Quat<Q2_30>{Q2_30(), Q2_30(), Q2_3
 static_assert(sora::quat_from_rotation_vector(Vec3<Q4_28>{}) == Quat<Q2_30>::identity());
 static_assert(sora::matrix_from_quat(Quat<Q2_30>::identity()).m[1][1].raw() == 1 << 30);
 static_assert(sora::quat_from_matrix(Mat3<Q2_30>::identity()) == Quat<Q2_30>::identity());
-static_assert(sora::euler_bam_from_quat(Quat<Q2_30>::identity(), {EulerAxes::zyx, EulerFrame::body}).a2 == 0);
+static_assert(
+    sora::euler_bam_from_quat(Quat<Q2_30>::identity(), {EulerAxes::zyx, EulerFrame::body}).a2 == 0);
 static_assert(sora::quat_from_euler_bam(EulerBam{}, {EulerAxes::zyz, EulerFrame::reference}) ==
               Quat<Q2_30>::identity());
 
 // ----------------------------------------------------------------- helpers
 
-Quat<Q2_30> to_q(const Quat<double>& q) { return {Q2_30(q.w), Q2_30(q.x), Q2_30(q.y), Q2_30(q.z)}; }
+Quat<Q2_30> to_q(const Quat<double>& q) {
+  return {Q2_30(q.w), Q2_30(q.x), Q2_30(q.y), Q2_30(q.z)};
+}
 Quat<double> to_d(const Quat<Q2_30>& q) {
   return {double(q.w), double(q.x), double(q.y), double(q.z)};
 }
-Vec3<double> to_d(const Vec3<Q4_28>& v) { return {double(v.x), double(v.y), double(v.z)}; }
-Vec3<Q4_28> to_q(const Vec3<double>& v) { return {Q4_28(v.x), Q4_28(v.y), Q4_28(v.z)}; }
+Vec3<double> to_d(const Vec3<Q4_28>& v) {
+  return {double(v.x), double(v.y), double(v.z)};
+}
+Vec3<Q4_28> to_q(const Vec3<double>& v) {
+  return {Q4_28(v.x), Q4_28(v.y), Q4_28(v.z)};
+}
 Quat<Q2_30> raw_q(std::int32_t w, std::int32_t x, std::int32_t y, std::int32_t z) {
   return {Q2_30::from_raw(w), Q2_30::from_raw(x), Q2_30::from_raw(y), Q2_30::from_raw(z)};
 }
@@ -111,7 +118,9 @@ Quat<Q2_30> raw_q(std::int32_t w, std::int32_t x, std::int32_t y, std::int32_t z
 std::string show_q(const Quat<Q2_30>& q) {
   return "{" + show(q.w) + ", " + show(q.x) + ", " + show(q.y) + ", " + show(q.z) + "}";
 }
-std::string show_v(const Vec3<Q4_28>& v) { return "{" + show(v.x) + ", " + show(v.y) + ", " + show(v.z) + "}"; }
+std::string show_v(const Vec3<Q4_28>& v) {
+  return "{" + show(v.x) + ", " + show(v.y) + ", " + show(v.z) + "}";
+}
 std::string show_e(const EulerBam& e) {
   return "{" + raw_str(e.a1) + ", " + raw_str(e.a2) + ", " + raw_str(e.a3) + "}";
 }
@@ -136,7 +145,8 @@ double err_lsb(const Vec3<Q4_28>& got, const Vec3<double>& want) {
 double err_lsb(const Quat<Q2_30>& got, const Quat<double>& want) {
   const Quat<double> g = to_d(got);
   return std::fmax(std::fmax(std::fabs(g.w - want.w), std::fabs(g.x - want.x)),
-                   std::fmax(std::fabs(g.y - want.y), std::fabs(g.z - want.z))) * kQ30;
+                   std::fmax(std::fabs(g.y - want.y), std::fabs(g.z - want.z))) *
+         kQ30;
 }
 // Difference of a binary angle and a rad angle, mod a turn, in binary LSB.
 double bam_err(std::int32_t got, double want_rad) {
@@ -203,7 +213,8 @@ TEST(FixedRotationBam, BamFromRadIsCorrectlyRounded) {
   constexpr std::int64_t kStride = 104729;  // prime: every residue class of low bits
   int skipped = 0;
   for (std::int64_t raw = INT32_MIN; raw <= INT32_MAX; raw += kStride) {
-    const long double v = static_cast<long double>(raw < 0 ? -raw : raw) * 8.0L / 3.141592653589793238462643383279502884L;
+    const long double v = static_cast<long double>(raw < 0 ? -raw : raw) * 8.0L /
+                          3.141592653589793238462643383279502884L;
     const long double f = v - std::floor(v);
     if (std::fabs(f - 0.5L) < kLongDoubleTie) {
       ++skipped;
@@ -212,7 +223,8 @@ TEST(FixedRotationBam, BamFromRadIsCorrectlyRounded) {
     const auto mag = static_cast<std::int64_t>(std::floor(v + 0.5L)) % kTurn;
     std::int64_t want = (raw < 0 ? kTurn - mag : mag) % kTurn;
     if (want >= kTurn / 2) want -= kTurn;
-    ASSERT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(static_cast<std::int32_t>(raw))), want) << raw;
+    ASSERT_EQ(sora::bam_from_rad_q4_28(Q4_28::from_raw(static_cast<std::int32_t>(raw))), want)
+        << raw;
   }
   EXPECT_LE(skipped, 2);  // 2^-19 of ~41,000 cases: expected none
 }
@@ -258,9 +270,11 @@ TEST(FixedRotationLog, HardCases) {
   }
   check_log(raw_q(3, 1, -2, 0), kLogMapTolLsb, &worst);  // a tiny, coarse direction
   // Near pi and the extremes of the raw range (UBSan: nothing overflows).
-  for (const auto& q : {raw_q(1, 1 << 30, 0, 0), raw_q(-1, 1 << 30, 0, 0), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
-                        raw_q(kI32Max, kI32Max, kI32Max, kI32Max), raw_q(kI32Min, kI32Max, kI32Min, kI32Max),
-                        raw_q(0, kI32Min, kI32Min, kI32Min), raw_q(0, kI32Max, 1, -1)}) {
+  for (const auto& q :
+       {raw_q(1, 1 << 30, 0, 0), raw_q(-1, 1 << 30, 0, 0),
+        raw_q(kI32Min, kI32Min, kI32Min, kI32Min), raw_q(kI32Max, kI32Max, kI32Max, kI32Max),
+        raw_q(kI32Min, kI32Max, kI32Min, kI32Max), raw_q(0, kI32Min, kI32Min, kI32Min),
+        raw_q(0, kI32Max, 1, -1)}) {
     check_log(q, kLogMapTolLsb, &worst);
   }
   report("log map, hard cases", worst, "LSB Q4.28");
@@ -269,10 +283,12 @@ TEST(FixedRotationLog, HardCases) {
 TEST(FixedRotationLog, NegatedQuaternionGivesTheSameVector) {
   for (int n = 0; n < kRandomCases; ++n) {
     const Quat<Q2_30> q = to_q(random_q_scaled());
-    if (q.w.raw() == 0) continue;  // pi: the sign follows vec(q)
+    if (q.w.raw() == 0) continue;                   // pi: the sign follows vec(q)
     const Quat<Q2_30> neg{-q.w, -q.x, -q.y, -q.z};  // no INT32_MIN here: exact
-    const Vec3<Q4_28> a = sora::rotation_vector_from_quat(q), b = sora::rotation_vector_from_quat(neg);
-    ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << show_q(q) << ": " << show_v(a) << " vs " << show_v(b);
+    const Vec3<Q4_28> a = sora::rotation_vector_from_quat(q),
+                      b = sora::rotation_vector_from_quat(neg);
+    ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z)
+        << show_q(q) << ": " << show_v(a) << " vs " << show_v(b);
   }
 }
 
@@ -283,8 +299,8 @@ void check_exp(const Vec3<Q4_28>& phi, double tol, double* worst) {
   const Quat<double> want = sora::test::reference_exp(to_d(phi));
   const double e = err_lsb(got, want);
   if (worst) *worst = std::fmax(*worst, e);
-  ASSERT_LE(e, tol) << "phi = " << show_v(phi) << " -> " << show_q(got) << ", want (" << want.w << ", "
-                    << want.x << ", " << want.y << ", " << want.z << ")";
+  ASSERT_LE(e, tol) << "phi = " << show_v(phi) << " -> " << show_q(got) << ", want (" << want.w
+                    << ", " << want.x << ", " << want.y << ", " << want.z << ")";
 }
 
 TEST(FixedRotationExp, MatchesDoubleOnRandomVectors) {
@@ -292,8 +308,9 @@ TEST(FixedRotationExp, MatchesDoubleOnRandomVectors) {
   for (int n = 0; n < kRandomCases; ++n) {
     // Angles up to pi mostly, some up to 7.9 rad, and some tiny.
     const double u = sora::test::uniform(0.0, 1.0);
-    const double angle = u < 0.7 ? sora::test::uniform(0.0, kPi)
-                                 : (u < 0.85 ? sora::test::uniform(kPi, 7.9) : std::ldexp(1.0, -int(30 * u)));
+    const double angle =
+        u < 0.7 ? sora::test::uniform(0.0, kPi)
+                : (u < 0.85 ? sora::test::uniform(kPi, 7.9) : std::ldexp(1.0, -int(30 * u)));
     check_exp(to_q(angle * sora::test::random_unit_vec()), kExpMapTolLsb, &worst);
   }
   report("exp map, random", worst, "LSB Q2.30");
@@ -303,7 +320,8 @@ TEST(FixedRotationExp, HardCases) {
   double worst = 0;
   const Quat<Q2_30> id = sora::quat_from_rotation_vector(Vec3<Q4_28>{});
   EXPECT_TRUE(id == Quat<Q2_30>::identity()) << show_q(id);
-  for (const Vec3<double>& phi : sora::test::hard_rotation_vectors()) check_exp(to_q(phi), kExpMapTolLsb, &worst);
+  for (const Vec3<double>& phi : sora::test::hard_rotation_vectors())
+    check_exp(to_q(phi), kExpMapTolLsb, &worst);
   for (std::int32_t r : {1, -1, 2, 7, kI32Max, kI32Min, 1 << 30}) {
     check_exp({Q4_28::from_raw(r), Q4_28(), Q4_28()}, kExpMapTolLsb, &worst);
     check_exp({Q4_28::from_raw(r), Q4_28::from_raw(r), Q4_28::from_raw(r)}, kExpMapTolLsb, &worst);
@@ -323,7 +341,8 @@ TEST(FixedRotationExp, RoundTripsWithTheLogMap) {
     worst_q = std::fmax(worst_q, e);
     ASSERT_LE(e, kRoundTripTolRad) << show_q(q) << " -> " << show_q(back);
     // phi -> q -> phi for |phi| < pi (at pi the sign may flip).
-    const Vec3<Q4_28> phi = to_q(sora::test::uniform(0.0, kPi - 1e-6) * sora::test::random_unit_vec());
+    const Vec3<Q4_28> phi =
+        to_q(sora::test::uniform(0.0, kPi - 1e-6) * sora::test::random_unit_vec());
     const Vec3<Q4_28> phi2 = sora::rotation_vector_from_quat(sora::quat_from_rotation_vector(phi));
     const double ep = err_lsb(phi2, to_d(phi)) / kQ28;
     worst_phi = std::fmax(worst_phi, ep);
@@ -354,7 +373,8 @@ Mat3<double> reference_matrix(const Quat<double>& q0) {
 double err_lsb(const Mat3<Q2_30>& got, const Mat3<double>& want) {
   double e = 0;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) e = std::fmax(e, std::fabs(double(got.m[i][j]) - want.m[i][j]) * kQ30);
+    for (int j = 0; j < 3; ++j)
+      e = std::fmax(e, std::fabs(double(got.m[i][j]) - want.m[i][j]) * kQ30);
   return e;
 }
 
@@ -382,8 +402,9 @@ TEST(FixedRotationMatrix, MatchesDoubleAndIdentityIsExact) {
     ASSERT_LE(e, kMatrixTolLsb) << show_q(q) << " -> " << show_m(got);
   };
   for (int n = 0; n < kRandomCases; ++n) check(to_q(random_q_scaled()));
-  for (const auto& q : {raw_q(0, 1 << 30, 0, 0), raw_q(1, 0, 0, 0), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
-                        raw_q(kI32Max, 0, kI32Min, 1), raw_q(0, 0, 0, -1)}) {
+  for (const auto& q :
+       {raw_q(0, 1 << 30, 0, 0), raw_q(1, 0, 0, 0), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
+        raw_q(kI32Max, 0, kI32Min, 1), raw_q(0, 0, 0, -1)}) {
     check(q);
   }
   report("quat -> matrix", worst, "LSB Q2.30");
@@ -409,14 +430,14 @@ TEST(FixedRotationMatrix, ShepperdMatchesDoubleAndRoundTrips) {
   // Half turns (trace -1: each of the other three branches), identity, and
   // w < 0 inputs.
   const double h = std::sqrt(0.5);
-  for (const Quat<double>& q : {Quat<double>{1, 0, 0, 0}, Quat<double>{0, 1, 0, 0}, Quat<double>{0, 0, 1, 0},
-                                Quat<double>{0, 0, 0, 1}, Quat<double>{0, h, h, 0}, Quat<double>{0, 0, h, -h},
-                                Quat<double>{-0.5, 0.5, 0.5, 0.5}, Quat<double>{1e-9, 0, 0, 1}}) {
+  for (const Quat<double>& q :
+       {Quat<double>{1, 0, 0, 0}, Quat<double>{0, 1, 0, 0}, Quat<double>{0, 0, 1, 0},
+        Quat<double>{0, 0, 0, 1}, Quat<double>{0, h, h, 0}, Quat<double>{0, 0, h, -h},
+        Quat<double>{-0.5, 0.5, 0.5, 0.5}, Quat<double>{1e-9, 0, 0, 1}}) {
     check(q);
   }
-  const Quat<Q2_30> zero = sora::quat_from_matrix(Mat3<Q2_30>{{{Q2_30(), Q2_30(), Q2_30()},
-                                                               {Q2_30(), Q2_30(), Q2_30()},
-                                                               {Q2_30(), Q2_30(), Q2_30()}}});
+  const Quat<Q2_30> zero = sora::quat_from_matrix(Mat3<Q2_30>{
+      {{Q2_30(), Q2_30(), Q2_30()}, {Q2_30(), Q2_30(), Q2_30()}, {Q2_30(), Q2_30(), Q2_30()}}});
   EXPECT_TRUE(zero == Quat<Q2_30>::identity()) << show_q(zero);
   Mat3<Q2_30> extreme;
   for (auto& row : extreme.m)
@@ -430,13 +451,15 @@ TEST(FixedRotationMatrix, ShepperdMatchesDoubleAndRoundTrips) {
 // ------------------------------------------------------------- Euler angles
 
 std::string conv_name(EulerConvention c) {
-  return std::string(c.frame == EulerFrame::body ? "body " : "reference ") + sora::to_string(c.axes);
+  return std::string(c.frame == EulerFrame::body ? "body " : "reference ") +
+         sora::to_string(c.axes);
 }
 
 template <typename F>
 void for_each_convention(F f) {
   for (EulerAxes axes : sora::all_euler_axes) {
-    for (EulerFrame frame : {EulerFrame::reference, EulerFrame::body}) f(EulerConvention{axes, frame});
+    for (EulerFrame frame : {EulerFrame::reference, EulerFrame::body})
+      f(EulerConvention{axes, frame});
   }
 }
 
@@ -453,8 +476,9 @@ TEST(FixedRotationEuler, MatchesTheDoubleCoreAwayFromGimbalLock) {
       const double e = std::fmax(std::fmax(bam_err(got.a1, want.a1), bam_err(got.a2, want.a2)),
                                  bam_err(got.a3, want.a3));
       worst = std::fmax(worst, e * s);
-      ASSERT_LE(e * s, kEulerTolBam) << conv_name(conv) << ": " << show_q(q) << " -> " << show_e(got)
-                                     << ", want (" << want.a1 << ", " << want.a2 << ", " << want.a3 << ")";
+      ASSERT_LE(e * s, kEulerTolBam)
+          << conv_name(conv) << ": " << show_q(q) << " -> " << show_e(got) << ", want (" << want.a1
+          << ", " << want.a2 << ", " << want.a3 << ")";
     }
   });
   report("euler_bam_from_quat x sin(middle)", worst, "LSB bam");
@@ -465,8 +489,10 @@ TEST(FixedRotationEuler, RangesAndRoundTripsIncludingNearLock) {
   for_each_convention([&worst](EulerConvention conv) {
     const bool proper = sora::axis_indices(conv.axes).proper();
     // Raw extremes and tiny norms (only the direction is used).
-    for (const auto& q : {raw_q(1, 0, 0, 0), raw_q(3, 1, -2, 5), raw_q(0, 0, 0, -1), raw_q(kI32Min, kI32Min, kI32Min, kI32Min),
-                          raw_q(kI32Max, kI32Max, kI32Max, kI32Max), raw_q(kI32Min, 0, kI32Max, 0)}) {
+    for (const auto& q :
+         {raw_q(1, 0, 0, 0), raw_q(3, 1, -2, 5), raw_q(0, 0, 0, -1),
+          raw_q(kI32Min, kI32Min, kI32Min, kI32Min), raw_q(kI32Max, kI32Max, kI32Max, kI32Max),
+          raw_q(kI32Min, 0, kI32Max, 0)}) {
       const EulerBam e = sora::euler_bam_from_quat(q, conv);
       const Quat<Q2_30> back = sora::quat_from_euler_bam(e, conv);
       EXPECT_LE(sora::test::reference_angle_between(to_d(q), to_d(back)), kRoundTripTolRad)
@@ -476,10 +502,12 @@ TEST(FixedRotationEuler, RangesAndRoundTripsIncludingNearLock) {
       Quat<double> qd = sora::test::random_unit_quat();
       if (n % 4 == 1) {
         // Near lock: the middle angle a few LSB .. 1e-3 rad from it.
-        const double off = std::ldexp(sora::test::uniform(-1.0, 1.0), -int(sora::test::uniform(10, 30)));
+        const double off =
+            std::ldexp(sora::test::uniform(-1.0, 1.0), -int(sora::test::uniform(10, 30)));
         const double lock = proper ? (n % 8 == 1 ? 0.0 : kPi) : (n % 8 == 1 ? kPi / 2 : -kPi / 2);
         qd = sora::quat_from_euler(EulerAngles<double>{sora::test::uniform(-kPi, kPi), lock + off,
-                                                       sora::test::uniform(-kPi, kPi)}, conv);
+                                                       sora::test::uniform(-kPi, kPi)},
+                                   conv);
       }
       const Quat<Q2_30> q = to_q(qd);
       const EulerBam e = sora::euler_bam_from_quat(q, conv);
@@ -494,8 +522,8 @@ TEST(FixedRotationEuler, RangesAndRoundTripsIncludingNearLock) {
       const Quat<Q2_30> back = sora::quat_from_euler_bam(e, conv);
       const double err = sora::test::reference_angle_between(to_d(q), to_d(back));
       worst = std::fmax(worst, err);
-      ASSERT_LE(err, kRoundTripTolRad) << conv_name(conv) << ": " << show_q(q) << " -> " << show_e(e) << " -> "
-                                       << show_q(back);
+      ASSERT_LE(err, kRoundTripTolRad)
+          << conv_name(conv) << ": " << show_q(q) << " -> " << show_e(e) << " -> " << show_q(back);
     }
   });
   report("q -> euler -> q", worst, "rad");
@@ -511,19 +539,23 @@ TEST(FixedRotationEuler, GimbalLockInEveryConventionSetsA3ToZero) {
         const Quat<double> qd = sora::quat_from_euler(EulerAngles<double>{a1, lock, 0.0}, conv);
         const Quat<Q2_30> q = to_q(qd);
         const EulerBam e = sora::euler_bam_from_quat(q, conv);
-        EXPECT_EQ(e.a3, 0) << conv_name(conv) << " lock " << lock << " a1 " << a1 << ": " << show_e(e);
+        EXPECT_EQ(e.a3, 0) << conv_name(conv) << " lock " << lock << " a1 " << a1 << ": "
+                           << show_e(e);
         const double err = std::fmax(bam_err(e.a1, a1), bam_err(e.a2, lock));
         worst = std::fmax(worst, err);
         EXPECT_LE(err, double(sora::kGimbalLockToleranceBam))
-            << conv_name(conv) << " lock " << lock << " a1 " << a1 << ": " << show_q(q) << " -> " << show_e(e);
+            << conv_name(conv) << " lock " << lock << " a1 " << a1 << ": " << show_q(q) << " -> "
+            << show_e(e);
         // The float core on the same input: the same rotation, and where it
         // too sees the lock (a3 = 0), the same angles.
         const EulerAngles<double> f = sora::euler_from_quat(to_d(q), conv);
         const Quat<Q2_30> back = sora::quat_from_euler_bam(e, conv);
-        EXPECT_LE(sora::test::reference_angle_between(to_d(back), sora::quat_from_euler(f, conv)), kRoundTripTolRad)
+        EXPECT_LE(sora::test::reference_angle_between(to_d(back), sora::quat_from_euler(f, conv)),
+                  kRoundTripTolRad)
             << conv_name(conv) << ": " << show_e(e);
         if (f.a3 == 0.0) {
-          EXPECT_LE(std::fmax(bam_err(e.a1, f.a1), bam_err(e.a2, f.a2)), double(sora::kGimbalLockToleranceBam))
+          EXPECT_LE(std::fmax(bam_err(e.a1, f.a1), bam_err(e.a2, f.a2)),
+                    double(sora::kGimbalLockToleranceBam))
               << conv_name(conv) << ": " << show_e(e) << " vs (" << f.a1 << ", " << f.a2 << ", 0)";
         }
       }
@@ -532,8 +564,7 @@ TEST(FixedRotationEuler, GimbalLockInEveryConventionSetsA3ToZero) {
   // Exactly representable locks: the identity in every proper sequence.
   for_each_convention([](EulerConvention conv) {
     const EulerBam e = sora::euler_bam_from_quat(Quat<Q2_30>::identity(), conv);
-    EXPECT_TRUE(e.a1 == 0 && e.a2 == 0 && e.a3 == 0)
-        << conv_name(conv) << show_e(e);
+    EXPECT_TRUE(e.a1 == 0 && e.a2 == 0 && e.a3 == 0) << conv_name(conv) << show_e(e);
     const EulerBam z = sora::euler_bam_from_quat(raw_q(0, 0, 0, 0), conv);
     EXPECT_TRUE(z.a1 == 0 && z.a2 == 0 && z.a3 == 0) << conv_name(conv) << show_e(z);
   });
@@ -544,16 +575,18 @@ TEST(FixedRotationEuler, QuatFromEulerMatchesDouble) {
   double worst = 0;
   for_each_convention([&worst](EulerConvention conv) {
     for (int n = 0; n < kRandomCases / 24; ++n) {
-      EulerBam e{static_cast<std::int32_t>(sora::test::rng()()), static_cast<std::int32_t>(sora::test::rng()()),
+      EulerBam e{static_cast<std::int32_t>(sora::test::rng()()),
+                 static_cast<std::int32_t>(sora::test::rng()()),
                  static_cast<std::int32_t>(sora::test::rng()())};
       if (n == 0) e = {kI32Min, kI32Min, kI32Min};
       if (n == 1) e = {kI32Max, 1, -1};
       const Quat<Q2_30> got = sora::quat_from_euler_bam(e, conv);
-      const Quat<double> want =
-          sora::quat_from_euler(EulerAngles<double>{e.a1 / kBamPerRad, e.a2 / kBamPerRad, e.a3 / kBamPerRad}, conv);
+      const Quat<double> want = sora::quat_from_euler(
+          EulerAngles<double>{e.a1 / kBamPerRad, e.a2 / kBamPerRad, e.a3 / kBamPerRad}, conv);
       const double err = err_lsb(got, want);
       worst = std::fmax(worst, err);
-      ASSERT_LE(err, kEulerToQuatTolLsb) << conv_name(conv) << ": " << show_e(e) << " -> " << show_q(got);
+      ASSERT_LE(err, kEulerToQuatTolLsb)
+          << conv_name(conv) << ": " << show_e(e) << " -> " << show_q(got);
     }
   });
   report("quat_from_euler_bam", worst, "LSB Q2.30");

@@ -27,9 +27,13 @@ i128 ref_floor(i128 v, int s) {
   return q;
 }
 // floor(v / 2^s + 1/2) = floor((2v + 2^s) / 2^(s+1)).
-i128 ref_half_up(i128 v, int s) { return ref_floor(2 * v + (i128{1} << s), s + 1); }
+i128 ref_half_up(i128 v, int s) {
+  return ref_floor(2 * v + (i128{1} << s), s + 1);
+}
 // Ties away from zero: the magnitude rounded half up, with v's sign.
-i128 ref_half_away(i128 v, int s) { return v < 0 ? -ref_half_up(-v, s) : ref_half_up(v, s); }
+i128 ref_half_away(i128 v, int s) {
+  return v < 0 ? -ref_half_up(-v, s) : ref_half_up(v, s);
+}
 
 // Candidate values for shift s: zero, units, the exact ties and their
 // neighbours at small and large multiples, the type's extremes, and a
@@ -47,7 +51,8 @@ std::vector<i128> candidates(int s, int bits) {
       }
     }
   }
-  for (const i128 e : {top - 1, -top, -top + 1, top / 2, -top / 2, top / 4 - 1, -(top / 4) + 1}) out.push_back(e);
+  for (const i128 e : {top - 1, -top, -top + 1, top / 2, -top / 2, top / 4 - 1, -(top / 4) + 1})
+    out.push_back(e);
   std::mt19937_64 rng(0x5a6f5261u + static_cast<unsigned>(s));
   for (int m = 1; m < bits; ++m) {
     const auto r = static_cast<i128>(rng() >> (64 - m));
@@ -57,7 +62,9 @@ std::vector<i128> candidates(int s, int bits) {
   return out;
 }
 
-bool fits(i128 v, int bits) { return v >= -(i128{1} << (bits - 1)) && v < (i128{1} << (bits - 1)); }
+bool fits(i128 v, int bits) {
+  return v >= -(i128{1} << (bits - 1)) && v < (i128{1} << (bits - 1));
+}
 
 TEST(FixedRounding, ShiftRightFloor32And64) {
   for (int s = 0; s < 32; ++s) {
@@ -107,9 +114,19 @@ TEST(FixedRounding, ShiftRightHalfAway32And64) {
 
 // Unsigned magnitudes: any s (0 once s >= 64), ties up (= away from zero).
 TEST(FixedRounding, ShiftRightHalfAwayU64) {
-  const std::uint64_t values[] = {0, 1, 2, 3, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFull, 0x100000000ull,
-                                  0x8000000000000000ull, 0x7FFFFFFFFFFFFFFFull, UINT64_MAX,
-                                  UINT64_MAX - 1, 0x123456789ABCDEFull};
+  const std::uint64_t values[] = {0,
+                                  1,
+                                  2,
+                                  3,
+                                  0x7FFFFFFFu,
+                                  0x80000000u,
+                                  0xFFFFFFFFull,
+                                  0x100000000ull,
+                                  0x8000000000000000ull,
+                                  0x7FFFFFFFFFFFFFFFull,
+                                  UINT64_MAX,
+                                  UINT64_MAX - 1,
+                                  0x123456789ABCDEFull};
   for (int s = 0; s < 70; ++s) {
     for (const std::uint64_t v : values) {
       // The helper's domain: 0 once s >= 64 (its callers shift far less).
@@ -117,7 +134,7 @@ TEST(FixedRounding, ShiftRightHalfAwayU64) {
       EXPECT_EQ(u128{detail::shift_right_half_away_u64(v, s)}, expect) << v << " >> " << s;
     }
   }
-  EXPECT_EQ(detail::shift_right_half_away_u64(3, 1), 2u);           // tie 1.5 -> 2
+  EXPECT_EQ(detail::shift_right_half_away_u64(3, 1), 2u);            // tie 1.5 -> 2
   EXPECT_EQ(detail::shift_right_half_away_u64(UINT64_MAX, 63), 2u);  // 1.99.. -> 2
 }
 
@@ -129,12 +146,15 @@ TEST(FixedRounding, ShiftRightHalfAwayU64To32Lt32) {
       const u128 mag = static_cast<u128>(c);
       const u128 want = (mag + (s > 0 ? u128{1} << (s - 1) : 0)) >> s;
       if (want >> 32 != 0) continue;
-      EXPECT_EQ(u128{detail::shift_right_half_away_u64to32_lt32(static_cast<std::uint64_t>(mag), s)}, want)
+      EXPECT_EQ(
+          u128{detail::shift_right_half_away_u64to32_lt32(static_cast<std::uint64_t>(mag), s)},
+          want)
           << static_cast<unsigned long long>(mag) << " >> " << s;
     }
   }
   EXPECT_EQ(detail::shift_right_half_away_u64to32_lt32(0xFFFFFFFFull, 0), 0xFFFFFFFFu);
-  EXPECT_EQ(detail::shift_right_half_away_u64to32_lt32((0xFFFFFFFFull << 31) + 0x3FFFFFFFull, 31), 0xFFFFFFFFu);
+  EXPECT_EQ(detail::shift_right_half_away_u64to32_lt32((0xFFFFFFFFull << 31) + 0x3FFFFFFFull, 31),
+            0xFFFFFFFFu);
 }
 
 // floor(v / 2^s + 1/2) with an int64 result: s < 63, |v| + 2^(s-1) < 2^63.
@@ -160,16 +180,19 @@ TEST(FixedRounding, ShiftRightHalfUp64Lt32AnyAndScalePow2) {
       const auto v64 = static_cast<std::int64_t>(v);
       const i128 want = s >= 63 ? 0 : ref_half_up(v, s);
       if (s < 32) {
-        EXPECT_EQ(detail::shift_right_half_up_64_lt32(v64, s), want) << static_cast<long long>(v) << " >> " << s;
+        EXPECT_EQ(detail::shift_right_half_up_64_lt32(v64, s), want)
+            << static_cast<long long>(v) << " >> " << s;
       }
       // _any: 0 once s >= 63 (|v| < 2^62 rounds to 0 there).
-      EXPECT_EQ(detail::shift_right_half_up_64_any(v64, s), want) << static_cast<long long>(v) << " >> " << s;
+      EXPECT_EQ(detail::shift_right_half_up_64_any(v64, s), want)
+          << static_cast<long long>(v) << " >> " << s;
       EXPECT_EQ(detail::scale_pow2_half_up_64(v64, s), want);
     }
   }
   // Negative s: an exact scaling up, where it fits.
   for (int s = 1; s < 40; ++s) {
-    for (const std::int64_t v : {std::int64_t{1}, std::int64_t{-1}, std::int64_t{-12345}, std::int64_t{1} << 20}) {
+    for (const std::int64_t v :
+         {std::int64_t{1}, std::int64_t{-1}, std::int64_t{-12345}, std::int64_t{1} << 20}) {
       const i128 want = i128{v} * (i128{1} << s);
       if (!fits(want, 64)) continue;
       EXPECT_EQ(detail::scale_pow2_half_up_64(v, -s), want) << v << " << " << s;
@@ -187,13 +210,16 @@ TEST(FixedRounding, ShiftRightHalfUp64To32Variants) {
       if (!fits(want, 32)) continue;
       const auto v64 = static_cast<std::int64_t>(v);
       if (s >= 1 && s <= 31) {
-        EXPECT_EQ(detail::shift_right_half_up_64to32(v64, s), want) << static_cast<long long>(v) << " >> " << s;
+        EXPECT_EQ(detail::shift_right_half_up_64to32(v64, s), want)
+            << static_cast<long long>(v) << " >> " << s;
       }
       if (s >= 1) {
-        EXPECT_EQ(detail::shift_right_half_up_64to32_le32(v64, s), want) << static_cast<long long>(v) << " >> " << s;
+        EXPECT_EQ(detail::shift_right_half_up_64to32_le32(v64, s), want)
+            << static_cast<long long>(v) << " >> " << s;
       }
       if (s <= 31) {
-        EXPECT_EQ(detail::shift_right_half_up_64to32_lt32(v64, s), want) << static_cast<long long>(v) << " >> " << s;
+        EXPECT_EQ(detail::shift_right_half_up_64to32_lt32(v64, s), want)
+            << static_cast<long long>(v) << " >> " << s;
       }
     }
   }
@@ -209,14 +235,21 @@ TEST(FixedRounding, Divisions) {
   const std::uint32_t divisors[] = {1, 2, 3, 7, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu, 1000000007u};
   std::mt19937_64 rng(20111);
   for (const std::uint32_t d : divisors) {
-    std::vector<std::uint64_t> ns = {0, 1, d - 1u, d, std::uint64_t{d} + 1, (std::uint64_t{d} << 32) - 1,
-                                     (std::uint64_t{d} << 31), std::uint64_t{d} * 12345u};
+    std::vector<std::uint64_t> ns = {0,
+                                     1,
+                                     d - 1u,
+                                     d,
+                                     std::uint64_t{d} + 1,
+                                     (std::uint64_t{d} << 32) - 1,
+                                     (std::uint64_t{d} << 31),
+                                     std::uint64_t{d} * 12345u};
     for (int i = 0; i < 50; ++i) ns.push_back(rng() % (std::uint64_t{d} << 32));
     for (const std::uint64_t n : ns) {
       if (n >= (std::uint64_t{d} << 32) && d != 0) continue;
       EXPECT_EQ(detail::div_floor_u64_u32(n, d), n / d) << n << " / " << d;
       // |num| + d/2 < d 2^32.
-      for (const std::int64_t num : {static_cast<std::int64_t>(n / 2), -static_cast<std::int64_t>(n / 2)}) {
+      for (const std::int64_t num :
+           {static_cast<std::int64_t>(n / 2), -static_cast<std::int64_t>(n / 2)}) {
         const i128 mag = num < 0 ? -i128{num} : i128{num};
         if (mag + d / 2 >= (i128{d} << 32)) continue;
         // Half away: the magnitude's floor((2|num| + d) / 2d), with num's sign.
@@ -227,7 +260,7 @@ TEST(FixedRounding, Divisions) {
   }
   EXPECT_EQ(detail::div_half_away_64_u32(-3, 2), -2);  // tie -1.5 -> -2
   EXPECT_EQ(detail::div_half_away_64_u32(3, 2), 2);
-  EXPECT_EQ(detail::div_half_away_64_u32(5, 10), 1);   // d even: floor(d/2) is the exact half
+  EXPECT_EQ(detail::div_half_away_64_u32(5, 10), 1);  // d even: floor(d/2) is the exact half
   EXPECT_EQ(detail::div_half_away_64_u32(-5, 10), -1);
 }
 

@@ -41,9 +41,8 @@ template <typename QT>
 ::testing::AssertionResult RawEq(const char* got_expr, const char* want_expr, QT got,
                                  std::int64_t want) {
   if (static_cast<std::int64_t>(got.raw()) == want) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << got_expr << " has raw " << show(got) << ", want " << want_expr << " = "
-         << raw_str(want, QT::value_bits + 1);
+  return ::testing::AssertionFailure() << got_expr << " has raw " << show(got) << ", want "
+                                       << want_expr << " = " << raw_str(want, QT::value_bits + 1);
 }
 
 }  // namespace sora_test

@@ -18,9 +18,9 @@
 
 namespace {
 
-using sora::SinCosQ31;
 using sora::sincos_bam16;
 using sora::sincos_bam32;
+using sora::SinCosQ31;
 using sora_test::raw_str;
 using sora_test::uraw_str;
 
@@ -40,13 +40,15 @@ constexpr std::uint32_t kSegment = std::uint32_t{1} << 23;  // one table step, 9
 
 using sora_tools::error_lsb;
 
-double rad_of_bam32(std::uint32_t a) { return static_cast<double>(a) * sora_tools::rad_per_lsb(32); }
+double rad_of_bam32(std::uint32_t a) {
+  return static_cast<double>(a) * sora_tools::rad_per_lsb(32);
+}
 
 std::string describe(std::uint32_t angle, const SinCosQ31& r) {
   return "angle " + uraw_str(angle) + ": sin " + raw_str(r.sin.raw()) + " (ref " +
          std::to_string(std::ldexp(std::sin(rad_of_bam32(angle)), 31)) + "), cos " +
-         raw_str(r.cos.raw()) + " (ref " + std::to_string(std::ldexp(std::cos(rad_of_bam32(angle)), 31)) +
-         ")";
+         raw_str(r.cos.raw()) + " (ref " +
+         std::to_string(std::ldexp(std::cos(rad_of_bam32(angle)), 31)) + ")";
 }
 
 std::string describe(const char* what, const sora_tools::ErrorStats& e) {
@@ -67,14 +69,16 @@ void expect_stats_within_quote(const char* what, const sora_tools::ErrorStats& e
 
 TEST(FixedTrig, TableMatchesIndependentRegeneration) {
   static_assert(sizeof(sora::detail::kQuarterSine) <= 1024, "table budget is 1 KiB");
-  static_assert((sora::detail::kQuarterSineSegments & (sora::detail::kQuarterSineSegments - 1)) == 0,
-                "power-of-two table");
-  const double step = std::acos(-1.0) / 2.0 / static_cast<double>(sora::detail::kQuarterSineSegments);
+  static_assert(
+      (sora::detail::kQuarterSineSegments & (sora::detail::kQuarterSineSegments - 1)) == 0,
+      "power-of-two table");
+  const double step =
+      std::acos(-1.0) / 2.0 / static_cast<double>(sora::detail::kQuarterSineSegments);
   for (std::uint32_t i = 0; i <= sora::detail::kQuarterSineSegments; ++i) {
     const auto want = static_cast<std::uint32_t>(std::llround(std::ldexp(std::sin(i * step), 31)));
     EXPECT_EQ(sora::detail::kQuarterSine.entry[i], want)
-        << "entry " << i << ": have " << uraw_str(sora::detail::kQuarterSine.entry[i]) << ", <cmath> gives "
-        << uraw_str(want);
+        << "entry " << i << ": have " << uraw_str(sora::detail::kQuarterSine.entry[i])
+        << ", <cmath> gives " << uraw_str(want);
   }
 }
 
@@ -168,7 +172,8 @@ void expect_symmetries(std::uint32_t a) {
 // plus every segment midpoint (where the nearest-entry choice is a tie) and
 // its neighbours, which is where a careless tie rule would break them.
 TEST(FixedTrig, SymmetriesAreExact) {
-  constexpr std::uint32_t kStride = 4099;  // prime: the sweep visits every residue mod small powers of 2
+  constexpr std::uint32_t kStride =
+      4099;  // prime: the sweep visits every residue mod small powers of 2
   std::uint32_t a = 0;
   for (int k = 0; k < (1 << 20); ++k, a += kStride) expect_symmetries(a);
   for (std::uint32_t j = 0; j < 4 * sora::detail::kQuarterSineSegments; ++j) {

@@ -26,10 +26,14 @@ namespace {
 static_assert(is_integrator_v<SoraIntegrator<float>>);
 static_assert(is_integrator_v<SoraIntegrator<double>>);
 static_assert(is_integrator_v<SoraIntegratorFixed>);
-static_assert(is_integrator_v<ConingIntegrator<float, 1>> && is_integrator_v<ConingIntegrator<float, 4>>);
-static_assert(is_integrator_v<ConingIntegrator<double, 2>> && is_integrator_v<ConingIntegrator<double, 3>>);
-static_assert(is_integrator_v<ConingIntegratorFixed<1>> && is_integrator_v<ConingIntegratorFixed<2>>);
-static_assert(is_integrator_v<ConingIntegratorFixed<3>> && is_integrator_v<ConingIntegratorFixed<4>>);
+static_assert(is_integrator_v<ConingIntegrator<float, 1>> &&
+              is_integrator_v<ConingIntegrator<float, 4>>);
+static_assert(is_integrator_v<ConingIntegrator<double, 2>> &&
+              is_integrator_v<ConingIntegrator<double, 3>>);
+static_assert(is_integrator_v<ConingIntegratorFixed<1>> &&
+              is_integrator_v<ConingIntegratorFixed<2>>);
+static_assert(is_integrator_v<ConingIntegratorFixed<3>> &&
+              is_integrator_v<ConingIntegratorFixed<4>>);
 
 // The trait refuses what does not meet the contract: a non-class, and an
 // integrator with one member missing or of the wrong type.
@@ -54,7 +58,8 @@ inline constexpr bool kFixed = std::is_same_v<typename I::Scalar, Q2_30>;
 template <typename I, typename = void>
 struct HasHistory : std::false_type {};
 template <typename I>
-struct HasHistory<I, std::void_t<decltype(std::declval<const I&>().history_size())>> : std::true_type {};
+struct HasHistory<I, std::void_t<decltype(std::declval<const I&>().history_size())>>
+    : std::true_type {};
 // A coning integrator's first sample after construction or reset only
 // starts the history; its interval begins there.
 template <typename I>
@@ -187,9 +192,10 @@ template <typename I>
 class IntegratorConformance : public ::testing::Test {};
 using AllIntegrators =
     ::testing::Types<SoraIntegrator<float>, SoraIntegrator<double>, SoraIntegratorFixed,
-                     ConingIntegrator<float, 1>, ConingIntegrator<float, 4>, ConingIntegrator<double, 2>,
-                     ConingIntegrator<double, 3>, ConingIntegratorFixed<1>, ConingIntegratorFixed<2>,
-                     ConingIntegratorFixed<3>, ConingIntegratorFixed<4>>;
+                     ConingIntegrator<float, 1>, ConingIntegrator<float, 4>,
+                     ConingIntegrator<double, 2>, ConingIntegrator<double, 3>,
+                     ConingIntegratorFixed<1>, ConingIntegratorFixed<2>, ConingIntegratorFixed<3>,
+                     ConingIntegratorFixed<4>>;
 TYPED_TEST_SUITE(IntegratorConformance, AllIntegrators);
 
 TYPED_TEST(IntegratorConformance, ConstantsAreTheContractsValues) {
@@ -313,7 +319,8 @@ TYPED_TEST(IntegratorConformance, RefusalsLeaveStateUntouched) {
   }
   before = snapshot(integ);
   EXPECT_EQ(integ.update(rate_of<I>({0.1, 0.2, 0.3}), bad_dt<I>()), Status::invalid_argument);
-  EXPECT_EQ(integ.update_reference(rate_of<I>({0.1, 0.2, 0.3}), bad_dt<I>()), Status::invalid_argument);
+  EXPECT_EQ(integ.update_reference(rate_of<I>({0.1, 0.2, 0.3}), bad_dt<I>()),
+            Status::invalid_argument);
   if constexpr (!kFixed<I>) {
     using T = typename I::Scalar;
     constexpr T nan = std::numeric_limits<T>::quiet_NaN();
@@ -338,7 +345,8 @@ TYPED_TEST(IntegratorConformance, RefusalsLeaveStateUntouched) {
     const Snapshot big_before = snapshot(big);
     EXPECT_EQ(big.update(rate_of<I>({1.9, 1.9, 1.9}), dt_of<I>(2000.0)), Status::out_of_range);
     if constexpr (!kConing<I>) {
-      EXPECT_EQ(big.update_reference(rate_of<I>({1.9, 1.9, 1.9}), dt_of<I>(2000.0)), Status::out_of_range);
+      EXPECT_EQ(big.update_reference(rate_of<I>({1.9, 1.9, 1.9}), dt_of<I>(2000.0)),
+                Status::out_of_range);
     }
     EXPECT_EQ(snapshot(big), big_before);
   }
@@ -368,7 +376,8 @@ TYPED_TEST(IntegratorConformance, ConstructionAndReset) {
   EXPECT_LE(angle_between(got, want), 8 * resolution<I>());
   I from_double;
   from_double.reset_to(want);
-  EXPECT_LE(angle_between(from_double.template orientation_as<double>(), want), 8 * resolution<I>());
+  EXPECT_LE(angle_between(from_double.template orientation_as<double>(), want),
+            8 * resolution<I>());
 
   // reset() after use: identity, the history emptied, scale and counters kept.
   I integ(q0s);
@@ -393,7 +402,8 @@ TYPED_TEST(IntegratorConformance, ConstructionAndReset) {
   for (I* p : {&integ, &fresh}) {
     for (int i = 0; i < 3; ++i) ASSERT_EQ(p->update_raw({-700, 20, 900}), Status::ok);
   }
-  EXPECT_LE(angle_between(snapshot(integ).q, snapshot(fresh).q), 3 * kPerStepUnits * resolution<I>());
+  EXPECT_LE(angle_between(snapshot(integ).q, snapshot(fresh).q),
+            3 * kPerStepUnits * resolution<I>());
   EXPECT_GT(angle_between(snapshot(integ).q, Quat<double>::identity()), 1e-3);
 }
 
@@ -419,11 +429,14 @@ TYPED_TEST(IntegratorConformance, RawPathEqualsRatePath) {
     exact = exact * exp_of(Vec3<double>{w.x * kDt, w.y * kDt, w.z * kDt});
   }
   const double tol = kSteps * kPerStepUnits * resolution<I>();
-  EXPECT_LE(angle_between(raw.template orientation_as<double>(), rate.template orientation_as<double>()), tol);
+  EXPECT_LE(
+      angle_between(raw.template orientation_as<double>(), rate.template orientation_as<double>()),
+      tol);
   // And both turned: the comparison is not of two identities. (The exact
   // product of single-sample steps differs from a coning rule by the
   // commutation terms, ~1e-7 rad here: a loose check of magnitude only.)
-  const double turned = angle_between(raw.template orientation_as<double>(), Quat<double>::identity());
+  const double turned =
+      angle_between(raw.template orientation_as<double>(), Quat<double>::identity());
   EXPECT_GT(turned, 0.03);
   EXPECT_LE(angle_between(raw.template orientation_as<double>(), exact), 0.1 * turned);
 }
@@ -439,14 +452,16 @@ TYPED_TEST(IntegratorConformance, ScaleFromFixedScaleMatchesScaleFromDouble) {
   ASSERT_EQ(from_fixed.set_raw_scale(I::make_raw_scale(k)), Status::ok);
   ASSERT_EQ(from_double.set_raw_scale(I::make_raw_scale(k.to_double())), Status::ok);
   for (int i = 0; i < 20; ++i) {
-    const Vec3<std::int16_t> c{static_cast<std::int16_t>(1200 - 50 * i), 300, static_cast<std::int16_t>(-900 + 7 * i)};
+    const Vec3<std::int16_t> c{static_cast<std::int16_t>(1200 - 50 * i), 300,
+                               static_cast<std::int16_t>(-900 + 7 * i)};
     ASSERT_EQ(from_fixed.update_raw(c), Status::ok);
     ASSERT_EQ(from_double.update_raw(c), Status::ok);
   }
   EXPECT_LE(angle_between(from_fixed.template orientation_as<double>(),
                           from_double.template orientation_as<double>()),
             20 * kPerStepUnits * resolution<I>());
-  EXPECT_GT(angle_between(from_fixed.template orientation_as<double>(), Quat<double>::identity()), 0.01);
+  EXPECT_GT(angle_between(from_fixed.template orientation_as<double>(), Quat<double>::identity()),
+            0.01);
 }
 
 // clipped_samples() counts every integrated sample with a count at a rail

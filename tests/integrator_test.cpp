@@ -135,8 +135,8 @@ TYPED_TEST(IntegratorTest, NormStaysWithinAFewUlpsOverALongIrregularRun) {
   double worst = 0;
   for (int k = 0; k < kSteps; ++k) {
     const double t = k * 1e-3;
-    const Vec3<T> w = vec3_cast<T>(Vec3<double>{20 * std::sin(3.1 * t), 35 * std::cos(0.7 * t),
-                                                9 * std::sin(11.0 * t + 1.0)});
+    const Vec3<T> w = vec3_cast<T>(
+        Vec3<double>{20 * std::sin(3.1 * t), 35 * std::cos(0.7 * t), 9 * std::sin(11.0 * t + 1.0)});
     ASSERT_EQ(integ.update(w, T(1e-3)), Status::ok);
     const double n2 = static_cast<double>(squared_norm(integ.orientation()));
     worst = std::max(worst, std::fabs(n2 - 1.0));
@@ -186,8 +186,8 @@ TYPED_TEST(IntegratorTest, RawScaleIsSplitSoThatTheFirstProductIsExact) {
   const typename SoraIntegrator<T>::RawScale split = SoraIntegrator<T>::make_raw_scale(k);
   // hi * counts exact for every int16 count: compare with the double product.
   for (int c : {-32768, -32767, -12345, -1, 1, 3, 32767}) {
-    EXPECT_EQ(static_cast<double>(split.hi * static_cast<T>(c)),
-              static_cast<double>(split.hi) * c) << c;
+    EXPECT_EQ(static_cast<double>(split.hi * static_cast<T>(c)), static_cast<double>(split.hi) * c)
+        << c;
   }
   // hi + lo holds k far better than one T: the error of lo's own rounding,
   // |lo| * eps/2 with |lo| < 2^-(digits-15) * k.
@@ -201,7 +201,8 @@ TYPED_TEST(IntegratorTest, RawScaleIsSplitSoThatTheFirstProductIsExact) {
   EXPECT_EQ(integ.set_raw_scale(
                 typename SoraIntegrator<T>::RawScale{T(1), std::numeric_limits<T>::quiet_NaN()}),
             Status::invalid_argument);
-  EXPECT_EQ(static_cast<double>(scale_sum(integ.raw_scale())), static_cast<double>(split.hi + split.lo));
+  EXPECT_EQ(static_cast<double>(scale_sum(integ.raw_scale())),
+            static_cast<double>(split.hi + split.lo));
 }
 
 // Issue 12, item 2: scales too small to split. detail_round_to_bits scaled
@@ -232,12 +233,15 @@ TYPED_TEST(IntegratorTest, RawScalesBelowTheSplitRangeAreRefused) {
   SoraIntegrator<T> integ;
   EXPECT_EQ(integ.set_raw_scale(L::denorm_min()), Status::invalid_argument);
   EXPECT_EQ(integ.set_raw_scale(std::nextafter(edge, T(0))), Status::invalid_argument);
-  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(1e-300)), Status::invalid_argument);
-  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(4.9e-324)), Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(1e-300)),
+            Status::invalid_argument);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(4.9e-324)),
+            Status::invalid_argument);
   EXPECT_EQ(scale_sum(integ.raw_scale()), T(0));  // nothing was set
   EXPECT_EQ(integ.set_raw_scale(edge), Status::ok);
   EXPECT_EQ(scale_sum(integ.raw_scale()), edge);
-  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(static_cast<double>(edge))), Status::ok);
+  EXPECT_EQ(integ.set_raw_scale(SoraIntegrator<T>::make_raw_scale(static_cast<double>(edge))),
+            Status::ok);
   EXPECT_EQ(scale_sum(integ.raw_scale()), edge);
 }
 
@@ -250,7 +254,8 @@ TYPED_TEST(IntegratorTest, RawStepThatOverflowsIsOutOfRange) {
   SoraIntegrator<T> integ;
   ASSERT_EQ(integ.set_raw_scale(std::numeric_limits<T>::max() / T(4)), Status::ok);
   const Quat<T> before = integ.orientation();
-  EXPECT_EQ(integ.update_raw({std::int16_t{1000}, std::int16_t{0}, std::int16_t{0}}), Status::out_of_range);
+  EXPECT_EQ(integ.update_raw({std::int16_t{1000}, std::int16_t{0}, std::int16_t{0}}),
+            Status::out_of_range);
   EXPECT_EQ(integ.update_raw_reference({std::int16_t{0}, std::int16_t{-7}, std::int16_t{0}}),
             Status::out_of_range);
   EXPECT_EQ(integ.orientation().w, before.w);
@@ -267,8 +272,8 @@ TYPED_TEST(IntegratorTest, RawPathEqualsApplyRotationVectorForEveryScale) {
   using T = TypeParam;
   const double limit = std::sqrt(SoraIntegrator<T>::series_limit_sq_rad2);
   const double k_edge = limit / (std::sqrt(3.0) * 32768.0);  // three -32768 counts: the limit
-  const Vec3<std::int16_t> samples[] = {{1000, -2000, 300}, {-32768, -32768, -32768},
-                                        {32767, -32768, 5}, {0, 0, 0}, {-1, 1, 32000}};
+  const Vec3<std::int16_t> samples[] = {
+      {1000, -2000, 300}, {-32768, -32768, -32768}, {32767, -32768, 5}, {0, 0, 0}, {-1, 1, 32000}};
   // At the edge (and just inside it) and past it, up to a scale whose
   // extreme counts exceed max_step_angle_rad.
   for (double k : {1.0642251536550792e-06, k_edge * (1 - 1e-5), k_edge * (1 + 1e-5), 1e-3, 0.2}) {
@@ -287,7 +292,8 @@ TYPED_TEST(IntegratorTest, RawPathEqualsApplyRotationVectorForEveryScale) {
       EXPECT_EQ(got, expected == Status::ok && rail ? Status::data_loss : expected) << k;
       ASSERT_EQ(raw.orientation(), by_phi.orientation()) << k;
       if (k < k_edge) {
-        EXPECT_LE(static_cast<double>(squared_norm(p)), SoraIntegrator<T>::series_limit_sq_rad2) << "the proof's claim";
+        EXPECT_LE(static_cast<double>(squared_norm(p)), SoraIntegrator<T>::series_limit_sq_rad2)
+            << "the proof's claim";
       }
     }
   }
@@ -311,7 +317,8 @@ TYPED_TEST(IntegratorTest, AnAttitudeReadBackContinuesBitForBit) {
   SoraIntegrator<T> a;
   for (int k = 0; k < 2000; ++k) {
     const double t = k * 1e-3;
-    const Vec3<T> w = vec3_cast<T>(Vec3<double>{20 * std::sin(3.1 * t), 35 * std::cos(0.7 * t), 9.0});
+    const Vec3<T> w =
+        vec3_cast<T>(Vec3<double>{20 * std::sin(3.1 * t), 35 * std::cos(0.7 * t), 9.0});
     SoraIntegrator<T> b(a.orientation());
     ASSERT_EQ(b.orientation(), a.orientation()) << k;
     ASSERT_EQ(a.update(w, T(1e-3)), Status::ok);
@@ -332,12 +339,14 @@ TYPED_TEST(IntegratorTest, AnAttitudeReadBackContinuesBitForBit) {
 template <typename T>
 std::vector<T> large_step_angles() {
   std::vector<T> out;
-  const T max_angle = static_cast<T>(SoraIntegrator<T>::max_step_angle_rad) * (T(1) - T(8) * std::numeric_limits<T>::epsilon());
+  const T max_angle = static_cast<T>(SoraIntegrator<T>::max_step_angle_rad) *
+                      (T(1) - T(8) * std::numeric_limits<T>::epsilon());
   for (T a = T(0.3); a < max_angle; a *= T(1.3)) out.push_back(a);
   out.push_back(max_angle);
   for (int k = 1; k <= 3; ++k) {
     const T at = static_cast<T>(k * M_PI);
-    for (T a : {at, std::nextafter(at, T(0)), std::nextafter(at, T(10)), at * T(1.001), at * T(0.999)}) {
+    for (T a :
+         {at, std::nextafter(at, T(0)), std::nextafter(at, T(10)), at * T(1.001), at * T(0.999)}) {
       out.push_back(a);
     }
   }
@@ -382,8 +391,8 @@ void sweep_large_steps(Make make, Step step, Frame frame, int samples_before_fir
     const Vec3<T> phi = theta * axis;
     auto integ = make();
     const double per_step_rad = kPerStepEps * eps_of<T>() * (1.0 + static_cast<double>(theta));
-    const int compare_at = std::max(1, std::min(kLargeStepCount,
-                                                static_cast<int>(kLargeStepCompareRad / per_step_rad)));
+    const int compare_at = std::max(
+        1, std::min(kLargeStepCount, static_cast<int>(kLargeStepCompareRad / per_step_rad)));
     double worst_norm = 0;
     for (int k = 1; k <= kLargeStepCount; ++k) {
       ASSERT_EQ(step(integ, phi), Status::ok) << theta;
@@ -404,22 +413,24 @@ void sweep_large_steps(Make make, Step step, Frame frame, int samples_before_fir
 TYPED_TEST(IntegratorTest, LargeStepsKeepTheNormForEveryAngle) {
   using T = TypeParam;
   for (Frame frame : {Frame::body, Frame::reference}) {
-    sweep_large_steps<T>(
-        [] { return SoraIntegrator<T>(); },
-        [frame](SoraIntegrator<T>& integ, const Vec3<T>& phi) {
-          // phi as a rate held for 1 s, through update()'s checks, as in the issue.
-          return frame == Frame::body ? integ.update(phi, T(1)) : integ.update_reference(phi, T(1));
-        },
-        frame, 0);
+    sweep_large_steps<T>([] { return SoraIntegrator<T>(); },
+                         [frame](SoraIntegrator<T>& integ, const Vec3<T>& phi) {
+                           // phi as a rate held for 1 s, through update()'s checks, as in the
+                           // issue.
+                           return frame == Frame::body ? integ.update(phi, T(1))
+                                                       : integ.update_reference(phi, T(1));
+                         },
+                         frame, 0);
   }
 }
 
 TYPED_TEST(IntegratorTest, LargeStepsKeepTheNormInTheConingIntegrator) {
   using T = TypeParam;
   // A constant rate: the order-4 rule's rotation vector is the sample's own.
-  sweep_large_steps<T>([] { return ConingIntegrator<T, 4>(); },
-                       [](ConingIntegrator<T, 4>& integ, const Vec3<T>& phi) { return integ.update(phi, T(1)); },
-                       Frame::body, 1);
+  sweep_large_steps<T>(
+      [] { return ConingIntegrator<T, 4>(); },
+      [](ConingIntegrator<T, 4>& integ, const Vec3<T>& phi) { return integ.update(phi, T(1)); },
+      Frame::body, 1);
 }
 
 TEST(IntegratorTest, TheIssueReproKeepsAUnitAttitude) {
@@ -430,7 +441,8 @@ TEST(IntegratorTest, TheIssueReproKeepsAUnitAttitude) {
     ASSERT_EQ(f.update({4.0f, 0.3f, 0.0f}, 1.0f), Status::ok);
     ASSERT_EQ(d.update({4.0, 0.3, 0.0}, 1.0), Status::ok);
   }
-  EXPECT_LE(std::fabs(static_cast<double>(squared_norm(f.orientation())) - 1.0), kNormUlps * eps_of<float>());
+  EXPECT_LE(std::fabs(static_cast<double>(squared_norm(f.orientation())) - 1.0),
+            kNormUlps * eps_of<float>());
   EXPECT_LE(std::fabs(squared_norm(d.orientation()) - 1.0), kNormUlps * eps_of<double>());
 }
 
@@ -443,12 +455,13 @@ TEST(IntegratorTest, FloatTracksDoubleOnVariedMotion) {
   SoraIntegrator<double> d;
   for (int k = 0; k < kSteps; ++k) {
     const double t = k * 1e-3;
-    const Vec3<float> w{static_cast<float>(5 * std::sin(t)), static_cast<float>(3 * std::cos(2.3 * t)),
-                        static_cast<float>(1.5)};
+    const Vec3<float> w{static_cast<float>(5 * std::sin(t)),
+                        static_cast<float>(3 * std::cos(2.3 * t)), static_cast<float>(1.5)};
     ASSERT_EQ(f.update(w, 1e-3f), Status::ok);
     ASSERT_EQ(d.update(vec3_cast<double>(w), static_cast<double>(1e-3f)), Status::ok);
   }
-  EXPECT_LE(reference_angle_between(quat_cast<double>(f.orientation()), d.orientation()), kFloatDrift);
+  EXPECT_LE(reference_angle_between(quat_cast<double>(f.orientation()), d.orientation()),
+            kFloatDrift);
 }
 
 }  // namespace

@@ -244,7 +244,8 @@ TEST(PortBusFraming, BusesReportAutoIncrementAndMaxBurst) {
   EXPECT_EQ(spi_bus.read(0x10, ByteSpan(big, kDocumentedBurst)), Status::ok);
   EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst)), Status::ok);
   i2c.last_tx.clear();
-  EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst + 1)), Status::invalid_argument);
+  EXPECT_EQ(i2c_bus.write(0x10, ConstByteSpan(big, kDocumentedBurst + 1)),
+            Status::invalid_argument);
   EXPECT_TRUE(i2c.last_tx.empty());
 }
 
@@ -331,7 +332,8 @@ TEST(PortBankedBus, WritesBankSelectOnlyOnChangeAndAfterInvalidate) {
 
 TEST(PortBankedBus, FailedSelectIsRetried) {
   const test::WireRule rule{0x80, 0, 0x68, 0};
-  ScriptedWire wire(rule, {wr(0x76, {0x00}, Status::unavailable), wr(0x76, {0x00}), rd(0x75, {0x47})});
+  ScriptedWire wire(rule,
+                    {wr(0x76, {0x00}, Status::unavailable), wr(0x76, {0x00}), rd(0x75, {0x47})});
   SpiRegisterBus spi(wire);
   BankedRegisterBus banks(spi, 0x76);
   std::uint8_t v[1] = {};

@@ -53,8 +53,8 @@ class Scripted : public ::testing::TestWithParam<Transport> {
     Rig(Transport t, WireRule rule, std::vector<Txn> script, SpiConventions spi, I2cConventions i2c)
         : wire(rule, std::move(script)), bus(t, wire, spi, rule.i2c_address, i2c) {}
   };
-  std::unique_ptr<Rig> rig(WireRule rule, std::vector<Txn> script, SpiConventions spi = spi_read_bit7,
-                           I2cConventions i2c = i2c_plain) {
+  std::unique_ptr<Rig> rig(WireRule rule, std::vector<Txn> script,
+                           SpiConventions spi = spi_read_bit7, I2cConventions i2c = i2c_plain) {
     return std::make_unique<Rig>(GetParam(), rule, std::move(script), spi, i2c);
   }
 };
@@ -62,23 +62,33 @@ class Scripted : public ::testing::TestWithParam<Transport> {
 // ---------------------------------------------------------------- ICM-42688-P
 
 TEST_P(Scripted, Icm42688ProbeResetConfigureSampleAndFifo) {
-  auto r = rig(kIcmWire, {
-      wr(0x76, {0x00}), rd(0x75, {0x47}),                    // bank 0, WHO_AM_I
-      wr(0x11, {0x01}), rd(0x2D, {0x00}), rd(0x2D, {0x10}),  // soft reset, RESET_DONE_INT
-      wr(0x4C, {0x30}), rd(0x4C, {0x30}),                    // big-endian, count in bytes
-      wr(0x4F, {0x25}), rd(0x4F, {0x25}),                    // FS 1000 dps (001), ODR 2 kHz (0101)
-      wr(0x5F, {0x06}), rd(0x5F, {0x06}),                    // FIFO gyro + temp: packet 2
-      wr(0x16, {0x40}), rd(0x16, {0x40}),                    // stream-to-FIFO
-      wr(0x4E, {0x0C}), rd(0x4E, {0x0C}),                    // gyro low-noise
-      wr(0x4B, {0x02}),                                      // FIFO flush
-      rd(0x6C, {0x00, 0x00}),                                // FIFO_LOST_PKT baseline
-      rd(0x2D, {0x00}),                                      // INT_STATUS: clear stale flags
-      rd(0x2D, {0x08}),                                      // DATA_RDY_INT
-      rd(0x25, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),        // big-endian X, Y, Z
-      rd(0x2D, {0x00, 0x00, 0x10}),                          // INT_STATUS, FIFO_COUNT = 16 bytes
-      rd(0x30, {0x20, 0x00, 0x10, 0x00, 0x20, 0x00, 0x30, 0x19,  // header: HEADER_GYRO only
-                0x2C, 0xFF, 0xF0, 0x00, 0x00, 0x7F, 0xFF, 0x19}), // + timestamp bits
-  });
+  auto r =
+      rig(kIcmWire,
+          {
+              wr(0x76, {0x00}),
+              rd(0x75, {0x47}),  // bank 0, WHO_AM_I
+              wr(0x11, {0x01}),
+              rd(0x2D, {0x00}),
+              rd(0x2D, {0x10}),  // soft reset, RESET_DONE_INT
+              wr(0x4C, {0x30}),
+              rd(0x4C, {0x30}),  // big-endian, count in bytes
+              wr(0x4F, {0x25}),
+              rd(0x4F, {0x25}),  // FS 1000 dps (001), ODR 2 kHz (0101)
+              wr(0x5F, {0x06}),
+              rd(0x5F, {0x06}),  // FIFO gyro + temp: packet 2
+              wr(0x16, {0x40}),
+              rd(0x16, {0x40}),  // stream-to-FIFO
+              wr(0x4E, {0x0C}),
+              rd(0x4E, {0x0C}),                                // gyro low-noise
+              wr(0x4B, {0x02}),                                // FIFO flush
+              rd(0x6C, {0x00, 0x00}),                          // FIFO_LOST_PKT baseline
+              rd(0x2D, {0x00}),                                // INT_STATUS: clear stale flags
+              rd(0x2D, {0x08}),                                // DATA_RDY_INT
+              rd(0x25, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),  // big-endian X, Y, Z
+              rd(0x2D, {0x00, 0x00, 0x10}),                    // INT_STATUS, FIFO_COUNT = 16 bytes
+              rd(0x30, {0x20, 0x00, 0x10, 0x00, 0x20, 0x00, 0x30, 0x19,  // header: HEADER_GYRO only
+                        0x2C, 0xFF, 0xF0, 0x00, 0x00, 0x7F, 0xFF, 0x19}),  // + timestamp bits
+          });
   Icm42688 d(r->bus.bus(), r->delay);
   const ProbeResult p = d.probe();
   EXPECT_EQ(p.status, Status::ok);
@@ -130,11 +140,11 @@ TEST_P(Faked, Icm42688FifoOverflowCountsLostAndInvalidPackets) {
   RecordingDelay delay;
   Icm42688 d(b.bus(), delay);
   ASSERT_EQ(d.configure({}), Status::ok);
-  Bytes fifo = {0x20, 0, 1, 0, 2, 0, 3, 0x19,     // valid gyro packet
-                0x30, 0, 1, 0, 2, 0, 3, 0x19,     // HEADER_20: not our format
+  Bytes fifo = {0x20, 0,    1, 0, 2, 0, 3, 0x19,  // valid gyro packet
+                0x30, 0,    1, 0, 2, 0, 3, 0x19,  // HEADER_20: not our format
                 0x20, 0x80, 0, 0, 2, 0, 3, 0x19,  // X = -32768: invalid sample
-                0x60, 0, 1, 0, 2, 0, 3, 0x19,     // accel + gyro: not our format
-                0x20, 0, 4, 0, 5, 0, 6, 0x19};
+                0x60, 0,    1, 0, 2, 0, 3, 0x19,  // accel + gyro: not our format
+                0x20, 0,    4, 0, 5, 0, 6, 0x19};
   std::size_t pos = 0;
   f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
     if (reg == 0x30) return pos < fifo.size() ? fifo[pos++] : 0x80;
@@ -179,8 +189,7 @@ TEST_P(Faked, Icm42688ResetDoneAfterConfigureMeansTheChipResetItself) {
   f.regs[0x2D] = 0x10;  // RESET_DONE_INT again: a brown-out since configure()
   EXPECT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::failed_precondition);
   EXPECT_FALSE(d.configured());
-  ASSERT_EQ(d.configure({Icm42688FullScale::dps250, Icm42688Odr::hz1000, false}),
-            Status::ok);
+  ASSERT_EQ(d.configure({Icm42688FullScale::dps250, Icm42688Odr::hz1000, false}), Status::ok);
   f.regs[0x2D] = 0x18;
   bool ready = false;
   EXPECT_EQ(d.data_ready(ready), Status::failed_precondition);
@@ -194,7 +203,10 @@ TEST_P(Faked, Icm42688ResetDoneAfterConfigureMeansTheChipResetItself) {
 // Power-on values from DS-000347 §14: INTF_CONFIG0 0x30, GYRO_CONFIG0 0x06,
 // FIFO_CONFIG1/FIFO_CONFIG/PWR_MGMT0 0x00, INT_STATUS 0x10 (RESET_DONE_INT).
 TEST_P(Faked, Icm42688ResetDuringConfigureIsNotOk) {
-  struct Case { std::uint8_t reset_before_write_of; bool harmless; };
+  struct Case {
+    std::uint8_t reset_before_write_of;
+    bool harmless;
+  };
   const Case cases[] = {
       {0x4C, true},   // before the first write: every write lands after it
       {0x4F, true},   // INTF_CONFIG0 back to 0x30, the value written anyway
@@ -283,9 +295,9 @@ TEST_P(Faked, Icm42688FifoEmptyHeaderInsideABurstCountsEveryPoppedPacket) {
   RecordingDelay delay;
   Icm42688 d(b.bus(), delay);
   ASSERT_EQ(d.configure({}), Status::ok);
-  const Bytes fifo = {0x20, 0, 1, 0, 2, 0, 3, 0x19,   // valid gyro packet
-                      0xA0, 0, 4, 0, 5, 0, 6, 0x19,   // 0x20 with bit 7 flipped: "empty"
-                      0x20, 0, 7, 0, 8, 0, 9, 0x19,   // valid, but after the bad header
+  const Bytes fifo = {0x20, 0, 1,  0, 2,  0, 3,  0x19,  // valid gyro packet
+                      0xA0, 0, 4,  0, 5,  0, 6,  0x19,  // 0x20 with bit 7 flipped: "empty"
+                      0x20, 0, 7,  0, 8,  0, 9,  0x19,  // valid, but after the bad header
                       0x20, 0, 10, 0, 11, 0, 12, 0x19};
   std::size_t popped = 0;
   f.on_read = [&](std::uint8_t reg) -> std::uint8_t {
@@ -368,25 +380,34 @@ TEST_P(Faked, Icm42688WrongIdentityResetTimeoutAndReadbackMismatch) {
 // ---------------------------------------------------------------- LSM6DSO
 
 TEST_P(Scripted, Lsm6dsoProbeResetConfigureSampleAndFifo) {
-  auto r = rig(kLsmWire, {
-      rd(0x0F, {0x6C}),
-      wr(0x12, {0x01}), rd(0x12, {0x01}), rd(0x12, {0x04}),  // SW_RESET self-clears
-      wr(0x12, {0x44}), rd(0x12, {0x44}),                    // BDU | IF_INC
-      wr(0x0A, {0x00}), rd(0x0A, {0x00}),                    // FIFO bypass (empties it)
-      wr(0x11, {0x54}), rd(0x11, {0x54}),                    // ODR 208 Hz (0101), FS 500 (01)
-      wr(0x09, {0x50}), rd(0x09, {0x50}),                    // BDR_GY 208 Hz
-      wr(0x0A, {0x06}), rd(0x0A, {0x06}),                    // continuous mode
-      rd(0x1E, {0x02}),                                      // GDA
-      rd(0x22, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),        // little-endian
-      rd(0x3A, {0x03, 0x00}),                                // 3 words, in one burst:
-      rd(0x78, {0x08, 0x10, 0x00, 0x20, 0x00, 0x30, 0x00,    // gyro NC tag 0x01
-                0x10, 0x01, 0x00, 0x01, 0x00, 0x01, 0x00,    // accel tag 0x02: skipped
-                0x0E, 0xFF, 0xFF, 0x00, 0x00, 0x01, 0x00}),  // gyro, TAG_CNT/parity bits set
-      rd(0x3A, {0x00, 0x00}),                                // FIFO empty:
-      rd(0x11, {0x54}),                                      // CTRL2_G as written: no reset
-      rd(0x1E, {0x00}),                                      // GDA clear:
-      rd(0x11, {0x00}),                                      // CTRL2_G reset value: the chip reset
-  });
+  auto r = rig(
+      kLsmWire,
+      {
+          rd(0x0F, {0x6C}),
+          wr(0x12, {0x01}),
+          rd(0x12, {0x01}),
+          rd(0x12, {0x04}),  // SW_RESET self-clears
+          wr(0x12, {0x44}),
+          rd(0x12, {0x44}),  // BDU | IF_INC
+          wr(0x0A, {0x00}),
+          rd(0x0A, {0x00}),  // FIFO bypass (empties it)
+          wr(0x11, {0x54}),
+          rd(0x11, {0x54}),  // ODR 208 Hz (0101), FS 500 (01)
+          wr(0x09, {0x50}),
+          rd(0x09, {0x50}),  // BDR_GY 208 Hz
+          wr(0x0A, {0x06}),
+          rd(0x0A, {0x06}),                                      // continuous mode
+          rd(0x1E, {0x02}),                                      // GDA
+          rd(0x22, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),        // little-endian
+          rd(0x3A, {0x03, 0x00}),                                // 3 words, in one burst:
+          rd(0x78, {0x08, 0x10, 0x00, 0x20, 0x00, 0x30, 0x00,    // gyro NC tag 0x01
+                    0x10, 0x01, 0x00, 0x01, 0x00, 0x01, 0x00,    // accel tag 0x02: skipped
+                    0x0E, 0xFF, 0xFF, 0x00, 0x00, 0x01, 0x00}),  // gyro, TAG_CNT/parity bits set
+          rd(0x3A, {0x00, 0x00}),                                // FIFO empty:
+          rd(0x11, {0x54}),                                      // CTRL2_G as written: no reset
+          rd(0x1E, {0x00}),                                      // GDA clear:
+          rd(0x11, {0x00}),  // CTRL2_G reset value: the chip reset
+      });
   Lsm6dso d(r->bus.bus(), r->delay);
   EXPECT_EQ(d.probe().status, Status::ok);
   ASSERT_EQ(d.reset(), Status::ok);
@@ -454,21 +475,21 @@ TEST_P(Faked, Lsm6dsoOverflowResetTimeoutAnd125Dps) {
 // ---------------------------------------------------------------- BMI088
 
 TEST_P(Scripted, Bmi088GyroProbeResetConfigureSample) {
-  auto r = rig(kBmiWire, {
-      rd(0x00, {0x0F}),
-      wr(0x14, {0xB6}), rd(0x00, {0x00}, Status::unavailable), rd(0x00, {0x0F}),
-      wr(0x0F, {0x02}), rd(0x0F, {0x02}),  // +-500 dps
-      wr(0x10, {0x03}), rd(0x10, {0x83}),  // ODR 400 Hz / 47 Hz; bit 7 reads 1
-      wr(0x11, {0x00}), rd(0x11, {0x00}),  // normal mode
-      wr(0x3E, {0x80}), rd(0x3E, {0x80}),  // FIFO_CONFIG_1: STREAM, X+Y+Z
-      rd(0x0E, {0x02}),                    // FIFO_STATUS: 2 frames, no overrun
-      rd(0x3F, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80,   // little-endian X, Y, Z
-                0x10, 0x00, 0x20, 0x00, 0x30, 0x00}),  // one burst on the read port
-      rd(0x0E, {0x00}),                    // empty:
-      rd(0x3E, {0x80}),                    // FIFO_CONFIG_1 still STREAM (no reset)
-      rd(0x0E, {0x00}),                    // empty again,
-      rd(0x3E, {0x00}),                    // FIFO_CONFIG_1 at its reset value: the chip reset
-  });
+  auto r = rig(kBmiWire,
+               {
+                   rd(0x00, {0x0F}), wr(0x14, {0xB6}), rd(0x00, {0x00}, Status::unavailable),
+                   rd(0x00, {0x0F}), wr(0x0F, {0x02}), rd(0x0F, {0x02}),  // +-500 dps
+                   wr(0x10, {0x03}), rd(0x10, {0x83}),  // ODR 400 Hz / 47 Hz; bit 7 reads 1
+                   wr(0x11, {0x00}), rd(0x11, {0x00}),  // normal mode
+                   wr(0x3E, {0x80}), rd(0x3E, {0x80}),  // FIFO_CONFIG_1: STREAM, X+Y+Z
+                   rd(0x0E, {0x02}),                    // FIFO_STATUS: 2 frames, no overrun
+                   rd(0x3F, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80,    // little-endian X, Y, Z
+                             0x10, 0x00, 0x20, 0x00, 0x30, 0x00}),  // one burst on the read port
+                   rd(0x0E, {0x00}),                                // empty:
+                   rd(0x3E, {0x80}),  // FIFO_CONFIG_1 still STREAM (no reset)
+                   rd(0x0E, {0x00}),  // empty again,
+                   rd(0x3E, {0x00}),  // FIFO_CONFIG_1 at its reset value: the chip reset
+               });
   Bmi088Gyro d(r->bus.bus(), r->delay);
   EXPECT_EQ(d.probe().status, Status::ok);
   ASSERT_EQ(d.reset(), Status::ok);
@@ -492,15 +513,16 @@ TEST_P(Scripted, Bmi088GyroProbeResetConfigureSample) {
 }
 
 TEST_P(Scripted, Bmi088GyroFifoOverrunIsReportedAndCleared) {
-  auto r = rig(kBmiWire, {
-      wr(0x0F, {0x00}), rd(0x0F, {0x00}),  // +-2000 dps
-      wr(0x10, {0x02}), rd(0x10, {0x82}),  // ODR 1000 Hz / 116 Hz
-      wr(0x11, {0x00}), rd(0x11, {0x00}),
-      wr(0x3E, {0x80}), rd(0x3E, {0x80}),
-      rd(0x0E, {0x83}),                    // fifo_overrun, 3 frames
-      rd(0x3F, {0x01, 0x00, 0x02, 0x00, 0x03, 0x00, 0x04, 0x00, 0x05, 0x00, 0x06, 0x00}),
-      wr(0x3E, {0x80}),                    // writing FIFO_CONFIG_1 clears fifo_overrun
-  });
+  auto r =
+      rig(kBmiWire,
+          {
+              wr(0x0F, {0x00}), rd(0x0F, {0x00}),  // +-2000 dps
+              wr(0x10, {0x02}), rd(0x10, {0x82}),  // ODR 1000 Hz / 116 Hz
+              wr(0x11, {0x00}), rd(0x11, {0x00}), wr(0x3E, {0x80}), rd(0x3E, {0x80}),
+              rd(0x0E, {0x83}),  // fifo_overrun, 3 frames
+              rd(0x3F, {0x01, 0x00, 0x02, 0x00, 0x03, 0x00, 0x04, 0x00, 0x05, 0x00, 0x06, 0x00}),
+              wr(0x3E, {0x80}),  // writing FIFO_CONFIG_1 clears fifo_overrun
+          });
   Bmi088Gyro d(r->bus.bus(), r->delay);
   ASSERT_EQ(d.configure({}), Status::ok);
   GyroSample out[2] = {};
@@ -531,25 +553,25 @@ TEST_P(Faked, Bmi088ResetThatNeverAnswersIsUnavailable) {
 // ---------------------------------------------------------------- MPU-6xxx
 
 TEST_P(Scripted, Mpu6500ProbeResetConfigureSample) {
-  auto r = rig(kMpuWire, {
-      rd(0x75, {0x70}),
-      wr(0x6B, {0x80}), rd(0x6B, {0x80}), rd(0x6B, {0x40}),  // DEVICE_RESET clears, SLEEP set
-      wr(0x68, {0x07}),                                      // SIGNAL_PATH_RESET
-      wr(0x6B, {0x01}), rd(0x6B, {0x01}),                    // PLL clock, awake
-      wr(0x19, {0x04}), rd(0x19, {0x04}),                    // SMPLRT_DIV 4
-      wr(0x1A, {0x03}), rd(0x1A, {0x03}),                    // DLPF_CFG 3: 1 kHz internal
-      wr(0x1B, {0x00}), rd(0x1B, {0x00}),                    // +-250 dps
-      wr(0x38, {0x01}), rd(0x38, {0x01}),                    // DATA_RDY_EN
-      rd(0x6B, {0x01}), rd(0x19, {0x04}), rd(0x1A, {0x03}),  // all read back again,
-      rd(0x1B, {0x00}), rd(0x38, {0x01}),                    // INT_ENABLE last
-      rd(0x3A, {0x01}),
-      rd(0x43, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),        // big-endian
-      rd(0x3A, {0x00}),                                      // no DATA_RDY_INT:
-      rd(0x38, {0x01}),                                      // DATA_RDY_EN still set,
-      rd(0x6B, {0x01}),                                      // PLL clock, awake
-      rd(0x3A, {0x00}),
-      rd(0x38, {0x00}),                                      // INT_ENABLE reset value: the chip reset
-  });
+  auto r = rig(kMpuWire,
+               {
+                   rd(0x75, {0x70}), wr(0x6B, {0x80}),
+                   rd(0x6B, {0x80}), rd(0x6B, {0x40}),  // DEVICE_RESET clears, SLEEP set
+                   wr(0x68, {0x07}),                    // SIGNAL_PATH_RESET
+                   wr(0x6B, {0x01}), rd(0x6B, {0x01}),  // PLL clock, awake
+                   wr(0x19, {0x04}), rd(0x19, {0x04}),  // SMPLRT_DIV 4
+                   wr(0x1A, {0x03}), rd(0x1A, {0x03}),  // DLPF_CFG 3: 1 kHz internal
+                   wr(0x1B, {0x00}), rd(0x1B, {0x00}),  // +-250 dps
+                   wr(0x38, {0x01}), rd(0x38, {0x01}),  // DATA_RDY_EN
+                   rd(0x6B, {0x01}), rd(0x19, {0x04}),
+                   rd(0x1A, {0x03}),                    // all read back again,
+                   rd(0x1B, {0x00}), rd(0x38, {0x01}),  // INT_ENABLE last
+                   rd(0x3A, {0x01}), rd(0x43, {0x01, 0x02, 0xFF, 0xFE, 0x80, 0x00}),  // big-endian
+                   rd(0x3A, {0x00}),                    // no DATA_RDY_INT:
+                   rd(0x38, {0x01}),                    // DATA_RDY_EN still set,
+                   rd(0x6B, {0x01}),                    // PLL clock, awake
+                   rd(0x3A, {0x00}), rd(0x38, {0x00}),  // INT_ENABLE reset value: the chip reset
+               });
   Mpu6xxx d(r->bus.bus(), r->delay, Mpu6xxxVariant::mpu6500);
   EXPECT_EQ(d.probe().status, Status::ok);
   ASSERT_EQ(d.reset(), Status::ok);
@@ -584,7 +606,11 @@ void mpu_power_on(FakeChip& f, Mpu6xxxVariant v) {
 // written before the reset at their defaults (a 6050 asleep). Config with
 // every register off its default: SMPLRT_DIV 4, DLPF_CFG 3, FS_SEL 1.
 TEST_P(Faked, Mpu6xxxResetDuringConfigureIsNotOk) {
-  struct Case { Mpu6xxxVariant v; std::uint8_t reset_before_write_of; bool harmless; };
+  struct Case {
+    Mpu6xxxVariant v;
+    std::uint8_t reset_before_write_of;
+    bool harmless;
+  };
   constexpr auto k6050 = Mpu6xxxVariant::mpu6050;
   constexpr auto k6500 = Mpu6xxxVariant::mpu6500;
   const Case cases[] = {
@@ -667,21 +693,19 @@ TEST_P(Scripted, Mpu6050ProbeNamesExpectedAndFound) {
 // ---------------------------------------------------------------- L3GD20H
 
 TEST_P(Scripted, L3gd20hProbeResetConfigureSampleWithStAutoIncrement) {
-  auto r = rig(kL3gWire,
-               {
-                   rd(0x0F, {0xD7}),
-                   wr(0x39, {0x04}), rd(0x39, {0x04}), rd(0x39, {0x00}),  // SW_RES clears
-                   wr(0x23, {0x90}), rd(0x23, {0x90}),  // BDU, FS 500 dps (01)
-                   wr(0x39, {0x00}), rd(0x39, {0x00}),  // Low_ODR = 0
-                   wr(0x20, {0xAF}), rd(0x20, {0xAF}),  // DR 400 Hz (10), BW 10, PD, XYZ
-                   rd(0x27, {0x08}),                    // ZYXDA
-                   rd(0x28, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}),
-                   rd(0x27, {0x00}),                    // no ZYXDA:
-                   rd(0x20, {0xAF}),                    // CTRL1 as written
-                   rd(0x27, {0x00}),
-                   rd(0x20, {0x07}),                    // CTRL1 reset value (PD = 0): the chip reset
-               },
-               spi_st_ms_bit6, i2c_st_sub_msb);
+  auto r = rig(
+      kL3gWire,
+      {
+          rd(0x0F, {0xD7}), wr(0x39, {0x04}), rd(0x39, {0x04}), rd(0x39, {0x00}),  // SW_RES clears
+          wr(0x23, {0x90}), rd(0x23, {0x90}),  // BDU, FS 500 dps (01)
+          wr(0x39, {0x00}), rd(0x39, {0x00}),  // Low_ODR = 0
+          wr(0x20, {0xAF}), rd(0x20, {0xAF}),  // DR 400 Hz (10), BW 10, PD, XYZ
+          rd(0x27, {0x08}),                    // ZYXDA
+          rd(0x28, {0x02, 0x01, 0xFE, 0xFF, 0x00, 0x80}), rd(0x27, {0x00}),  // no ZYXDA:
+          rd(0x20, {0xAF}),                                                  // CTRL1 as written
+          rd(0x27, {0x00}), rd(0x20, {0x07}),  // CTRL1 reset value (PD = 0): the chip reset
+      },
+      spi_st_ms_bit6, i2c_st_sub_msb);
   L3gd20h d(r->bus.bus(), r->delay);
   EXPECT_EQ(d.probe().status, Status::ok);
   ASSERT_EQ(d.reset(), Status::ok);
@@ -771,14 +795,14 @@ void nack_every_transaction(Transport t, WireRule rule, SpiConventions spi, I2cC
 }
 
 TEST_P(Faked, Icm42688NackOnAnyTransaction) {
-  nack_every_transaction<Icm42688>(GetParam(), kIcmWire, spi_read_bit7, i2c_plain, setup_icm,
-                                   [](RegisterBus& b, Delay& d) { return Icm42688(b, d); },
-                                   Icm42688Config{});
+  nack_every_transaction<Icm42688>(
+      GetParam(), kIcmWire, spi_read_bit7, i2c_plain, setup_icm,
+      [](RegisterBus& b, Delay& d) { return Icm42688(b, d); }, Icm42688Config{});
 }
 TEST_P(Faked, Lsm6dsoNackOnAnyTransaction) {
-  nack_every_transaction<Lsm6dso>(GetParam(), kLsmWire, spi_read_bit7, i2c_plain, setup_lsm,
-                                  [](RegisterBus& b, Delay& d) { return Lsm6dso(b, d); },
-                                  Lsm6dsoConfig{});
+  nack_every_transaction<Lsm6dso>(
+      GetParam(), kLsmWire, spi_read_bit7, i2c_plain, setup_lsm,
+      [](RegisterBus& b, Delay& d) { return Lsm6dso(b, d); }, Lsm6dsoConfig{});
 }
 TEST_P(Faked, Bmi088GyroNackOnAnyTransaction) {
   nack_every_transaction<Bmi088Gyro>(
@@ -827,6 +851,7 @@ TEST_P(Faked, BurstCutShortLeavesSampleUntouched) {
   class CutShort final : public RegisterBus {
    public:
     explicit CutShort(RegisterBus& inner) : inner_(inner) {}
+
    private:
     Status do_read(std::uint8_t reg, ByteSpan out) override {
       if (out.size() > 1) {
@@ -835,7 +860,9 @@ TEST_P(Faked, BurstCutShortLeavesSampleUntouched) {
       }
       return inner_.read(reg, out);
     }
-    Status do_write(std::uint8_t reg, ConstByteSpan data) override { return inner_.write(reg, data); }
+    Status do_write(std::uint8_t reg, ConstByteSpan data) override {
+      return inner_.write(reg, data);
+    }
     std::size_t do_max_burst() const override { return inner_.max_burst(); }
     AutoIncrement do_auto_increment() const override { return inner_.auto_increment(); }
     RegisterBus& inner_;
@@ -853,7 +880,10 @@ TEST_P(Faked, BurstCutShortLeavesSampleUntouched) {
 // Full-scale counts must reach the nominal range within the datasheets'
 // rounding of the sensitivity (ICM 16.4 LSB/dps at 2000 dps -> 1998 dps).
 TEST(PortScale, SensitivitiesSpanTheirFullScaleAndConvertToRadPerSecond) {
-  struct Case { double lsb_per_dps; double full_scale_dps; };
+  struct Case {
+    double lsb_per_dps;
+    double full_scale_dps;
+  };
   const Case cases[] = {
       {sensitivity_lsb_per_dps(Icm42688FullScale::dps2000), 2000},
       {sensitivity_lsb_per_dps(Icm42688FullScale::dps15_625), 15.625},
@@ -883,22 +913,36 @@ TEST(PortScale, SensitivitiesSpanTheirFullScaleAndConvertToRadPerSecond) {
 // ICM-42688-P Table 1, BMI088 Table 1, LSM6DSO Table 2 G_So, L3GD20H
 // Table 3 So, MPU-6000/6500 product specifications.
 TEST(Drivers, SensitivityRatiosAreTheDatasheetValues) {
-  struct Row { Sensitivity s; double datasheet; };
+  struct Row {
+    Sensitivity s;
+    double datasheet;
+  };
   const Row rows[] = {
-      {sensitivity(Icm42688FullScale::dps2000), 16.4}, {sensitivity(Icm42688FullScale::dps1000), 32.8},
-      {sensitivity(Icm42688FullScale::dps500), 65.5}, {sensitivity(Icm42688FullScale::dps250), 131.0},
-      {sensitivity(Icm42688FullScale::dps125), 262.0}, {sensitivity(Icm42688FullScale::dps62_5), 524.3},
-      {sensitivity(Icm42688FullScale::dps31_25), 1048.6}, {sensitivity(Icm42688FullScale::dps15_625), 2097.2},
-      {sensitivity(Bmi088GyroRange::dps2000), 16.384}, {sensitivity(Bmi088GyroRange::dps1000), 32.768},
-      {sensitivity(Bmi088GyroRange::dps500), 65.536}, {sensitivity(Bmi088GyroRange::dps250), 131.072},
+      {sensitivity(Icm42688FullScale::dps2000), 16.4},
+      {sensitivity(Icm42688FullScale::dps1000), 32.8},
+      {sensitivity(Icm42688FullScale::dps500), 65.5},
+      {sensitivity(Icm42688FullScale::dps250), 131.0},
+      {sensitivity(Icm42688FullScale::dps125), 262.0},
+      {sensitivity(Icm42688FullScale::dps62_5), 524.3},
+      {sensitivity(Icm42688FullScale::dps31_25), 1048.6},
+      {sensitivity(Icm42688FullScale::dps15_625), 2097.2},
+      {sensitivity(Bmi088GyroRange::dps2000), 16.384},
+      {sensitivity(Bmi088GyroRange::dps1000), 32.768},
+      {sensitivity(Bmi088GyroRange::dps500), 65.536},
+      {sensitivity(Bmi088GyroRange::dps250), 131.072},
       {sensitivity(Bmi088GyroRange::dps125), 262.144},
-      {sensitivity(Lsm6dsoFullScale::dps125), 1000 / 4.375}, {sensitivity(Lsm6dsoFullScale::dps250), 1000 / 8.75},
-      {sensitivity(Lsm6dsoFullScale::dps500), 1000 / 17.5}, {sensitivity(Lsm6dsoFullScale::dps1000), 1000 / 35.0},
+      {sensitivity(Lsm6dsoFullScale::dps125), 1000 / 4.375},
+      {sensitivity(Lsm6dsoFullScale::dps250), 1000 / 8.75},
+      {sensitivity(Lsm6dsoFullScale::dps500), 1000 / 17.5},
+      {sensitivity(Lsm6dsoFullScale::dps1000), 1000 / 35.0},
       {sensitivity(Lsm6dsoFullScale::dps2000), 1000 / 70.0},
-      {sensitivity(L3gd20hFullScale::dps245), 1000 / 8.75}, {sensitivity(L3gd20hFullScale::dps500), 1000 / 17.5},
+      {sensitivity(L3gd20hFullScale::dps245), 1000 / 8.75},
+      {sensitivity(L3gd20hFullScale::dps500), 1000 / 17.5},
       {sensitivity(L3gd20hFullScale::dps2000), 1000 / 70.0},
-      {sensitivity(Mpu6xxxFullScale::dps250), 131.0}, {sensitivity(Mpu6xxxFullScale::dps500), 65.5},
-      {sensitivity(Mpu6xxxFullScale::dps1000), 32.8}, {sensitivity(Mpu6xxxFullScale::dps2000), 16.4},
+      {sensitivity(Mpu6xxxFullScale::dps250), 131.0},
+      {sensitivity(Mpu6xxxFullScale::dps500), 65.5},
+      {sensitivity(Mpu6xxxFullScale::dps1000), 32.8},
+      {sensitivity(Mpu6xxxFullScale::dps2000), 16.4},
   };
   for (const Row& r : rows) {
     EXPECT_TRUE(r.s.valid());
@@ -1033,7 +1077,8 @@ TEST_P(Faked, FifoBurstsFollowTheBusMaxBurst) {
   ASSERT_EQ(d.read_fifo(Span<GyroSample>(out), res), Status::ok);
   ASSERT_EQ(res.samples, 5u);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(out[i].raw.x, static_cast<std::int16_t>(i + 1));
-  EXPECT_EQ(narrow.reads, (std::vector<std::size_t>{3, 16, 16, 8}));  // INT_STATUS + count, then FIFO
+  EXPECT_EQ(narrow.reads,
+            (std::vector<std::size_t>{3, 16, 16, 8}));  // INT_STATUS + count, then FIFO
 
   NarrowBus tiny(b.bus(), 7);
   Icm42688 d2(tiny, delay);
@@ -1091,7 +1136,8 @@ void drain_decodes_in_place() {
           if (frame % 3 == 1) return detail::FrameKind::invalid;
           std::int16_t sum = 0;
           for (std::size_t k = 0; k < FrameBytes; ++k) sum = static_cast<std::int16_t>(sum + f[k]);
-          raw = {static_cast<std::int16_t>(f[0]), static_cast<std::int16_t>(f[FrameBytes - 1]), sum};
+          raw = {static_cast<std::int16_t>(f[0]), static_cast<std::int16_t>(f[FrameBytes - 1]),
+                 sum};
           return detail::FrameKind::sample;
         });
     ASSERT_EQ(s, Status::ok);
@@ -1109,9 +1155,11 @@ void drain_decodes_in_place() {
     for (std::size_t i = 0; i < valid.size(); ++i) {
       const std::size_t j = valid[i];
       std::int16_t sum = 0;
-      for (std::size_t k = 0; k < FrameBytes; ++k) sum = static_cast<std::int16_t>(sum + 16 * j + k);
-      EXPECT_EQ(out[i].raw, (Vec3<std::int16_t>{static_cast<std::int16_t>(16 * j),
-                                                static_cast<std::int16_t>(16 * j + FrameBytes - 1), sum}))
+      for (std::size_t k = 0; k < FrameBytes; ++k)
+        sum = static_cast<std::int16_t>(sum + 16 * j + k);
+      EXPECT_EQ(out[i].raw,
+                (Vec3<std::int16_t>{static_cast<std::int16_t>(16 * j),
+                                    static_cast<std::int16_t>(16 * j + FrameBytes - 1), sum}))
           << "sample " << i;
       EXPECT_EQ(out[i].dt_ns, 7u);
     }
@@ -1180,22 +1228,41 @@ void rates_both_ways(const RateEntry<Code> (&table)[N],
 
 TEST(Drivers, RateTablesAreTheDatasheetRatesBothWays) {
   using I = Icm42688Odr;
-  rates_both_ways(icm42688::rates,
-                  {{I::hz32000, 32000}, {I::hz16000, 16000}, {I::hz8000, 8000}, {I::hz4000, 4000},
-                   {I::hz2000, 2000}, {I::hz1000, 1000}, {I::hz500, 500}, {I::hz200, 200},
-                   {I::hz100, 100}, {I::hz50, 50}, {I::hz25, 25}, {I::hz12_5, 12.5}});
+  rates_both_ways(icm42688::rates, {{I::hz32000, 32000},
+                                    {I::hz16000, 16000},
+                                    {I::hz8000, 8000},
+                                    {I::hz4000, 4000},
+                                    {I::hz2000, 2000},
+                                    {I::hz1000, 1000},
+                                    {I::hz500, 500},
+                                    {I::hz200, 200},
+                                    {I::hz100, 100},
+                                    {I::hz50, 50},
+                                    {I::hz25, 25},
+                                    {I::hz12_5, 12.5}});
   using L = Lsm6dsoOdr;
-  rates_both_ways(lsm6dso::rates,
-                  {{L::hz12_5, 12.5}, {L::hz26, 26}, {L::hz52, 52}, {L::hz104, 104}, {L::hz208, 208},
-                   {L::hz416, 416}, {L::hz833, 833}, {L::hz1660, 1660}, {L::hz3330, 3330},
-                   {L::hz6660, 6660}});
+  rates_both_ways(lsm6dso::rates, {{L::hz12_5, 12.5},
+                                   {L::hz26, 26},
+                                   {L::hz52, 52},
+                                   {L::hz104, 104},
+                                   {L::hz208, 208},
+                                   {L::hz416, 416},
+                                   {L::hz833, 833},
+                                   {L::hz1660, 1660},
+                                   {L::hz3330, 3330},
+                                   {L::hz6660, 6660}});
   using G = L3gd20hOdr;
-  rates_both_ways(l3gd20h::rates, {{G::hz100, 100}, {G::hz200, 200}, {G::hz400, 400}, {G::hz800, 800}});
+  rates_both_ways(l3gd20h::rates,
+                  {{G::hz100, 100}, {G::hz200, 200}, {G::hz400, 400}, {G::hz800, 800}});
   using B = Bmi088GyroBandwidth;
-  rates_both_ways(bmi088_gyro::rates,
-                  {{B::odr2000_bw532, 2000}, {B::odr2000_bw230, 2000}, {B::odr1000_bw116, 1000},
-                   {B::odr400_bw47, 400}, {B::odr200_bw23, 200}, {B::odr100_bw12, 100},
-                   {B::odr200_bw64, 200}, {B::odr100_bw32, 100}});
+  rates_both_ways(bmi088_gyro::rates, {{B::odr2000_bw532, 2000},
+                                       {B::odr2000_bw230, 2000},
+                                       {B::odr1000_bw116, 1000},
+                                       {B::odr400_bw47, 400},
+                                       {B::odr200_bw23, 200},
+                                       {B::odr100_bw12, 100},
+                                       {B::odr200_bw64, 200},
+                                       {B::odr100_bw32, 100}});
   // Two BMI088 codes per rate: a look-up by rate gives the wider filter.
   EXPECT_EQ(find_odr(bmi088_gyro::rates, 200.0, 0.0)->code, B::odr200_bw64);
   EXPECT_EQ(find_odr(bmi088_gyro::rates, 2000.0, 0.0)->code, B::odr2000_bw532);
@@ -1213,7 +1280,10 @@ TEST(Drivers, RateTablesAreTheDatasheetRatesBothWays) {
 
 // Ranges both ways: nominal range -> code -> the datasheet range again.
 TEST(Drivers, RangeTablesFindEveryRangeAndNothingElse) {
-  struct Row { double dps; Sensitivity s; };
+  struct Row {
+    double dps;
+    Sensitivity s;
+  };
   const Row icm[] = {{2000, sensitivity(Icm42688FullScale::dps2000)},
                      {15.625, sensitivity(Icm42688FullScale::dps15_625)},
                      {62.5, sensitivity(Icm42688FullScale::dps62_5)}};

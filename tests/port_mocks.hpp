@@ -21,10 +21,10 @@ using Bytes = std::vector<std::uint8_t>;
 /// How a chip frames addresses on the wire, written from each datasheet
 /// (independently of the transports' own constants).
 struct WireRule {
-  std::uint8_t spi_read_bit;    // SPI: set for a read
-  std::uint8_t spi_multi_bit;   // SPI: set on a multi-byte transfer (0: none)
-  std::uint8_t i2c_address;     // 7-bit
-  std::uint8_t i2c_multi_bit;   // I2C sub-address bit for auto-increment (0: none)
+  std::uint8_t spi_read_bit;   // SPI: set for a read
+  std::uint8_t spi_multi_bit;  // SPI: set on a multi-byte transfer (0: none)
+  std::uint8_t i2c_address;    // 7-bit
+  std::uint8_t i2c_multi_bit;  // I2C sub-address bit for auto-increment (0: none)
 };
 
 enum class Transport { spi, i2c };
@@ -39,8 +39,12 @@ struct Txn {
   Bytes data;  // read: bytes returned; write: bytes expected
   Status status = Status::ok;
 };
-inline Txn rd(std::uint8_t reg, Bytes data, Status s = Status::ok) { return {true, reg, std::move(data), s}; }
-inline Txn wr(std::uint8_t reg, Bytes data, Status s = Status::ok) { return {false, reg, std::move(data), s}; }
+inline Txn rd(std::uint8_t reg, Bytes data, Status s = Status::ok) {
+  return {true, reg, std::move(data), s};
+}
+inline Txn wr(std::uint8_t reg, Bytes data, Status s = Status::ok) {
+  return {false, reg, std::move(data), s};
+}
 
 inline std::string hex(unsigned v) {
   const char* d = "0123456789ABCDEF";
@@ -51,7 +55,8 @@ inline std::string hex(unsigned v) {
 /// SPI device and an I2C controller, decoding frames by the WireRule.
 class ScriptedWire final : public SpiDevice, public I2cDevice {
  public:
-  ScriptedWire(WireRule rule, std::vector<Txn> script) : rule_(rule), script_(script.begin(), script.end()) {}
+  ScriptedWire(WireRule rule, std::vector<Txn> script)
+      : rule_(rule), script_(script.begin(), script.end()) {}
 
   bool all_consumed() const { return script_.empty(); }
   std::size_t remaining() const { return script_.size(); }
@@ -90,7 +95,8 @@ class ScriptedWire final : public SpiDevice, public I2cDevice {
     const std::size_t n = is_read ? rx.size() : tx.size() - 1;
     std::uint8_t reg = tx[0];
     if (rule_.i2c_multi_bit != 0) {
-      EXPECT_EQ((reg & rule_.i2c_multi_bit) != 0, n > 1) << "I2C auto-increment bit in " << hex(reg);
+      EXPECT_EQ((reg & rule_.i2c_multi_bit) != 0, n > 1)
+          << "I2C auto-increment bit in " << hex(reg);
       reg = static_cast<std::uint8_t>(reg & ~rule_.i2c_multi_bit);
     }
     if (is_read) {
@@ -108,7 +114,8 @@ class ScriptedWire final : public SpiDevice, public I2cDevice {
 
   bool next(Txn& t, bool is_read, std::uint8_t reg, std::size_t n) {
     if (script_.empty()) {
-      ADD_FAILURE() << "unexpected " << (is_read ? "read" : "write") << " of " << n << " at " << hex(reg);
+      ADD_FAILURE() << "unexpected " << (is_read ? "read" : "write") << " of " << n << " at "
+                    << hex(reg);
       return false;
     }
     t = script_.front();

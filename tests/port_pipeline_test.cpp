@@ -71,13 +71,15 @@ struct IcmFifoRig {
 // Rotation angle of a unit quaternion about the given unit axis.
 template <typename T>
 double angle_about(const Quat<T>& q, int axis) {
-  const double v[3] = {static_cast<double>(q.x), static_cast<double>(q.y), static_cast<double>(q.z)};
+  const double v[3] = {static_cast<double>(q.x), static_cast<double>(q.y),
+                       static_cast<double>(q.z)};
   return 2.0 * std::atan2(v[axis], static_cast<double>(q.w));
 }
 
 template <typename I>
 class PipelineTest : public ::testing::Test {};
-using Integrators = ::testing::Types<SoraIntegrator<float>, SoraIntegrator<double>, SoraIntegratorFixed>;
+using Integrators =
+    ::testing::Types<SoraIntegrator<float>, SoraIntegrator<double>, SoraIntegratorFixed>;
 TYPED_TEST_SUITE(PipelineTest, Integrators);
 
 // Tolerance over a few hundred steps: float, a few ulps (6e-8) per step (see
@@ -93,7 +95,8 @@ constexpr double angle_tol() {
 TYPED_TEST(PipelineTest, ConstantRateFromTheFifoGivesRateTimesTime) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -111,13 +114,16 @@ TYPED_TEST(PipelineTest, ConstantRateFromTheFifoGivesRateTimesTime) {
 TYPED_TEST(PipelineTest, BiasIsRemovedExactlyOnAverageAndMountingRemapsAxes) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   // Sensor x is body -y, sensor y is body x (a board rotated by 90 deg).
   GyroCalibration cal;
-  cal.mounting.m[0][0] = 0; cal.mounting.m[0][1] = 1;
-  cal.mounting.m[1][0] = -1; cal.mounting.m[1][1] = 0;
+  cal.mounting.m[0][0] = 0;
+  cal.mounting.m[0][1] = 1;
+  cal.mounting.m[1][0] = -1;
+  cal.mounting.m[1][1] = 0;
   // Bias of 0.25 LSB on sensor x: the sensor reads 164.25 LSB on average
   // for 10 deg/s; modelled as raw 164 and a bias of -0.25 LSB.
   const double lsb = (kPi / 180.0) / 16.4;
@@ -136,7 +142,8 @@ TYPED_TEST(PipelineTest, BiasIsRemovedExactlyOnAverageAndMountingRemapsAxes) {
 TYPED_TEST(PipelineTest, CallerTimestampsSetDt) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -161,7 +168,8 @@ TYPED_TEST(PipelineTest, CallerTimestampsSetDt) {
 TYPED_TEST(PipelineTest, CallerTimestampsOverAMultiReadDrain) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -180,7 +188,8 @@ TYPED_TEST(PipelineTest, CallerTimestampsOverAMultiReadDrain) {
 TYPED_TEST(PipelineTest, UnusableCallerIntervalIsReportedAndCounted) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -220,12 +229,21 @@ constexpr double kIntScaleRelTol = 0x1p-31 + 0x1p-40;
 
 TEST(IntScale, RawScaleEqualsTheDoubleFormedOneWithinHalfAnLsb) {
   const Sensitivity sens[] = {
-      sensitivity(Icm42688FullScale::dps2000), sensitivity(Icm42688FullScale::dps62_5),
+      sensitivity(Icm42688FullScale::dps2000),   sensitivity(Icm42688FullScale::dps62_5),
       sensitivity(Icm42688FullScale::dps15_625), sensitivity(Bmi088GyroRange::dps125),
-      sensitivity(Lsm6dsoFullScale::dps125), sensitivity(Lsm6dsoFullScale::dps2000),
-      sensitivity(L3gd20hFullScale::dps245), sensitivity(Mpu6xxxFullScale::dps500)};
-  const std::uint32_t dts[] = {1, 3, 31250, 125000, 999999, 1000000, 1000001, 2500000,
-                               80000000, 1000000000, std::numeric_limits<std::uint32_t>::max()};
+      sensitivity(Lsm6dsoFullScale::dps125),     sensitivity(Lsm6dsoFullScale::dps2000),
+      sensitivity(L3gd20hFullScale::dps245),     sensitivity(Mpu6xxxFullScale::dps500)};
+  const std::uint32_t dts[] = {1,
+                               3,
+                               31250,
+                               125000,
+                               999999,
+                               1000000,
+                               1000001,
+                               2500000,
+                               80000000,
+                               1000000000,
+                               std::numeric_limits<std::uint32_t>::max()};
   for (const Sensitivity& se : sens) {
     const WideScale per_ns = int_scale::mul_div(int_scale::rad_per_deg_ns, se.dps, se.lsb);
     ASSERT_TRUE(per_ns.valid());
@@ -233,11 +251,14 @@ TEST(IntScale, RawScaleEqualsTheDoubleFormedOneWithinHalfAnLsb) {
       const double want = (kPi / 180.0) * (static_cast<double>(se.dps) / se.lsb) * dt * 1e-9;
       const FixedScale got = int_scale::times(per_ns, dt);
       ASSERT_TRUE(got.valid()) << se.lsb << "/" << se.dps << " dt " << dt;
-      EXPECT_NEAR(got.to_double(), want, want * kIntScaleRelTol) << se.lsb << "/" << se.dps << " dt " << dt;
+      EXPECT_NEAR(got.to_double(), want, want * kIntScaleRelTol)
+          << se.lsb << "/" << se.dps << " dt " << dt;
       // So it is the double-formed FixedScale, or its neighbour at a near-tie.
       const FixedScale ref = FixedScale::from_double(want);
       EXPECT_EQ(got.shift, ref.shift);
-      EXPECT_LE(got.mantissa > ref.mantissa ? got.mantissa - ref.mantissa : ref.mantissa - got.mantissa, 1u);
+      EXPECT_LE(
+          got.mantissa > ref.mantissa ? got.mantissa - ref.mantissa : ref.mantissa - got.mantissa,
+          1u);
     }
   }
   EXPECT_FALSE(int_scale::times(int_scale::mul_div(int_scale::rad_per_deg_ns, 10, 164), 0).valid());
@@ -279,8 +300,8 @@ TEST(IntScale, BiasInQuarterLsbMatchesTheDoubleFormula) {
     ASSERT_GT(std::fabs(exact - std::floor(exact) - 0.5), 1e-6) << "a near-tie: pick another value";
     EXPECT_EQ(got, std::llround(exact)) << b;
   }
-  for (const float bad : {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
-                          3e38f}) {
+  for (const float bad :
+       {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(), 3e38f}) {
     std::uint32_t bits = 0;
     std::memcpy(&bits, &bad, sizeof bits);
     std::int64_t got = 7;
@@ -297,15 +318,20 @@ TEST(IntScale, BiasInQuarterLsbMatchesTheDoubleFormula) {
 template <typename I>
 class ConingPipelineTest : public ::testing::Test {};
 // A raw scale as a comparable value (FixedScale has no operator==).
-double scale_value(SoraIntegrator<float>::RawScale k) { return static_cast<double>(k.hi) + static_cast<double>(k.lo); }
-double scale_value(FixedScale k) { return k.to_double(); }
+double scale_value(SoraIntegrator<float>::RawScale k) {
+  return static_cast<double>(k.hi) + static_cast<double>(k.lo);
+}
+double scale_value(FixedScale k) {
+  return k.to_double();
+}
 using ConingIntegrators = ::testing::Types<ConingIntegrator<float, 3>, ConingIntegratorFixed<3>>;
 TYPED_TEST_SUITE(ConingPipelineTest, ConingIntegrators);
 
 TYPED_TEST(ConingPipelineTest, TimestampJitterKeepsTheScaleAndHistory) {
   using I = TypeParam;
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   I att;
   GyroPipeline<Icm42688, I, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -342,7 +368,8 @@ TYPED_TEST(ConingPipelineTest, TimestampJitterKeepsTheScaleAndHistory) {
 // off): 4 samples per 5 ms poll is 1.25 ms each, 25 % slow.
 TEST(Pipeline, DtBeyondTheJitterBandIsApplied) {
   IcmFifoRig rig;
-  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}), Status::ok);
+  ASSERT_EQ(rig.driver.configure({Icm42688FullScale::dps2000, Icm42688Odr::hz1000, true}),
+            Status::ok);
   SoraIntegratorFixed att;
   GyroPipeline<Icm42688, SoraIntegratorFixed, 16> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
@@ -363,11 +390,11 @@ TEST(Pipeline, OverflowInvalidPacketsAndClippingAreCounted) {
   GyroPipeline<Icm42688, SoraIntegrator<double>> pipe(rig.driver, att);
   ASSERT_EQ(pipe.start(), Status::ok);
   rig.push({1, 2, 3});
-  rig.push({1, 2, 3}, 0x60);      // accel + gyro packet: skipped
-  rig.push({-32768, 2, 3});       // FIFO invalid marker: skipped
-  rig.push({32767, 0, 0});        // clipped: still integrated
-  rig.chip.regs[0x2D] = 0x02;     // FIFO_FULL_INT
-  rig.chip.regs[0x6C] = 12;       // 12 packets lost
+  rig.push({1, 2, 3}, 0x60);   // accel + gyro packet: skipped
+  rig.push({-32768, 2, 3});    // FIFO invalid marker: skipped
+  rig.push({32767, 0, 0});     // clipped: still integrated
+  rig.chip.regs[0x2D] = 0x02;  // FIFO_FULL_INT
+  rig.chip.regs[0x6C] = 12;    // 12 packets lost
   EXPECT_EQ(pipe.poll(), Status::data_loss);
   EXPECT_EQ(pipe.counters().integrated, 2u);
   EXPECT_EQ(pipe.counters().skipped, 2u);
@@ -464,7 +491,8 @@ TEST(Pipeline, Bmi088ReadsEachFifoFrameOnce) {
   I2cRegisterBus bus(chip, I2cAddress::seven_bit<0x68>());
   RecordingDelay delay;
   Bmi088Gyro gyro(bus, delay);
-  ASSERT_EQ(gyro.configure({Bmi088GyroRange::dps125, Bmi088GyroBandwidth::odr100_bw32}), Status::ok);
+  ASSERT_EQ(gyro.configure({Bmi088GyroRange::dps125, Bmi088GyroBandwidth::odr100_bw32}),
+            Status::ok);
   SoraIntegrator<double> att;
   GyroPipeline<Bmi088Gyro, SoraIntegrator<double>, 1> pipe(gyro, att);
   ASSERT_EQ(pipe.start(), Status::ok);

@@ -27,7 +27,6 @@ using sora::sim_io::IntegratorKind;
 using sora::sim_io::PlotPoint;
 using sora::sim_io::QuantizerPath;
 using sora::sim_io::Quatd;
-using sora::sim_io::TraceRead;
 using sora::sim_io::ReplayConfig;
 using sora::sim_io::ReplayHooks;
 using sora::sim_io::ReplayReport;
@@ -35,6 +34,7 @@ using sora::sim_io::ReplayStep;
 using sora::sim_io::ResampledSource;
 using sora::sim_io::TraceError;
 using sora::sim_io::TraceField;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
 using sora::sim_io::TraceSource;
@@ -67,7 +67,9 @@ std::vector<TraceSample> gap_trace(double rate) {
   return s;
 }
 
-double angle_about_z(const Quatd& q) { return 2.0 * std::atan2(q.z, q.w); }
+double angle_about_z(const Quatd& q) {
+  return 2.0 * std::atan2(q.z, q.w);
+}
 
 TEST(ReplayGaps, HoldKeepsTheAttitudeAcrossTheGapAndCountsIt) {
   const double rate = 940 * kRadPerCount;

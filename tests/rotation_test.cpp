@@ -148,8 +148,10 @@ TEST(RotationTest, NonUnitZeroAndNonFiniteInputsHaveDocumentedResults) {
   const Mat3<double> eye = Mat3<double>::identity();
   EXPECT_EQ(max_abs_difference(matrix_from_quat(Quat<double>{0, 0, 0, 0}), eye), 0.0);
   EXPECT_EQ(max_abs_difference(matrix_from_rotation_vector(Vec3<double>{nan, 0, 0}), eye), 0.0);
-  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}}), Quat<double>::identity());
-  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{nan, 0, 0}, {0, 1, 0}, {0, 0, 1}}}), Quat<double>::identity());
+  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}}),
+            Quat<double>::identity());
+  EXPECT_EQ(quat_from_matrix(Mat3<double>{{{nan, 0, 0}, {0, 1, 0}, {0, 0, 1}}}),
+            Quat<double>::identity());
   // A scaled quaternion gives the matrix of its direction.
   EXPECT_LE(max_abs_difference(matrix_from_quat(q), matrix_from_quat(0.01 * q)), kDoubleRoundTrip);
 }
@@ -214,9 +216,10 @@ std::vector<T> all_binades() {
 TYPED_TEST(RotationRangeTest, NormalizedAndMatrixHoldAtEveryMagnitude) {
   using T = TypeParam;
   const double eps = eps_of<T>();
-  const Quat<T> directions[] = {{T(0), T(1), T(0), T(0)},
-                                {T(0.5), T(0.5), T(0.5), T(0.5)},
-                                quat_cast<T>(quat_from_rotation_vector(Vec3<double>{0.3, -1.1, 2.0}))};
+  const Quat<T> directions[] = {
+      {T(0), T(1), T(0), T(0)},
+      {T(0.5), T(0.5), T(0.5), T(0.5)},
+      quat_cast<T>(quat_from_rotation_vector(Vec3<double>{0.3, -1.1, 2.0}))};
   for (const Quat<T>& u : directions) {
     for (T scale : all_binades<T>()) {
       const Quat<T> q = scale * u;  // exact, except where components go subnormal
@@ -226,7 +229,8 @@ TYPED_TEST(RotationRangeTest, NormalizedAndMatrixHoldAtEveryMagnitude) {
       const double got[4] = {double(n.w), double(n.x), double(n.y), double(n.z)};
       const long double want[4] = {ref.w, ref.x, ref.y, ref.z};
       for (int i = 0; i < 4; ++i) {
-        EXPECT_NEAR(got[i], static_cast<double>(want[i]), kUnitComponentUlps * eps) << scale << " " << i;
+        EXPECT_NEAR(got[i], static_cast<double>(want[i]), kUnitComponentUlps * eps)
+            << scale << " " << i;
       }
       // The matrix of q is the matrix of its direction, entry by entry from
       // the long double unit quaternion (R = (w^2 - v.v) I + 2 v v^T + 2 w [v]x).
@@ -268,13 +272,15 @@ TYPED_TEST(RotationRangeTest, TheIssuesExamples) {
   const Quat<T> q = quat_from_axis_angle(AxisAngle<T>{{tiny, T(0), T(0)}, T(1)});
   EXPECT_NEAR(double(q.w), std::cos(0.5), 4 * eps);
   EXPECT_NEAR(double(q.x), std::sin(0.5), 4 * eps);
-  const Vec3<T> phi_tiny_axis = rotation_vector_from_axis_angle(AxisAngle<T>{{tiny, T(0), T(0)}, T(2)});
+  const Vec3<T> phi_tiny_axis =
+      rotation_vector_from_axis_angle(AxisAngle<T>{{tiny, T(0), T(0)}, T(2)});
   EXPECT_EQ(phi_tiny_axis, (Vec3<T>{T(2), T(0), T(0)}));
   // angle / |axis| beyond the largest T: the unit axis times the angle.
   const T huge = std::is_same_v<T, float> ? T(3e38) : T(1e308);
   EXPECT_EQ(rotation_vector_from_axis_angle(AxisAngle<T>{{T(0.5), T(0), T(0)}, huge}),
             (Vec3<T>{huge, T(0), T(0)}));
-  const Vec3<T> phi_big = rotation_vector_from_axis_angle(AxisAngle<T>{{T(0.25), T(0.25), T(0)}, L::max()});
+  const Vec3<T> phi_big =
+      rotation_vector_from_axis_angle(AxisAngle<T>{{T(0.25), T(0.25), T(0)}, L::max()});
   EXPECT_TRUE(is_finite(phi_big));
   EXPECT_NEAR(double(phi_big.x) / double(L::max()), std::sqrt(0.5), 4 * eps);
   // Axis-angle of rotation vectors whose |phi|^2 under- or overflows.
@@ -288,7 +294,8 @@ TYPED_TEST(RotationRangeTest, TheIssuesExamples) {
   EXPECT_NEAR(double(large.axis.x), std::sqrt(0.5), 2 * eps);
   EXPECT_NEAR(double(large.angle_rad) / (double(huge / 4) * std::sqrt(2.0)), 1.0, 4 * eps);
   // |phi| itself beyond the largest T: saturated, never Inf.
-  const AxisAngle<T> beyond = axis_angle_from_rotation_vector(Vec3<T>{L::max(), L::max(), L::max()});
+  const AxisAngle<T> beyond =
+      axis_angle_from_rotation_vector(Vec3<T>{L::max(), L::max(), L::max()});
   EXPECT_EQ(beyond.angle_rad, L::max());
   EXPECT_NEAR(double(beyond.axis.z), 1 / std::sqrt(3.0), 2 * eps);
   // Euler angles of a tiny quaternion are those of its direction.
@@ -321,7 +328,8 @@ TEST(RotationTest, MatrixToQuaternionRoundTripCoversAllFourBranches) {
   // Rotations by near pi about each axis force the x, y and z branches; small
   // rotations force the trace branch.
   std::vector<Quat<double>> cases;
-  for (const Vec3<double>& phi : hard_rotation_vectors()) cases.push_back(quat_from_rotation_vector(phi));
+  for (const Vec3<double>& phi : hard_rotation_vectors())
+    cases.push_back(quat_from_rotation_vector(phi));
   for (int i = 0; i < 1000; ++i) cases.push_back(test::random_unit_quat());
   for (const Quat<double>& q : cases) {
     const Quat<double> back = quat_from_matrix(matrix_from_quat(q));

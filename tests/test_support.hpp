@@ -51,12 +51,14 @@ inline Vec3<double> random_unit_vec() {
 inline std::vector<Vec3<double>> hard_rotation_vectors() {
   std::vector<Vec3<double>> out;
   const double series_edge = std::sqrt(static_cast<double>(half_angle_series_limit_sq<double>));
+  // clang-format off
   const double angles[] = {0.0,       1e-300,          1e-12,          1e-9,
                            1e-5,      1e-3,            series_edge * (1 - 1e-12),
                            series_edge * (1 + 1e-12),  0.5,            1.0,
                            2.0,       M_PI - 1e-6,     M_PI - 1e-12,   M_PI};
-  const Vec3<double> axes[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0},
-                               {0.48, -0.6, 0.64},   {0.75, 0.9, 0.6}};
+  // clang-format on
+  const Vec3<double> axes[] = {{1, 0, 0},  {0, 1, 0},          {0, 0, 1},
+                               {-1, 0, 0}, {0.48, -0.6, 0.64}, {0.75, 0.9, 0.6}};
   for (const auto& axis_raw : axes) {
     const Vec3<double> axis = (1.0 / std::sqrt(dot(axis_raw, axis_raw))) * axis_raw;
     for (double a : angles) out.push_back(a * axis);

@@ -22,10 +22,10 @@ namespace {
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
 using sora::sim_io::Quatd;
-using sora::sim_io::TraceRead;
 using sora::sim_io::RepeatedTimePolicy;
 using sora::sim_io::SpacingStats;
 using sora::sim_io::TraceFormat;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
 using sora::sim_io::test::temp_path;
@@ -42,10 +42,10 @@ TraceRead read_all(TraceReader& r, std::vector<TraceSample>& out) {
 
 // Reads `text` from memory to its end; returns the final result.
 TraceRead read_text(const std::string& text, std::vector<TraceSample>& out, TraceReader& r,
-                     RepeatedTimePolicy repeated = RepeatedTimePolicy::error) {
-  EXPECT_EQ(r.open_buffer(text, "mem.csv", TraceFormat::auto_detect, DuplicatePolicy::drop,
-                          repeated),
-            Status::ok)
+                    RepeatedTimePolicy repeated = RepeatedTimePolicy::error) {
+  EXPECT_EQ(
+      r.open_buffer(text, "mem.csv", TraceFormat::auto_detect, DuplicatePolicy::drop, repeated),
+      Status::ok)
       << r.error().to_string();
   return read_all(r, out);
 }
@@ -87,9 +87,9 @@ TEST(TraceReaderLimits, NanosecondStampsAcrossTheWholeInt64Range) {
   // exact difference is 1.84e10 s.
   std::vector<TraceSample> s;
   TraceReader r;
-  ASSERT_EQ(read_text("t_ns,gx,gy,gz\n-9200000000000000000,0,0,0\n9200000000000000000,0,0,0\n",
-                      s, r),
-            TraceRead::end_of_trace)
+  ASSERT_EQ(
+      read_text("t_ns,gx,gy,gz\n-9200000000000000000,0,0,0\n9200000000000000000,0,0,0\n", s, r),
+      TraceRead::end_of_trace)
       << r.error().to_string();
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[1].t_s, 1.84e10);
@@ -110,8 +110,7 @@ TEST(TraceReaderLimits, AHugeFieldIsCutInTheMessage) {
   std::vector<TraceSample> s;
   TraceReader r;
   const std::string field(10'000'000, '7');
-  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,0,0,0\n0.001," + field + "x,0,0\n", s, r),
-            TraceRead::error);
+  ASSERT_EQ(read_text("t_s,gx,gy,gz\n0,0,0,0\n0.001," + field + "x,0,0\n", s, r), TraceRead::error);
   EXPECT_EQ(r.error().column, 2u);
   // 32 characters of the field, its length, and the words around them.
   EXPECT_LT(r.error().message.size(), 120u) << r.error().message.substr(0, 200);

@@ -14,9 +14,9 @@ namespace {
 
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
-using sora::sim_io::TraceRead;
 using sora::sim_io::TraceError;
 using sora::sim_io::TraceFormat;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
 using sora::sim_io::test::write_fixture;

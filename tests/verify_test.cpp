@@ -70,20 +70,28 @@ Mat3d libm_rodrigues(const Vec3d& phi) {
   const Vec3d u{phi.x / theta, phi.y / theta, phi.z / theta};
   const double c = std::cos(theta), s = std::sin(theta), t = 1.0 - c;
   Mat3d r;
+  // clang-format off
   r.m[0][0] = c + t * u.x * u.x;       r.m[0][1] = t * u.x * u.y - s * u.z; r.m[0][2] = t * u.x * u.z + s * u.y;
   r.m[1][0] = t * u.x * u.y + s * u.z; r.m[1][1] = c + t * u.y * u.y;       r.m[1][2] = t * u.y * u.z - s * u.x;
   r.m[2][0] = t * u.x * u.z - s * u.y; r.m[2][1] = t * u.y * u.z + s * u.x; r.m[2][2] = c + t * u.z * u.z;
+  // clang-format on
   return r;
 }
 
 Order reversed(Order order) {
   switch (order) {
-    case Order::xyz: return Order::zyx;
-    case Order::xzy: return Order::yzx;
-    case Order::yxz: return Order::zxy;
-    case Order::yzx: return Order::xzy;
-    case Order::zxy: return Order::yxz;
-    case Order::zyx: return Order::xyz;
+    case Order::xyz:
+      return Order::zyx;
+    case Order::xzy:
+      return Order::yzx;
+    case Order::yxz:
+      return Order::zxy;
+    case Order::yzx:
+      return Order::xzy;
+    case Order::zxy:
+      return Order::yxz;
+    case Order::zyx:
+      return Order::xyz;
   }
   return order;
 }
@@ -104,7 +112,9 @@ Mat3d body_post_multiplied(const Vec3d& phi, Order order, std::uint64_t n) {
   return r;
 }
 
-std::string name(Sequence s) { return sequence_name(s); }
+std::string name(Sequence s) {
+  return sequence_name(s);
+}
 
 // ---------------------------------------------------------------- eq. (24)
 
@@ -219,7 +229,8 @@ TEST(Bch, ProductIsARotationAboutTheDriftedVector) {
     const Vec3d log_r = rotation_vector_from_matrix(sequence_literal(paper_phi_rad, seq, n));
     const Vec3d d = bch_drift(paper_phi_rad, seq);
     const Vec3d measured_d = static_cast<double>(n) * (log_r - paper_phi_rad);
-    EXPECT_LT(norm(measured_d - d) / norm(d), bch_relative_tolerance(paper_phi_rad, n)) << name(seq);
+    EXPECT_LT(norm(measured_d - d) / norm(d), bch_relative_tolerance(paper_phi_rad, n))
+        << name(seq);
   }
 }
 
@@ -228,7 +239,8 @@ TEST(Bch, ErrorConstantIsTheLimitOfNTimesThePrediction) {
     const std::uint64_t n = 1'000'000;
     const double scaled = static_cast<double>(n) * bch_predicted_error(paper_phi_rad, seq, n);
     EXPECT_NEAR(scaled / bch_error_constant(paper_phi_rad, seq), 1.0,
-                bch_relative_tolerance(paper_phi_rad, n)) << name(seq);
+                bch_relative_tolerance(paper_phi_rad, n))
+        << name(seq);
   }
 }
 
@@ -261,10 +273,12 @@ TEST(BodyAxes, LiteralAxisRodriguesEqualsPostMultipliedForm) {
     const Sequence body{order, EulerFrame::body};
     const Mat3d literal = sequence_literal(paper_phi_rad, body, n, BodyStep::axis_rodrigues);
     EXPECT_LT(max_abs_difference(literal, body_post_multiplied(paper_phi_rad, order, n)),
-              rounding_tolerance(n)) << name(body);
-    EXPECT_LT(max_abs_difference(literal, sequence_literal(paper_phi_rad, body, n,
-                                                           BodyStep::post_multiplied)),
-              rounding_tolerance(n)) << name(body);
+              rounding_tolerance(n))
+        << name(body);
+    EXPECT_LT(max_abs_difference(
+                  literal, sequence_literal(paper_phi_rad, body, n, BodyStep::post_multiplied)),
+              rounding_tolerance(n))
+        << name(body);
   }
 }
 
@@ -277,7 +291,8 @@ TEST(BodyAxes, BodyOrderEqualsReversedReferenceOrder) {
       const Sequence ref{reversed(order), EulerFrame::reference};
       EXPECT_LT(max_abs_difference(sequence_literal(paper_phi_rad, body, n),
                                    sequence_literal(paper_phi_rad, ref, n)),
-                rounding_tolerance(n)) << name(body) << " vs " << name(ref) << " n=" << n;
+                rounding_tolerance(n))
+          << name(body) << " vs " << name(ref) << " n=" << n;
     }
   }
 }
@@ -300,12 +315,13 @@ TEST(Powers, MatrixPowerSmallCases) {
 
 TEST(Powers, AgreeWithLiteralRecursion) {
   for (const Sequence seq : all_sequences()) {
-    for (const std::uint64_t n : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{3},
-                                  std::uint64_t{7}, std::uint64_t{1000}, std::uint64_t{4097},
-                                  std::uint64_t{12'345}}) {
+    for (const std::uint64_t n :
+         {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{3}, std::uint64_t{7},
+          std::uint64_t{1000}, std::uint64_t{4097}, std::uint64_t{12'345}}) {
       EXPECT_LT(max_abs_difference(sequence_by_powers(paper_phi_rad, seq, n),
                                    sequence_literal(paper_phi_rad, seq, n)),
-                rounding_tolerance(n)) << name(seq) << " n=" << n;
+                rounding_tolerance(n))
+          << name(seq) << " n=" << n;
     }
   }
 }
@@ -324,13 +340,14 @@ TEST(SmallestN, IsTheThresholdAndMatchesTheBchEstimate) {
     // terms and by rounding.
     const double estimate = bch_error_constant(paper_phi_rad, seq) / six_decimal_tolerance;
     EXPECT_NEAR(static_cast<double>(s.n) / estimate, 1.0,
-                bch_relative_tolerance(paper_phi_rad, s.n) + kRoundingShare) << name(seq);
+                bch_relative_tolerance(paper_phi_rad, s.n) + kRoundingShare)
+        << name(seq);
   }
 }
 
 TEST(SmallestN, ZeroPhiNeedsOneRound) {
-  const SmallestN s = smallest_matching_n(Vec3d{}, {Order::xyz, EulerFrame::reference},
-                                          six_decimal_tolerance);
+  const SmallestN s =
+      smallest_matching_n(Vec3d{}, {Order::xyz, EulerFrame::reference}, six_decimal_tolerance);
   EXPECT_TRUE(s.found);
   EXPECT_EQ(s.n, 1u);
 }
@@ -344,8 +361,10 @@ TEST(ConvergenceTable, SmallTableHasAllRowsAndSlopeMinusOne) {
     // Includes n = 10, where the neglected terms are |Phi|/10 ~ 13% relative.
     EXPECT_NEAR(row.fitted_slope, -1.0, bch_relative_tolerance(paper_phi_rad, 10)) << name(row.seq);
     EXPECT_TRUE(row.six_decimals.found);
-    EXPECT_NEAR(static_cast<double>(row.six_decimals.n) /
-                    static_cast<double>(row.bch_six_decimals_n), 1.0, kRoundingShare) << name(row.seq);
+    EXPECT_NEAR(
+        static_cast<double>(row.six_decimals.n) / static_cast<double>(row.bch_six_decimals_n), 1.0,
+        kRoundingShare)
+        << name(row.seq);
   }
   const std::string text = format_table(t);
   EXPECT_NE(text.find("R'_zyx(n)"), std::string::npos);
@@ -354,7 +373,9 @@ TEST(ConvergenceTable, SmallTableHasAllRowsAndSlopeMinusOne) {
 
 // ---------------------------------------------------------------- parser
 
-ParseResult parse(std::vector<std::string> args) { return parse_arguments(args); }
+ParseResult parse(std::vector<std::string> args) {
+  return parse_arguments(args);
+}
 
 TEST(Options, NoArgumentsRunThePaperExampleWithTheTable) {
   const ParseResult r = parse({});

@@ -52,7 +52,9 @@ void drain() {
 }
 
 // FIFO watermark / data-ready interrupt (INT1 -> Gyro_IRQHandler -> here).
-void on_gyro_interrupt() { drain(); }
+void on_gyro_interrupt() {
+  drain();
+}
 
 struct Snapshot {
   sora::Quat<float> q;

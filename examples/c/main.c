@@ -32,7 +32,8 @@ static int step_ok(const char* step, sora_status s) {
 
 int main(void) {
   board_init();
-  console_write("sora C example: ICM-42688-P -> SPI -> sora_pipeline (C API) -> fixed integrator\n");
+  console_write(
+      "sora C example: ICM-42688-P -> SPI -> sora_pipeline (C API) -> fixed integrator\n");
 
   sora_fixed_integrator* attitude = 0;
   sora_pipeline* pipeline = 0;
@@ -103,8 +104,8 @@ int main(void) {
     const int32_t diff = got[i] - want[i];
     if (diff > DEMO_Q30_TOL_LSB || diff < -DEMO_Q30_TOL_LSB) attitude_ok = 0;
   }
-  const int counts_ok = n.integrated >= DEMO_SAMPLES && n.lost == 0 && n.skipped == 0 &&
-                        failed_polls == 0;
+  const int counts_ok =
+      n.integrated >= DEMO_SAMPLES && n.lost == 0 && n.skipped == 0 && failed_polls == 0;
   console_write("attitude q = ");
   for (int i = 0; i < 4; ++i) {
     console_write_q30(got[i]);

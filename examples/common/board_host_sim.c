@@ -7,9 +7,13 @@
 #include "board.h"
 #include "sim_gyro.h"
 
-void board_init(void) { (void)sim_gyro_init(SIM_GYRO_ICM42688); }
+void board_init(void) {
+  (void)sim_gyro_init(SIM_GYRO_ICM42688);
+}
 
-uint32_t board_millis(void) { return (uint32_t)(sim_gyro_now_ns() / 1000000u); }
+uint32_t board_millis(void) {
+  return (uint32_t)(sim_gyro_now_ns() / 1000000u);
+}
 
 void board_delay_us(void* context, uint32_t us) {
   (void)context;
@@ -40,4 +44,6 @@ void board_sim_start_motion(const int16_t counts[3], double lsb_per_dps, uint32_
   sim_gyro_set_rate_dps(dps, samples);
 }
 
-uint32_t board_sim_motion_left(void) { return sim_gyro_rate_ticks_left(); }
+uint32_t board_sim_motion_left(void) {
+  return sim_gyro_rate_ticks_left();
+}

@@ -60,7 +60,9 @@ void board_init(void) {
   (void)sim_gyro_init(SIM_GYRO_ICM42688);
 }
 
-uint32_t board_millis(void) { return g_millis; }
+uint32_t board_millis(void) {
+  return g_millis;
+}
 
 /* Time in ns from SysTick: the millisecond count and the counter within it
  * (counting down). Read twice around the counter so a tick between the two
@@ -90,7 +92,9 @@ sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, s
   return chip.transact(chip.context, header, header_len, tx, rx, len);
 }
 
-void board_wait_for_interrupt(void) { __asm__ volatile("wfi" ::: "memory"); }
+void board_wait_for_interrupt(void) {
+  __asm__ volatile("wfi" ::: "memory");
+}
 
 int board_enable_gyro_interrupt(void (*handler)(void)) {
   g_gyro_handler = handler;
@@ -98,12 +102,18 @@ int board_enable_gyro_interrupt(void (*handler)(void)) {
   return 0;
 }
 
-void board_irq_disable(void) { __asm__ volatile("cpsid i" ::: "memory"); }
-void board_irq_enable(void) { __asm__ volatile("cpsie i" ::: "memory"); }
+void board_irq_disable(void) {
+  __asm__ volatile("cpsid i" ::: "memory");
+}
+void board_irq_enable(void) {
+  __asm__ volatile("cpsie i" ::: "memory");
+}
 
 void board_sim_start_motion(const int16_t counts[3], double lsb_per_dps, uint32_t samples) {
   const double dps[3] = {counts[0] / lsb_per_dps, counts[1] / lsb_per_dps, counts[2] / lsb_per_dps};
   sim_gyro_set_rate_dps(dps, samples);
 }
 
-uint32_t board_sim_motion_left(void) { return sim_gyro_rate_ticks_left(); }
+uint32_t board_sim_motion_left(void) {
+  return sim_gyro_rate_ticks_left();
+}

@@ -12,7 +12,9 @@
 static volatile uint32_t g_millis;
 static void (*volatile g_gyro_handler)(void);
 
-void SysTick_Handler(void) { g_millis = g_millis + 1u; }
+void SysTick_Handler(void) {
+  g_millis = g_millis + 1u;
+}
 
 void Gyro_IRQHandler(void) {
   /* TODO: clear your GPIO/EXTI pending flag for the gyro's INT1 pin first. */
@@ -26,7 +28,9 @@ void board_init(void) {
    * for the ICM-42688-P, DS-000347 Table 6) and the chip-select GPIO, high. */
 }
 
-uint32_t board_millis(void) { return g_millis; }
+uint32_t board_millis(void) {
+  return g_millis;
+}
 
 void board_delay_us(void* context, uint32_t us) {
   (void)context;
@@ -54,7 +58,9 @@ sora_port_status board_gyro_spi_transact(void* context, const uint8_t* header, s
   return SORA_PORT_UNAVAILABLE;
 }
 
-void board_wait_for_interrupt(void) { __asm__ volatile("wfi" ::: "memory"); }
+void board_wait_for_interrupt(void) {
+  __asm__ volatile("wfi" ::: "memory");
+}
 
 int board_enable_gyro_interrupt(void (*handler)(void)) {
   /* TODO: route the INT1 pin to an EXTI line, rising edge; enable it in
@@ -63,12 +69,18 @@ int board_enable_gyro_interrupt(void (*handler)(void)) {
   return -1;
 }
 
-void board_irq_disable(void) { __asm__ volatile("cpsid i" ::: "memory"); }
-void board_irq_enable(void) { __asm__ volatile("cpsie i" ::: "memory"); }
+void board_irq_disable(void) {
+  __asm__ volatile("cpsid i" ::: "memory");
+}
+void board_irq_enable(void) {
+  __asm__ volatile("cpsie i" ::: "memory");
+}
 
 void board_sim_start_motion(const int16_t counts[3], double lsb_per_dps, uint32_t samples) {
   (void)counts;
   (void)lsb_per_dps;
   (void)samples;
 }
-uint32_t board_sim_motion_left(void) { return 0; }
+uint32_t board_sim_motion_left(void) {
+  return 0;
+}

@@ -16,12 +16,14 @@ static int semihost(int op, const void* arg) {
 #define ADP_STOPPED_APPLICATION_EXIT 0x20026 /* exit status 0 */
 #define ADP_STOPPED_RUN_TIME_ERROR 0x20023   /* exit status 1 */
 
-void console_write(const char* s) { (void)semihost(SYS_WRITE0, s); }
+void console_write(const char* s) {
+  (void)semihost(SYS_WRITE0, s);
+}
 
 void console_exit(int ok) {
   for (;;) {
     (void)semihost(SYS_EXIT, (const void*)(uintptr_t)(ok ? ADP_STOPPED_APPLICATION_EXIT
-                                                           : ADP_STOPPED_RUN_TIME_ERROR));
+                                                         : ADP_STOPPED_RUN_TIME_ERROR));
   }
 }
 
@@ -30,7 +32,9 @@ void console_exit(int ok) {
 #include <stdio.h>
 #include <stdlib.h>
 
-void console_write(const char* s) { fputs(s, stdout); }
+void console_write(const char* s) {
+  fputs(s, stdout);
+}
 
 void console_exit(int ok) {
   fflush(stdout);

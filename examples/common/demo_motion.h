@@ -16,14 +16,16 @@
 
 #define DEMO_LSB_PER_DPS 16.4
 #define DEMO_SAMPLES 1000u
-#define DEMO_COUNTS_INIT {164, -328, 492}
+#define DEMO_COUNTS_INIT \
+  { 164, -328, 492 }
 
 #define DEMO_Q_W 0.9471638962094615
 #define DEMO_Q_X 0.08572403968437338
 #define DEMO_Q_Y (-0.17144807936874676)
 #define DEMO_Q_Z 0.2571721190531202
 
-#define DEMO_Q30_INIT {1017009490, 92045487, -184090973, 276136460}
+#define DEMO_Q30_INIT \
+  { 1017009490, 92045487, -184090973, 276136460 }
 
 /* Tolerance on the attitude error angle, rad: docs/accuracy.md's bounds
  * over 10^6 samples against an exact integration (float32 4.4e-5 rad,

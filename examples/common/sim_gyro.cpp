@@ -45,10 +45,9 @@ struct Board {
   CountedRate rate;
   chip::VirtualDelay delay{clock};
   chip::ChipModel* model = nullptr;
-  alignas(chip::Icm42688Model) alignas(chip::L3gd20hModel) unsigned char
-      model_storage[sizeof(chip::Icm42688Model) > sizeof(chip::L3gd20hModel)
-                        ? sizeof(chip::Icm42688Model)
-                        : sizeof(chip::L3gd20hModel)];
+  alignas(chip::Icm42688Model) alignas(chip::L3gd20hModel) unsigned char model_storage
+      [sizeof(chip::Icm42688Model) > sizeof(chip::L3gd20hModel) ? sizeof(chip::Icm42688Model)
+                                                                : sizeof(chip::L3gd20hModel)];
 };
 
 alignas(Board) unsigned char g_board_storage[sizeof(Board)];
@@ -56,11 +55,16 @@ Board* g_board = nullptr;
 
 sora_port_status to_c(sora::Status s) {
   switch (s) {
-    case sora::Status::ok: return SORA_PORT_OK;
-    case sora::Status::invalid_argument: return SORA_PORT_INVALID_ARGUMENT;
-    case sora::Status::deadline_exceeded: return SORA_PORT_DEADLINE_EXCEEDED;
-    case sora::Status::data_loss: return SORA_PORT_DATA_LOSS;
-    default: return SORA_PORT_UNAVAILABLE;
+    case sora::Status::ok:
+      return SORA_PORT_OK;
+    case sora::Status::invalid_argument:
+      return SORA_PORT_INVALID_ARGUMENT;
+    case sora::Status::deadline_exceeded:
+      return SORA_PORT_DEADLINE_EXCEEDED;
+    case sora::Status::data_loss:
+      return SORA_PORT_DATA_LOSS;
+    default:
+      return SORA_PORT_UNAVAILABLE;
   }
 }
 
@@ -96,7 +100,8 @@ int sim_gyro_init(sim_gyro_chip which) {
   // a new board is built over the old one.
   g_board = new (g_board_storage) Board;
   if (which == SIM_GYRO_ICM42688) {
-    g_board->model = new (g_board->model_storage) chip::Icm42688Model(g_board->clock, g_board->rate);
+    g_board->model =
+        new (g_board->model_storage) chip::Icm42688Model(g_board->clock, g_board->rate);
   } else {
     g_board->model = new (g_board->model_storage) chip::L3gd20hModel(g_board->clock, g_board->rate);
   }
@@ -109,13 +114,23 @@ void sim_gyro_set_rate_dps(const double rate_dps[3], uint32_t ticks) {
                     ticks);
 }
 
-uint32_t sim_gyro_rate_ticks_left(void) { return g_board != nullptr ? g_board->rate.left() : 0; }
+uint32_t sim_gyro_rate_ticks_left(void) {
+  return g_board != nullptr ? g_board->rate.left() : 0;
+}
 
-sora_port_spi sim_gyro_spi(void) { return {nullptr, spi_transact}; }
-sora_port_i2c sim_gyro_i2c(void) { return {nullptr, i2c_write_read}; }
-sora_port_delay sim_gyro_delay(void) { return {nullptr, delay_us}; }
+sora_port_spi sim_gyro_spi(void) {
+  return {nullptr, spi_transact};
+}
+sora_port_i2c sim_gyro_i2c(void) {
+  return {nullptr, i2c_write_read};
+}
+sora_port_delay sim_gyro_delay(void) {
+  return {nullptr, delay_us};
+}
 
-uint64_t sim_gyro_now_ns(void) { return g_board != nullptr ? g_board->clock.now_ns() : 0; }
+uint64_t sim_gyro_now_ns(void) {
+  return g_board != nullptr ? g_board->clock.now_ns() : 0;
+}
 void sim_gyro_advance_ns(uint64_t dt_ns) {
   if (g_board != nullptr) g_board->clock.advance_ns(dt_ns);
 }

@@ -51,18 +51,23 @@ __attribute__((section(".vectors"), used)) const handler_t vector_table[16 + EXT
     MemManage_Handler,  /* ARMv7-M; reserved on ARMv6-M */
     BusFault_Handler,   /* ARMv7-M */
     UsageFault_Handler, /* ARMv7-M */
-    0, 0, 0, 0,
+    0,
+    0,
+    0,
+    0,
     SVC_Handler,
     DebugMon_Handler, /* ARMv7-M */
     0,
     PendSV_Handler,
     SysTick_Handler,
-    /* External interrupts 0..31: Gyro_IRQHandler at BOARD_GYRO_IRQN. */
+/* External interrupts 0..31: Gyro_IRQHandler at BOARD_GYRO_IRQN. */
 #define IRQ(n) ((n) == BOARD_GYRO_IRQN ? Gyro_IRQHandler : Default_Handler)
+    /* clang-format off */
     IRQ(0),  IRQ(1),  IRQ(2),  IRQ(3),  IRQ(4),  IRQ(5),  IRQ(6),  IRQ(7),
     IRQ(8),  IRQ(9),  IRQ(10), IRQ(11), IRQ(12), IRQ(13), IRQ(14), IRQ(15),
     IRQ(16), IRQ(17), IRQ(18), IRQ(19), IRQ(20), IRQ(21), IRQ(22), IRQ(23),
     IRQ(24), IRQ(25), IRQ(26), IRQ(27), IRQ(28), IRQ(29), IRQ(30), IRQ(31),
+/* clang-format on */
 #undef IRQ
 };
 

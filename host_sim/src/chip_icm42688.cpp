@@ -7,9 +7,15 @@ namespace sora::sim::chip {
 namespace {
 
 using B0 = Icm42688Bank0;
-constexpr std::uint8_t r(B0 reg) { return static_cast<std::uint8_t>(reg); }
-constexpr std::uint8_t r1(Icm42688Bank1 reg) { return static_cast<std::uint8_t>(reg); }
-constexpr std::uint8_t r2(Icm42688Bank2 reg) { return static_cast<std::uint8_t>(reg); }
+constexpr std::uint8_t r(B0 reg) {
+  return static_cast<std::uint8_t>(reg);
+}
+constexpr std::uint8_t r1(Icm42688Bank1 reg) {
+  return static_cast<std::uint8_t>(reg);
+}
+constexpr std::uint8_t r2(Icm42688Bank2 reg) {
+  return static_cast<std::uint8_t>(reg);
+}
 
 // INT_STATUS bits (§14).
 constexpr std::uint8_t kResetDoneInt = 0x10;
@@ -43,10 +49,12 @@ constexpr double kSensitivityLsbPerDps[8] = {16.4, 32.8, 65.5, 131.0, 262.0, 524
 /// 2 = 16 kHz, 3 = 8 kHz, 4 = 4 kHz, 5 = 2 kHz, 6 = 1 kHz, 7 = 200 Hz,
 /// 8 = 100 Hz, 9 = 50 Hz, 10 = 25 Hz, 11 = 12.5 Hz, 15 = 500 Hz; 0 and 12..14
 /// are not gyro rates: 0 = no samples).
+// clang-format off
 constexpr std::uint32_t kOdrPeriodNs[16] = {0,        31250,    62500,    125000,
                                             250000,   500000,   1000000,  5000000,
                                             10000000, 20000000, 40000000, 80000000,
                                             0,        0,        0,        2000000};
+// clang-format on
 
 constexpr std::int16_t kNoData = -32768;  // output register reset value 0x8000 (§13)
 
@@ -147,8 +155,7 @@ bool Icm42688Model::fifo_takes_packets() const {
   if ((bank0_[r(B0::FIFO_CONFIG)] >> 6) == 0) return false;  // bypass
   const std::uint8_t c1 = bank0_[r(B0::FIFO_CONFIG1)];
   // Only packet 2 (gyro, with the temperature byte it always carries).
-  return (c1 & kFifoGyroEn) != 0 &&
-         (c1 & (kFifoAccelEn | kFifoHiresEn | kFifoTmstFsyncEn)) == 0;
+  return (c1 & kFifoGyroEn) != 0 && (c1 & (kFifoAccelEn | kFifoHiresEn | kFifoTmstFsyncEn)) == 0;
 }
 
 void Icm42688Model::land(const SensedSample& s) {
@@ -183,8 +190,7 @@ void Icm42688Model::push_packet() {
   (void)fifo_.push_if_room(p, packet2_bytes);  // room was made above
   if (fifo_.room() < packet2_bytes) int_status_ |= kFifoFullInt;
   const std::uint16_t after = fifo_count();
-  if (wm != 0 && after >= wm &&
-      (before < wm || (bank0_[r(B0::FIFO_CONFIG1)] & kFifoWmGtTh) != 0)) {
+  if (wm != 0 && after >= wm && (before < wm || (bank0_[r(B0::FIFO_CONFIG1)] & kFifoWmGtTh) != 0)) {
     int_status_ |= kFifoThsInt;
   }
 }
@@ -265,7 +271,9 @@ void Icm42688Model::pop_fifo(std::uint8_t* out, std::size_t n) {
   for (; i < n; ++i) out[i] = kFifoEmptyByte;  // empty: 0xFF, HEADER_MSG set
 }
 
-std::uint8_t Icm42688Model::read_register(std::uint8_t reg) { return read_one(reg); }
+std::uint8_t Icm42688Model::read_register(std::uint8_t reg) {
+  return read_one(reg);
+}
 
 std::uint8_t Icm42688Model::read_one(std::uint8_t reg) {
   if (resetting_ || reg >= 0x80) return 0x00;
@@ -304,8 +312,10 @@ std::uint8_t Icm42688Model::read_bank0(std::uint8_t reg) {
       const bool high = (reg == r(B0::FIFO_COUNTH)) == big;
       return static_cast<std::uint8_t>(high ? count_latched_ >> 8 : count_latched_ & 0xFF);
     }
-    case B0::FIFO_LOST_PKT0: return static_cast<std::uint8_t>(lost_pkt_ & 0xFF);
-    case B0::FIFO_LOST_PKT1: return static_cast<std::uint8_t>(lost_pkt_ >> 8);
+    case B0::FIFO_LOST_PKT0:
+      return static_cast<std::uint8_t>(lost_pkt_ & 0xFF);
+    case B0::FIFO_LOST_PKT1:
+      return static_cast<std::uint8_t>(lost_pkt_ >> 8);
     case B0::TEMP_DATA1:
     case B0::TEMP_DATA0: {
       const std::int16_t t[1] = {have_sample_ ? std::int16_t{0} : kNoData};
@@ -341,7 +351,8 @@ void Icm42688Model::write_bank0(std::uint8_t reg, std::uint8_t value) {
   // Read-only in §13: sensor data, status, counts, FIFO_DATA, APEX data,
   // INT_STATUS2/3 (0x1D..0x38), FIFO_LOST_PKT0/1, WHO_AM_I.
   if (reg >= r(B0::TEMP_DATA1) && reg <= r(B0::INT_STATUS3)) return;
-  if (reg == r(B0::FIFO_LOST_PKT0) || reg == r(B0::FIFO_LOST_PKT1) || reg == r(B0::WHO_AM_I)) return;
+  if (reg == r(B0::FIFO_LOST_PKT0) || reg == r(B0::FIFO_LOST_PKT1) || reg == r(B0::WHO_AM_I))
+    return;
   switch (static_cast<B0>(reg)) {
     case B0::DEVICE_CONFIG:
       if ((value & kSoftResetConfig) != 0) {

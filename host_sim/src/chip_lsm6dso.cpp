@@ -7,7 +7,9 @@ namespace sora::sim::chip {
 namespace {
 
 using R = Lsm6dsoRegister;
-constexpr std::uint8_t addr(R r) { return static_cast<std::uint8_t>(r); }
+constexpr std::uint8_t addr(R r) {
+  return static_cast<std::uint8_t>(r);
+}
 
 // FUNC_CFG_ACCESS (§9.1).
 constexpr std::uint8_t kFuncCfgAccess = 0x80;
@@ -50,10 +52,14 @@ constexpr std::uint8_t kRoundingBoth = 3;
 constexpr double sensitivity_mdps_per_lsb(std::uint8_t ctrl2_g) {
   if ((ctrl2_g & kFs125) != 0) return 4.375;
   switch ((ctrl2_g >> 2) & 0x3u) {
-    case 0: return 8.75;
-    case 1: return 17.50;
-    case 2: return 35.0;
-    default: return 70.0;
+    case 0:
+      return 8.75;
+    case 1:
+      return 17.50;
+    case 2:
+      return 35.0;
+    default:
+      return 70.0;
   }
 }
 
@@ -72,19 +78,19 @@ constexpr std::uint8_t with_parity(std::uint8_t tag) {
 bool is_read_only(std::uint8_t reg) {
   if (reg == addr(R::who_am_i) || reg == addr(R::status_reg)) return true;
   if (reg >= 0x1A && reg <= 0x1D) return true;  // ALL_INT_SRC, WAKE_UP_SRC, TAP_SRC, D6D_SRC
-  if (reg >= 0x20 && reg <= addr(R::outz_h_a)) return true;  // temperature, gyro, accel outputs
+  if (reg >= 0x20 && reg <= addr(R::outz_h_a)) return true;      // temperature, gyro, accel outputs
   if (reg >= 0x35 && reg <= addr(R::fifo_status2)) return true;  // EMB_FUNC_STATUS..FIFO_STATUS2
-  if (reg >= 0x40 && reg <= 0x43) return true;  // TIMESTAMP0..3
+  if (reg >= 0x40 && reg <= 0x43) return true;                   // TIMESTAMP0..3
   return reg >= addr(R::fifo_data_out_tag) && reg <= addr(R::fifo_data_out_z_h);
 }
 
 }  // namespace
 
 Lsm6dsoModel::Lsm6dsoModel(VirtualClock& clock, RateInput& input, Lsm6dsoSa0 sa0)
-    : ChipModel(clock, input,
-                WireFormat{0x80, 0x00, 0,
-                           sa0 == Lsm6dsoSa0::high ? i2c_address_sa0_high : i2c_address_sa0_low,
-                           0x00}) {
+    : ChipModel(
+          clock, input,
+          WireFormat{0x80, 0x00, 0,
+                     sa0 == Lsm6dsoSa0::high ? i2c_address_sa0_high : i2c_address_sa0_low, 0x00}) {
   reset_registers(clock.now_ns());
 }
 
@@ -268,7 +274,8 @@ std::uint8_t Lsm6dsoModel::read_output(std::uint8_t r) {
     bdu_hold_ = true;
     for (auto& h : halves_read_) h = 0;
   }
-  if (bdu_hold_) halves_read_[axis] = static_cast<std::uint8_t>(halves_read_[axis] | (high ? 2u : 1u));
+  if (bdu_hold_)
+    halves_read_[axis] = static_cast<std::uint8_t>(halves_read_[axis] | (high ? 2u : 1u));
   if (shown_.valid && !shown_.read) {
     shown_.read = true;
     if (shown_.counted_in_registers) count_read_out();
@@ -311,9 +318,12 @@ std::uint8_t Lsm6dsoModel::read_register(std::uint8_t reg_in) {
   const auto r = static_cast<std::uint8_t>(reg_in & 0x7Fu);
   if (r == addr(R::func_cfg_access)) return reg(R::func_cfg_access);
   switch (page()) {
-    case Page::embedded: return embedded_[r];
-    case Page::sensor_hub: return sensor_hub_[r];
-    case Page::user: break;
+    case Page::embedded:
+      return embedded_[r];
+    case Page::sensor_hub:
+      return sensor_hub_[r];
+    case Page::user:
+      break;
   }
   if (r == addr(R::status_reg)) return gda_ ? kGda : 0x00;
   if (r >= addr(R::outx_l_g) && r <= addr(R::outz_h_g)) return read_output(r);
@@ -336,9 +346,14 @@ void Lsm6dsoModel::write_register(std::uint8_t reg_in, std::uint8_t value) {
     return;
   }
   switch (page()) {
-    case Page::embedded: embedded_[r] = value; return;
-    case Page::sensor_hub: sensor_hub_[r] = value; return;
-    case Page::user: break;
+    case Page::embedded:
+      embedded_[r] = value;
+      return;
+    case Page::sensor_hub:
+      sensor_hub_[r] = value;
+      return;
+    case Page::user:
+      break;
   }
   if (is_read_only(r)) return;
   if (r == addr(R::ctrl3_c)) {
@@ -366,7 +381,8 @@ std::uint8_t Lsm6dsoModel::next_address(std::uint8_t reg_in, Increment /*inc*/) 
   const auto r = static_cast<std::uint8_t>(reg_in & 0x7Fu);
   if (page() == Page::user) {
     if (r == addr(R::fifo_data_out_z_h)) return addr(R::fifo_data_out_tag);
-    const std::uint8_t rounding = static_cast<std::uint8_t>((reg(R::ctrl5_c) >> kRoundingShift) & 0x3u);
+    const std::uint8_t rounding =
+        static_cast<std::uint8_t>((reg(R::ctrl5_c) >> kRoundingShift) & 0x3u);
     if (r == addr(R::outz_h_g) && rounding == kRoundingGyro) return addr(R::outx_l_g);
     if (r == addr(R::outz_h_a) && rounding == kRoundingAccel) return addr(R::outx_l_a);
     if (r == addr(R::outz_h_a) && rounding == kRoundingBoth) return addr(R::outx_l_g);

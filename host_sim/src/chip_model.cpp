@@ -84,9 +84,10 @@ Status ChipModel::do_write_read(std::uint8_t address_7bit, port::ConstByteSpan t
     return Status::unavailable;
   }
   const std::uint8_t sub = tx[0];
-  const Increment inc = wire_.i2c_auto_increment_bit == 0 || (sub & wire_.i2c_auto_increment_bit) != 0
-                            ? Increment::requested
-                            : Increment::not_requested;
+  const Increment inc =
+      wire_.i2c_auto_increment_bit == 0 || (sub & wire_.i2c_auto_increment_bit) != 0
+          ? Increment::requested
+          : Increment::not_requested;
   auto reg = static_cast<std::uint8_t>(sub & ~wire_.i2c_auto_increment_bit);
   start(reg, !rx.empty());
   if (tx.size() > 1) burst_write(reg, inc, tx.data() + 1, tx.size() - 1);

@@ -3,8 +3,8 @@
 // with the core's flags (-fno-exceptions -fno-rtti) and the full warning set
 // whenever sora::core is built, host or target.
 #include "sora/fixed/coning_integrator_fixed.hpp"
-#include "sora/fixed/fixed_math.hpp"  // builds the constexpr CORDIC table under the core flags
 #include "sora/fixed/euler_fixed.hpp"  // the conversions, under the core flags too
+#include "sora/fixed/fixed_math.hpp"   // builds the constexpr CORDIC table under the core flags
 #include "sora/fixed/integrator_fixed.hpp"
 #include "sora/fixed/q.hpp"
 #include "sora/fixed/rotation_fixed.hpp"

@@ -62,7 +62,9 @@ bool quat_ok(const float* q) {
   return q[0] != 0.0f || q[1] != 0.0f || q[2] != 0.0f || q[3] != 0.0f;
 }
 
-sora::Quat<float> quat_from(const float* q) { return {q[0], q[1], q[2], q[3]}; }
+sora::Quat<float> quat_from(const float* q) {
+  return {q[0], q[1], q[2], q[3]};
+}
 
 void quat_to(const sora::Quat<float>& q, float* out) {
   out[0] = q.w;
@@ -71,7 +73,9 @@ void quat_to(const sora::Quat<float>& q, float* out) {
   out[3] = q.z;
 }
 
-sora::FixedScale scale_from_c(sora_fixed_scale s) { return {s.mantissa, s.shift}; }
+sora::FixedScale scale_from_c(sora_fixed_scale s) {
+  return {s.mantissa, s.shift};
+}
 
 }  // namespace
 
@@ -135,7 +139,8 @@ sora_status sora_fixed_integrator_update_q24(sora_fixed_integrator* integrator,
   if (const sora_status s = handle_status(integrator); s != SORA_OK) return s;
   if (rate_rad_s_q24 == nullptr) return SORA_INVALID_ARGUMENT;
   using Q8_24 = sora::Q<std::int32_t, 24>;
-  const sora::Vec3<Q8_24> rate{Q8_24::from_raw(rate_rad_s_q24[0]), Q8_24::from_raw(rate_rad_s_q24[1]),
+  const sora::Vec3<Q8_24> rate{Q8_24::from_raw(rate_rad_s_q24[0]),
+                               Q8_24::from_raw(rate_rad_s_q24[1]),
                                Q8_24::from_raw(rate_rad_s_q24[2])};
   return to_c(get(integrator)->update(rate, scale_from_c(dt_s)));
 }
@@ -203,7 +208,8 @@ sora_status sora_float_integrator_set_raw_scale(sora_float_integrator* integrato
   // make_raw_scale would split NaN or a negative k without complaint; the
   // RawScale overload then refuses it (hi > 0 and finite), keeping the old k.
   if (!(rad_per_lsb > 0.0) || !sora::is_finite(rad_per_lsb)) return SORA_INVALID_ARGUMENT;
-  return to_c(get(integrator)->set_raw_scale(sora::SoraIntegrator<float>::make_raw_scale(rad_per_lsb)));
+  return to_c(
+      get(integrator)->set_raw_scale(sora::SoraIntegrator<float>::make_raw_scale(rad_per_lsb)));
 }
 
 sora_status sora_float_integrator_update_raw(sora_float_integrator* integrator,

@@ -161,7 +161,8 @@ bool parse(int argc, char** argv, Options& o) {
 std::uint64_t now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000u + static_cast<std::uint64_t>(ts.tv_nsec);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000u +
+         static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
 // What went wrong on the wire: the platform's errno where a transfer failed.
@@ -244,7 +245,8 @@ int main(int argc, char** argv) {
 
   Transport t;
   t.spi = o.spi;
-  const Status opened = o.spi ? t.spidev.open(o.device, kSpiMode, kSpiSpeedHz) : t.i2cdev.open(o.device);
+  const Status opened =
+      o.spi ? t.spidev.open(o.device, kSpiMode, kSpiSpeedHz) : t.i2cdev.open(o.device);
   if (opened != Status::ok) {
     std::fprintf(stderr, "%s: cannot open: %s\n", o.device, std::strerror(t.last_errno()));
     return 1;

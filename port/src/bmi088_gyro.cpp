@@ -70,7 +70,8 @@ Status Bmi088Gyro::read_available(Span<GyroSample> out, ReadResult& result) {
   result.overflow = true;
   result.more = false;
   result.lost = static_cast<std::uint32_t>(1 + (frames - result.samples));
-  SORA_TRY(bus_.write_u8(addr(Bmi088GyroReg::fifo_config_1), bmi088_gyro::fifo_config_1_stream_xyz));
+  SORA_TRY(
+      bus_.write_u8(addr(Bmi088GyroReg::fifo_config_1), bmi088_gyro::fifo_config_1_stream_xyz));
   return Status::data_loss;
 }
 

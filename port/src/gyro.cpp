@@ -15,7 +15,8 @@ ProbeResult probe(RegisterBus& bus, std::uint8_t reg, std::uint8_t expected) {
 }
 
 namespace {
-Status read_back(RegisterBus& bus, std::uint8_t reg, std::uint8_t value, std::uint8_t readback_mask) {
+Status read_back(RegisterBus& bus, std::uint8_t reg, std::uint8_t value,
+                 std::uint8_t readback_mask) {
   std::uint8_t back = 0;
   SORA_TRY(bus.read_u8(reg, back));
   return ((back ^ value) & readback_mask) == 0 ? Status::ok : Status::unavailable;

@@ -141,8 +141,9 @@ Status Icm42688::read_fifo(Span<GyroSample> out, ReadResult& result) {
         // rest of the burst are counted invalid; what follows an empty
         // header is not trusted to be aligned packets, nor the count.
         if ((p[0] & icm42688::header_msg) != 0) return detail::FrameKind::end;
-        const bool gyro_only = (p[0] & (icm42688::header_accel | icm42688::header_gyro |
-                                        icm42688::header_20)) == icm42688::header_gyro;
+        const bool gyro_only =
+            (p[0] & (icm42688::header_accel | icm42688::header_gyro | icm42688::header_20)) ==
+            icm42688::header_gyro;
         const Vec3<std::int16_t> v{be16(p + 1), be16(p + 3), be16(p + 5)};
         if (!gyro_only || v.x == icm42688::fifo_invalid_sample ||
             v.y == icm42688::fifo_invalid_sample || v.z == icm42688::fifo_invalid_sample) {

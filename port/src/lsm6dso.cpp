@@ -31,7 +31,8 @@ Status Lsm6dso::configure(const Lsm6dsoConfig& config) {
   regs.add({addr(Lsm6dsoReg::ctrl2_g), ctrl2_g});
   if (config.use_fifo) {
     regs.add({addr(Lsm6dsoReg::fifo_ctrl3), lsm6dso::bdr_gy.encode(config.odr)});
-    regs.add({addr(Lsm6dsoReg::fifo_ctrl4), lsm6dso::fifo_mode.encode(lsm6dso::fifo_mode_continuous)});
+    regs.add(
+        {addr(Lsm6dsoReg::fifo_ctrl4), lsm6dso::fifo_mode.encode(lsm6dso::fifo_mode_continuous)});
   }
   SORA_TRY(detail::write_all_checked(bus_, delay_, regs.span()));
   fifo_ = config.use_fifo;
@@ -42,7 +43,8 @@ Status Lsm6dso::configure(const Lsm6dsoConfig& config) {
 
 Status Lsm6dso::data_ready(bool& ready) {
   if (!configured_) return Status::failed_precondition;
-  const Status s = detail::test_bits(bus_, addr(Lsm6dsoReg::status_reg), lsm6dso::status_gda, ready);
+  const Status s =
+      detail::test_bits(bus_, addr(Lsm6dsoReg::status_reg), lsm6dso::status_gda, ready);
   if (s != Status::ok || ready) return s;
   return still_configured();
 }

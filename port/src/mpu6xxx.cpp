@@ -15,7 +15,7 @@ Status Mpu6xxx::reset() {
   configured_ = false;
   SORA_TRY(bus_.write_u8(addr(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::device_reset));
   const Status s = detail::poll_register(bus_, delay_, addr(Mpu6xxxReg::pwr_mgmt_1),
-                                        mpu6xxx::device_reset, 0, PollPlan{10000, 10000, 15});
+                                         mpu6xxx::device_reset, 0, PollPlan{10000, 10000, 15});
   if (s != Status::ok || variant_ != Mpu6xxxVariant::mpu6500) return s;
   SORA_TRY(bus_.write_u8(addr(Mpu6xxxReg::signal_path_reset), mpu6xxx::signal_path_reset_all));
   delay_.delay_us(1000);
@@ -33,7 +33,8 @@ Status Mpu6xxx::configure(const Mpu6xxxConfig& config) {
   const detail::RegisterValue regs[] = {
       {addr(Mpu6xxxReg::pwr_mgmt_1), mpu6xxx::clksel_pll_x_gyro},
       {addr(Mpu6xxxReg::smplrt_div), config.smplrt_div},
-      {addr(Mpu6xxxReg::config), mpu6xxx::dlpf_cfg.encode(config.dlpf_cfg), mpu6xxx::dlpf_cfg.mask()},
+      {addr(Mpu6xxxReg::config), mpu6xxx::dlpf_cfg.encode(config.dlpf_cfg),
+       mpu6xxx::dlpf_cfg.mask()},
       {addr(Mpu6xxxReg::gyro_config), mpu6xxx::fs_sel.encode(config.full_scale)},
       {addr(Mpu6xxxReg::int_enable), mpu6xxx::data_rdy},
   };

@@ -64,7 +64,8 @@ bool wire_of(sora_chip chip, Wire& out) {
     case SORA_CHIP_L3GD20H:
       out = {port::spi_st_ms_bit6, port::i2c_st_sub_msb, A::seven_bit<0x6A>()};
       return true;
-    case SORA_CHIP_NONE: break;
+    case SORA_CHIP_NONE:
+      break;
   }
   return false;
 }
@@ -97,22 +98,39 @@ bool make_config(std::uint16_t dps, port::L3gd20hConfig& c) {
   return pick_range(port::l3gd20h::ranges, dps, c.full_scale);
 }
 
-template <typename Driver> struct DriverTraits;
-template <> struct DriverTraits<port::Icm42688> { using Config = port::Icm42688Config; };
-template <> struct DriverTraits<port::Lsm6dso> { using Config = port::Lsm6dsoConfig; };
-template <> struct DriverTraits<port::Bmi088Gyro> { using Config = port::Bmi088GyroConfig; };
-template <> struct DriverTraits<port::Mpu6xxx> { using Config = port::Mpu6xxxConfig; };
-template <> struct DriverTraits<port::L3gd20h> { using Config = port::L3gd20hConfig; };
+template <typename Driver>
+struct DriverTraits;
+template <>
+struct DriverTraits<port::Icm42688> {
+  using Config = port::Icm42688Config;
+};
+template <>
+struct DriverTraits<port::Lsm6dso> {
+  using Config = port::Lsm6dsoConfig;
+};
+template <>
+struct DriverTraits<port::Bmi088Gyro> {
+  using Config = port::Bmi088GyroConfig;
+};
+template <>
+struct DriverTraits<port::Mpu6xxx> {
+  using Config = port::Mpu6xxxConfig;
+};
+template <>
+struct DriverTraits<port::L3gd20h> {
+  using Config = port::L3gd20hConfig;
+};
 
 template <typename Driver>
 Driver make_driver(port::RegisterBus& bus, port::Delay& delay, sora_chip /*chip*/) {
   return Driver(bus, delay);
 }
 template <>
-port::Mpu6xxx make_driver<port::Mpu6xxx>(port::RegisterBus& bus, port::Delay& delay, sora_chip chip) {
-  return port::Mpu6xxx(bus, delay,
-                       chip == SORA_CHIP_MPU6050 ? port::Mpu6xxxVariant::mpu6050
-                                                 : port::Mpu6xxxVariant::mpu6500);
+port::Mpu6xxx make_driver<port::Mpu6xxx>(port::RegisterBus& bus, port::Delay& delay,
+                                         sora_chip chip) {
+  return port::Mpu6xxx(
+      bus, delay,
+      chip == SORA_CHIP_MPU6050 ? port::Mpu6xxxVariant::mpu6050 : port::Mpu6xxxVariant::mpu6500);
 }
 
 // The transport: the C struct as a device, and the register bus over it.
@@ -263,26 +281,48 @@ template <typename Integrator>
 PipelineBase* build_for_chip(void* body, const sora_pipeline_config& c, const Wire& w,
                              Integrator& integrator) {
   switch (c.chip) {
-    case SORA_CHIP_ICM42688: return build<port::Icm42688>(body, c, w, integrator);
-    case SORA_CHIP_LSM6DSO: return build<port::Lsm6dso>(body, c, w, integrator);
-    case SORA_CHIP_BMI088_GYRO: return build<port::Bmi088Gyro>(body, c, w, integrator);
+    case SORA_CHIP_ICM42688:
+      return build<port::Icm42688>(body, c, w, integrator);
+    case SORA_CHIP_LSM6DSO:
+      return build<port::Lsm6dso>(body, c, w, integrator);
+    case SORA_CHIP_BMI088_GYRO:
+      return build<port::Bmi088Gyro>(body, c, w, integrator);
     case SORA_CHIP_MPU6050:
-    case SORA_CHIP_MPU6500: return build<port::Mpu6xxx>(body, c, w, integrator);
-    case SORA_CHIP_L3GD20H: return build<port::L3gd20h>(body, c, w, integrator);
-    case SORA_CHIP_NONE: break;
+    case SORA_CHIP_MPU6500:
+      return build<port::Mpu6xxx>(body, c, w, integrator);
+    case SORA_CHIP_L3GD20H:
+      return build<port::L3gd20h>(body, c, w, integrator);
+    case SORA_CHIP_NONE:
+      break;
   }
   return nullptr;
 }
 
 bool full_scale_ok(sora_chip chip, std::uint16_t dps) {
   switch (chip) {
-    case SORA_CHIP_ICM42688: { port::Icm42688Config c{}; return make_config(dps, c); }
-    case SORA_CHIP_LSM6DSO: { port::Lsm6dsoConfig c{}; return make_config(dps, c); }
-    case SORA_CHIP_BMI088_GYRO: { port::Bmi088GyroConfig c{}; return make_config(dps, c); }
+    case SORA_CHIP_ICM42688: {
+      port::Icm42688Config c{};
+      return make_config(dps, c);
+    }
+    case SORA_CHIP_LSM6DSO: {
+      port::Lsm6dsoConfig c{};
+      return make_config(dps, c);
+    }
+    case SORA_CHIP_BMI088_GYRO: {
+      port::Bmi088GyroConfig c{};
+      return make_config(dps, c);
+    }
     case SORA_CHIP_MPU6050:
-    case SORA_CHIP_MPU6500: { port::Mpu6xxxConfig c{}; return make_config(dps, c); }
-    case SORA_CHIP_L3GD20H: { port::L3gd20hConfig c{}; return make_config(dps, c); }
-    case SORA_CHIP_NONE: break;
+    case SORA_CHIP_MPU6500: {
+      port::Mpu6xxxConfig c{};
+      return make_config(dps, c);
+    }
+    case SORA_CHIP_L3GD20H: {
+      port::L3gd20hConfig c{};
+      return make_config(dps, c);
+    }
+    case SORA_CHIP_NONE:
+      break;
   }
   return false;
 }
@@ -356,9 +396,10 @@ sora_status sora_pipeline_create(void* storage, size_t storage_bytes,
   if (s != SORA_OK) return s;
   // Every check is done: from here on the build cannot fail.
   auto* p = new (storage) sora_pipeline;
-  PipelineBase* impl = config->fixed != nullptr
-                           ? build_for_chip(p->body, *config, w, *sora::c_api::get(config->fixed))
-                           : build_for_chip(p->body, *config, w, *sora::c_api::get(config->floating));
+  PipelineBase* impl =
+      config->fixed != nullptr
+          ? build_for_chip(p->body, *config, w, *sora::c_api::get(config->fixed))
+          : build_for_chip(p->body, *config, w, *sora::c_api::get(config->floating));
   if (impl == nullptr) return SORA_INVALID_ARGUMENT;
   p->impl = impl;
   p->magic = kPipelineMagic;

@@ -61,11 +61,13 @@ void systick_start() {
   syst_cvr = 0;
   syst_csr = 5u;  // ENABLE | CLKSOURCE (processor clock), no interrupt
 }
-inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) { return (start - end) & kMask24; }
+inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) {
+  return (start - end) & kMask24;
+}
 
 constexpr std::uint32_t kRing = 64;
 constexpr std::uint32_t kCalibIterations = 60000;  // 2 instructions each: 120,000
-constexpr std::uint32_t kUpdates = 512;            // per measurement; < 2^24 ticks even for naive on M0
+constexpr std::uint32_t kUpdates = 512;  // per measurement; < 2^24 ticks even for naive on M0
 constexpr float kDt = 1e-3f;
 
 sora::Vec3<std::int16_t> g_raw[kRing];
@@ -90,7 +92,9 @@ struct State {
 
 // ---- the measured wrappers -------------------------------------------------
 
-__attribute__((noinline)) void impl_empty(State&, std::uint32_t) { __asm__ volatile(""); }
+__attribute__((noinline)) void impl_empty(State&, std::uint32_t) {
+  __asm__ volatile("");
+}
 
 [[maybe_unused]] __attribute__((noinline)) void impl_fixed_update(State& s, std::uint32_t i) {
   (void)s.x.update(g_rate_q[i], kDtFixed);
@@ -124,8 +128,9 @@ __attribute__((noinline)) void impl_coning4_float_update_raw(State& s, std::uint
 
 // Inlined like hand-written code would be (GCC would otherwise call them).
 __attribute__((always_inline)) inline QuatF mul(const QuatF& a, const QuatF& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 __attribute__((always_inline)) inline void normalise(QuatF& q) {
@@ -253,7 +258,8 @@ int main() {
     const RawGyro r = scenario_raw(i * 37u);
     g_raw[i] = {r.x, r.y, r.z};
     const float k = static_cast<float>(kRawScaleRadPerLsb) / kDt;  // rad/s per LSB
-    g_rate[i] = {k * static_cast<float>(r.x), k * static_cast<float>(r.y), k * static_cast<float>(r.z)};
+    g_rate[i] = {k * static_cast<float>(r.x), k * static_cast<float>(r.y),
+                 k * static_cast<float>(r.z)};
     g_rate_q[i] = {RateQ::from_raw(r.x * kRateQ24PerLsb), RateQ::from_raw(r.y * kRateQ24PerLsb),
                    RateQ::from_raw(r.z * kRateQ24PerLsb)};
   }

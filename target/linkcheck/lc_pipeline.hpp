@@ -34,12 +34,13 @@ class NoDelay final : public sora::port::Delay {
 }  // namespace sora_lc
 
 // One root per call so the stack report names each: start, poll, timed poll.
-#define SORA_LC_PIPELINE_ROOTS(tag, Driver, Integrator)                                         \
-  SORA_LC_ROOT sora::Status lc_pipeline_start_##tag(sora::port::GyroPipeline<Driver, Integrator>& p, \
-                                                     const sora::port::GyroCalibration& c) {    \
+#define SORA_LC_PIPELINE_ROOTS(tag, Driver, Integrator)                                        \
+  SORA_LC_ROOT sora::Status lc_pipeline_start_##tag(                                           \
+      sora::port::GyroPipeline<Driver, Integrator>& p, const sora::port::GyroCalibration& c) { \
     return p.start(c);                                                                         \
   }                                                                                            \
-  SORA_LC_ROOT sora::Status lc_pipeline_poll_##tag(sora::port::GyroPipeline<Driver, Integrator>& p) { \
+  SORA_LC_ROOT sora::Status lc_pipeline_poll_##tag(                                            \
+      sora::port::GyroPipeline<Driver, Integrator>& p) {                                       \
     return p.poll();                                                                           \
   }                                                                                            \
   SORA_LC_ROOT sora::Status lc_pipeline_poll_timed_##tag(                                      \

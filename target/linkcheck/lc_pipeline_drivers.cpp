@@ -43,7 +43,8 @@ int main() {
   sora::port::Lsm6dso lsm(bus, delay);
   run(lsm, sora::port::Lsm6dsoConfig{}, lc_pipeline_start_lsm6dso, lc_pipeline_poll_lsm6dso);
   sora::port::Bmi088Gyro bmi(bus, delay);
-  run(bmi, sora::port::Bmi088GyroConfig{}, lc_pipeline_start_bmi088_gyro, lc_pipeline_poll_bmi088_gyro);
+  run(bmi, sora::port::Bmi088GyroConfig{}, lc_pipeline_start_bmi088_gyro,
+      lc_pipeline_poll_bmi088_gyro);
   sora::port::Mpu6xxx mpu(bus, delay, sora::port::Mpu6xxxVariant::mpu6500);
   run(mpu, sora::port::Mpu6xxxConfig{}, lc_pipeline_start_mpu6xxx, lc_pipeline_poll_mpu6xxx);
   sora::port::L3gd20h l3g(st_bus, delay);

@@ -18,7 +18,9 @@ int semihost_call(int op, const void* arg) {
 
 }  // namespace
 
-void write(const char* s) { (void)semihost_call(kSysWrite0, s); }
+void write(const char* s) {
+  (void)semihost_call(kSysWrite0, s);
+}
 
 void write_u32(std::uint32_t v) {
   char buf[11];

@@ -32,7 +32,8 @@ void check_u64(const char* what, std::uint64_t got, std::uint64_t want) {
 }  // namespace
 
 int main() {
-  write("sora firmware path (" SORA_TARGET_CPU "): ICM-42688-P model -> SPI -> driver FIFO -> "
+  write("sora firmware path (" SORA_TARGET_CPU
+        "): ICM-42688-P model -> SPI -> driver FIFO -> "
         "pipeline -> fixed integrator\n");
   for (int i = 0; i < firmware_case_count; ++i) {
     const FirmwareCase& c = firmware_cases[i];
@@ -59,7 +60,8 @@ int main() {
       continue;
     }
     for (int k = 0; k < 4; ++k) {
-      check_u64("q word", static_cast<std::uint32_t>(r.q_raw[k]), static_cast<std::uint32_t>(e.q_raw[k]));
+      check_u64("q word", static_cast<std::uint32_t>(r.q_raw[k]),
+                static_cast<std::uint32_t>(e.q_raw[k]));
     }
     check_u64("integrated", r.counters.integrated, e.integrated);
     check_u64("lost", r.counters.lost, e.lost);

@@ -15,11 +15,11 @@
 namespace sora_target {
 
 struct FixedConversion {
-  sora::Quat<sora::Q2_30> q;          ///< exp map of the phi, Q4.28 in
-  sora::Vec3<sora::Q4_28> log;        ///< log map of q
-  sora::Mat3<sora::Q2_30> matrix;     ///< rotation matrix of q
-  sora::EulerBam euler;               ///< body zyx binary angles of q
-  sora::Quat<sora::Q2_30> from_euler; ///< back from the angles
+  sora::Quat<sora::Q2_30> q;           ///< exp map of the phi, Q4.28 in
+  sora::Vec3<sora::Q4_28> log;         ///< log map of q
+  sora::Mat3<sora::Q2_30> matrix;      ///< rotation matrix of q
+  sora::EulerBam euler;                ///< body zyx binary angles of q
+  sora::Quat<sora::Q2_30> from_euler;  ///< back from the angles
 };
 
 inline constexpr sora::EulerConvention kFixedEulerConvention{sora::EulerAxes::zyx,

@@ -39,13 +39,12 @@ std::string generate() {
       std::exit(1);
     }
     char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "    // %s\n    {{%d, %d, %d, %d}, %u, %u, %u, %llu, %llu, %llu, %u},\n", c.name,
-                  r.q_raw[0], r.q_raw[1], r.q_raw[2], r.q_raw[3], r.counters.integrated,
-                  r.counters.lost, r.counters.skipped,
-                  static_cast<unsigned long long>(r.chip_samples),
-                  static_cast<unsigned long long>(r.chip_dropped),
-                  static_cast<unsigned long long>(r.bus_transactions), r.polls);
+    std::snprintf(
+        buf, sizeof buf, "    // %s\n    {{%d, %d, %d, %d}, %u, %u, %u, %llu, %llu, %llu, %u},\n",
+        c.name, r.q_raw[0], r.q_raw[1], r.q_raw[2], r.q_raw[3], r.counters.integrated,
+        r.counters.lost, r.counters.skipped, static_cast<unsigned long long>(r.chip_samples),
+        static_cast<unsigned long long>(r.chip_dropped),
+        static_cast<unsigned long long>(r.bus_transactions), r.polls);
     o << buf;
   }
   o << "};\n\n}  // namespace sora_target\n";

@@ -33,8 +33,9 @@ struct Qd {
 };
 
 Qd mul(const Qd& a, const Qd& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 Qd exp_map(double px, double py, double pz) {
@@ -98,7 +99,8 @@ std::string generate() {
     std::snprintf(buf, sizeof buf, "0x%08Xu", sora_target::fixed_conversions_hash());
     o << "// FNV-1a of the host core's fixed-point conversions of kConversionPhis\n"
          "// (fixed_conversions.hpp).\n"
-         "inline constexpr std::uint32_t fixed_conversions_hash = " << buf << ";\n\n";
+         "inline constexpr std::uint32_t fixed_conversions_hash = "
+      << buf << ";\n\n";
   }
   o << "// sin and cos of sincos_ref_angle(k), in LSB of Q1.31 (value * 2^31).\n"
        "inline constexpr double sincos_lsb[kSinCosRefCount][2] = {\n";
@@ -117,19 +119,22 @@ std::string generate() {
   char buf[96];
   std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(hs.h));
   o << "// FNV-1a of (sin, cos) raw over sincos_hash_angle(0..kSinCosHashCount-1), host core.\n"
-       "inline constexpr std::uint32_t sincos_hash = " << buf << ";\n\n";
+       "inline constexpr std::uint32_t sincos_hash = "
+    << buf << ";\n\n";
 
   o << "// atan2(atan2_ref_y(k), atan2_ref_x(k)) as a binary angle in (-2^31, 2^31].\n"
        "inline constexpr double atan2_bam[kAtan2RefCount] = {\n";
   Fnv1a ha;
   for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kAtan2RefCount); ++k) {
-    const double a = std::atan2(static_cast<double>(atan2_ref_y(k)), static_cast<double>(atan2_ref_x(k)));
+    const double a =
+        std::atan2(static_cast<double>(atan2_ref_y(k)), static_cast<double>(atan2_ref_x(k)));
     o << "    " << hexd(a * (4294967296.0 / two_pi)) << ",\n";
     ha.add(sora::atan2_bam32(atan2_ref_y(k), atan2_ref_x(k)));
   }
   std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(ha.h));
   o << "};\n// FNV-1a of atan2_bam32 over the same points, host core.\n"
-       "inline constexpr std::uint32_t atan2_hash = " << buf << ";\n\n";
+       "inline constexpr std::uint32_t atan2_hash = "
+    << buf << ";\n\n";
 
   o << "// Exact exp-map integration (body frame, q <- q (x) exp(k raw / 2)) of\n"
        "// scenario_raw(0..), quaternion after every kCheckpointEvery samples.\n"
@@ -137,7 +142,8 @@ std::string generate() {
   Qd q{1, 0, 0, 0};
   for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
     const RawGyro r = scenario_raw(i);
-    q = mul(q, exp_map(kRawScaleRadPerLsb * r.x, kRawScaleRadPerLsb * r.y, kRawScaleRadPerLsb * r.z));
+    q = mul(q,
+            exp_map(kRawScaleRadPerLsb * r.x, kRawScaleRadPerLsb * r.y, kRawScaleRadPerLsb * r.z));
     const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     q = {q.w / n, q.x / n, q.y / n, q.z / n};
     if ((i + 1) % kCheckpointEvery == 0) {
@@ -181,23 +187,26 @@ std::string generate() {
   for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
     const RawGyro r = scenario_raw(i);
     (void)fr.update_raw({r.x, r.y, r.z});
-    (void)fq.update(sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb), Rate::from_raw(r.y * kRateQ24PerLsb),
-                                     Rate::from_raw(r.z * kRateQ24PerLsb)},
-                    dt);
+    (void)fq.update(
+        sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb), Rate::from_raw(r.y * kRateQ24PerLsb),
+                         Rate::from_raw(r.z * kRateQ24PerLsb)},
+        dt);
     if ((i + 1) % kCheckpointEvery == 0) {
       add(hr, fr.orientation());
       add(hq, fq.orientation());
     }
   }
   auto words = [&](const sora::Quat<sora::Q2_30>& quat) {
-    std::snprintf(buf, sizeof buf, "{%d, %d, %d, %d}", static_cast<int>(quat.w.raw()), static_cast<int>(quat.x.raw()),
-                  static_cast<int>(quat.y.raw()), static_cast<int>(quat.z.raw()));
+    std::snprintf(buf, sizeof buf, "{%d, %d, %d, %d}", static_cast<int>(quat.w.raw()),
+                  static_cast<int>(quat.x.raw()), static_cast<int>(quat.y.raw()),
+                  static_cast<int>(quat.z.raw()));
     return std::string(buf);
   };
   std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(hr.h));
   o << "// SoraIntegratorFixed on the host: raw path (update_raw, k = kRawScaleRadPerLsb) and\n"
        "// rate path (update, Q8.24 rate = raw * kRateQ24PerLsb, dt = kDtS).\n"
-       "inline constexpr std::uint32_t fixed_raw_hash = " << buf << ";\n";
+       "inline constexpr std::uint32_t fixed_raw_hash = "
+    << buf << ";\n";
   o << "inline constexpr std::int32_t fixed_raw_final[4] = " << words(fr.orientation()) << ";\n";
   std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(hq.h));
   o << "inline constexpr std::uint32_t fixed_rate_hash = " << buf << ";\n";
@@ -208,8 +217,10 @@ std::string generate() {
     const RawGyro r = scenario_raw(i * 7u);
     (void)fd.update_raw({r.x, r.y, r.z});
   }
-  o << "// ... and after kFixedDriftSamples of scenario_raw(7 i) at kDriftScaleFactor times the scale.\n"
-       "inline constexpr std::int32_t fixed_drift_final[4] = " << words(fd.orientation()) << ";\n";
+  o << "// ... and after kFixedDriftSamples of scenario_raw(7 i) at kDriftScaleFactor times the "
+       "scale.\n"
+       "inline constexpr std::int32_t fixed_drift_final[4] = "
+    << words(fd.orientation()) << ";\n";
   o << "\n}  // namespace sora_target::ref\n";
   return o.str();
 }

@@ -23,8 +23,9 @@ constexpr std::uint32_t mix32(std::uint32_t v) {
 constexpr std::int32_t triangle(std::uint32_t i, std::uint32_t half, std::int32_t amp) {
   const std::uint32_t p = i % (2 * half);
   const std::int32_t ramp = static_cast<std::int32_t>(p < half ? p : 2 * half - p);  // 0..half
-  return static_cast<std::int32_t>((static_cast<std::int64_t>(2 * ramp - static_cast<std::int32_t>(half)) * amp) /
-                                   static_cast<std::int32_t>(half));
+  return static_cast<std::int32_t>(
+      (static_cast<std::int64_t>(2 * ramp - static_cast<std::int32_t>(half)) * amp) /
+      static_cast<std::int32_t>(half));
 }
 
 struct RawGyro {
@@ -35,7 +36,9 @@ struct RawGyro {
 /// (up to ~900 deg/s at the scale below) plus +-256 LSB of noise.
 constexpr RawGyro scenario_raw(std::uint32_t i) {
   const std::uint32_t h = mix32(i * 3u + 1u);
-  const auto noise = [](std::uint32_t bits) { return static_cast<std::int32_t>(bits & 511u) - 256; };
+  const auto noise = [](std::uint32_t bits) {
+    return static_cast<std::int32_t>(bits & 511u) - 256;
+  };
   const std::int32_t x = triangle(i, 700, 12000) + noise(h);
   const std::int32_t y = triangle(i + 333, 1100, -9000) + noise(h >> 9);
   const std::int32_t z = 4000 + triangle(i, 2900, 7000) + noise(h >> 18);
@@ -44,7 +47,8 @@ constexpr RawGyro scenario_raw(std::uint32_t i) {
 
 /// Gyro scale of the scenario: 2000 deg/s full scale (32768 LSB) at 1 kHz,
 /// k = (2000 * pi / 180 / 32768) rad/s per LSB * 1e-3 s.
-inline constexpr double kRawScaleRadPerLsb = 2000.0 * 3.14159265358979323846 / 180.0 / 32768.0 * 1e-3;
+inline constexpr double kRawScaleRadPerLsb =
+    2000.0 * 3.14159265358979323846 / 180.0 / 32768.0 * 1e-3;
 
 /// The rate path's input: rate = raw * kRateQ24PerLsb in Q8.24 rad/s (an
 /// integer, so host and target agree), held for dt = 1 ms.
@@ -61,25 +65,35 @@ inline constexpr std::uint32_t kCheckpoints = kIntegratorSamples / kCheckpointEv
 struct Phi {
   double x, y, z;
 };
+// clang-format off
 inline constexpr Phi kConversionPhis[] = {
     {0.75, 0.90, 0.60},  {1e-4, -2e-4, 3e-5}, {-1.2, 0.3, 0.4}, {0.1, -0.2, 2.9},
     {2.0, 1.0, -0.5},    {-0.3, -0.6, -0.9},  {0.0, 0.0, 1.5},  {0.5, 0.0, 0.0},
 };
+// clang-format on
 inline constexpr int kConversionCount = sizeof(kConversionPhis) / sizeof(kConversionPhis[0]);
 
 /// Binary angles of the sin/cos reference sweep: 1024 angles spread over the
 /// whole turn with odd low bits, so no two share an offset within a segment.
 inline constexpr int kSinCosRefCount = 1024;
-constexpr std::uint32_t sincos_ref_angle(std::uint32_t k) { return k * 4194304u + k * 12345u + 7u; }
+constexpr std::uint32_t sincos_ref_angle(std::uint32_t k) {
+  return k * 4194304u + k * 12345u + 7u;
+}
 
 /// The bit-identity sweep: 65536 binary angles, every table segment many times.
 inline constexpr std::uint32_t kSinCosHashCount = 65536;
-constexpr std::uint32_t sincos_hash_angle(std::uint32_t j) { return j * 65537u + (mix32(j) & 0xFFFFu); }
+constexpr std::uint32_t sincos_hash_angle(std::uint32_t j) {
+  return j * 65537u + (mix32(j) & 0xFFFFu);
+}
 
 /// atan2 reference points (int32 y, x).
 inline constexpr int kAtan2RefCount = 64;
-constexpr std::int32_t atan2_ref_y(std::uint32_t k) { return static_cast<std::int32_t>(mix32(2 * k + 11u)); }
-constexpr std::int32_t atan2_ref_x(std::uint32_t k) { return static_cast<std::int32_t>(mix32(2 * k + 12u)); }
+constexpr std::int32_t atan2_ref_y(std::uint32_t k) {
+  return static_cast<std::int32_t>(mix32(2 * k + 11u));
+}
+constexpr std::int32_t atan2_ref_x(std::uint32_t k) {
+  return static_cast<std::int32_t>(mix32(2 * k + 12u));
+}
 
 /// Norm-drift run of the fixed integrator: samples, and the raw-scale
 /// multiplier (8x: rates up to ~7000 deg/s).

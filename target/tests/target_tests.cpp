@@ -28,7 +28,9 @@ using namespace sora_target;
 int g_failures = 0;
 int g_checks = 0;
 
-double dabs(double v) { return v < 0 ? -v : v; }
+double dabs(double v) {
+  return v < 0 ? -v : v;
+}
 
 /// One named check of a measured error against a named tolerance.
 void check_error(const char* name, double err, double tol) {
@@ -65,7 +67,8 @@ double quat_error(const sora::Quat<T>& q, const double* ref) {
                        ? -1.0
                        : 1.0;
   const double d[4] = {static_cast<double>(q.w) - s * ref[0], static_cast<double>(q.x) - s * ref[1],
-                       static_cast<double>(q.y) - s * ref[2], static_cast<double>(q.z) - s * ref[3]};
+                       static_cast<double>(q.y) - s * ref[2],
+                       static_cast<double>(q.z) - s * ref[3]};
   double m = 0;
   for (double v : d) m = dabs(v) > m ? dabs(v) : m;
   return m;
@@ -145,7 +148,8 @@ void test_fixed_conversions() {
     }
     for (int r = 0; r < 3; ++r) {
       for (int k = 0; k < 3; ++k) {
-        const double e = dabs(static_cast<double>(c.matrix.m[r][k]) - ref::conv_matrix[i][3 * r + k]);
+        const double e =
+            dabs(static_cast<double>(c.matrix.m[r][k]) - ref::conv_matrix[i][3 * r + k]);
         e_mat = e > e_mat ? e : e_mat;
       }
     }
@@ -154,15 +158,17 @@ void test_fixed_conversions() {
       const double d = dabs(ev[k] - ref::conv_euler_body_zyx[i][k]);
       e_euler = d > e_euler ? d : e_euler;
     }
-    const sora::Quat<double> qb{static_cast<double>(c.from_euler.w), static_cast<double>(c.from_euler.x),
-                                static_cast<double>(c.from_euler.y), static_cast<double>(c.from_euler.z)};
+    const sora::Quat<double> qb{
+        static_cast<double>(c.from_euler.w), static_cast<double>(c.from_euler.x),
+        static_cast<double>(c.from_euler.y), static_cast<double>(c.from_euler.z)};
     const double eb = quat_error(qb, ref::conv_quat[i]);
     e_back = eb > e_back ? eb : e_back;
   }
   check_error("fixed quat_from_rotation_vector vs exact", e_quat, (1.5 + 1.0) * lsb30);
   check_error("fixed rotation_vector_from_quat round trip (rad)", e_log, (1.6 + 4.0) * lsb28);
   check_error("fixed matrix_from_quat vs exact", e_mat, (0.5 + 2.0) * lsb30);
-  check_error("fixed euler_bam_from_quat body zyx vs exact (rad)", e_euler, 3.0 * bam + 4.0 * lsb30);
+  check_error("fixed euler_bam_from_quat body zyx vs exact (rad)", e_euler,
+              3.0 * bam + 4.0 * lsb30);
   check_error("fixed quat_from_euler_bam(euler) vs exact", e_back, (2.0 + 3.0) * lsb30);
   check_equal_u32("fixed conversions bit-identical to host (FNV-1a)", fixed_conversions_hash(),
                   ref::fixed_conversions_hash);
@@ -245,7 +251,8 @@ void test_integrator(const char* type_name, double tol) {
 template <typename T>
 void test_norm_drift(std::uint32_t samples, double tol) {
   sora::SoraIntegrator<T> integ;
-  (void)integ.set_raw_scale(static_cast<T>(kRawScaleRadPerLsb * 8));  // 8x faster: up to ~7000 deg/s
+  (void)integ.set_raw_scale(
+      static_cast<T>(kRawScaleRadPerLsb * 8));  // 8x faster: up to ~7000 deg/s
   double e = 0;
   for (std::uint32_t i = 0; i < samples; ++i) {
     const RawGyro r = scenario_raw(i * 7u);
@@ -295,7 +302,8 @@ void test_fixed_integrator() {
   for (std::uint32_t i = 0; i < kIntegratorSamples; ++i) {
     const RawGyro r = scenario_raw(i);
     if (fr.update_raw({r.x, r.y, r.z}) != sora::Status::ok) ++not_ok;
-    if (fq.update(sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb), Rate::from_raw(r.y * kRateQ24PerLsb),
+    if (fq.update(sora::Vec3<Rate>{Rate::from_raw(r.x * kRateQ24PerLsb),
+                                   Rate::from_raw(r.y * kRateQ24PerLsb),
                                    Rate::from_raw(r.z * kRateQ24PerLsb)},
                   dt) != sora::Status::ok) {
       ++not_ok;
@@ -307,7 +315,8 @@ void test_fixed_integrator() {
       const sora::Quat<double> qr{rq[0], rq[1], rq[2], rq[3]};
       const double ar = sora::angle_between(fr.orientation_as<double>(), qr);
       const double* rr = ref::integrator_rate_quat[(i + 1) / kCheckpointEvery - 1];
-      const double aq = sora::angle_between(fq.orientation_as<double>(), {rr[0], rr[1], rr[2], rr[3]});
+      const double aq =
+          sora::angle_between(fq.orientation_as<double>(), {rr[0], rr[1], rr[2], rr[3]});
       er = ar > er ? ar : er;
       eq = aq > eq ? aq : eq;
     }
@@ -317,10 +326,12 @@ void test_fixed_integrator() {
   check_error("raw path: angle to exact at 5 checkpoints (rad)", er, 1e-6);
   check_error("rate path: angle to exact at 5 checkpoints (rad)", eq, 1e-6);
   check_equal_u32("raw path Q2.30 words bit-identical to host (FNV-1a)", hr.h, ref::fixed_raw_hash);
-  check_equal_u32("rate path Q2.30 words bit-identical to host (FNV-1a)", hq.h, ref::fixed_rate_hash);
-  check_equal_u32("raw path final words differing from host", words_differ(fr.orientation(), ref::fixed_raw_final), 0);
-  check_equal_u32("rate path final words differing from host", words_differ(fq.orientation(), ref::fixed_rate_final),
-                  0);
+  check_equal_u32("rate path Q2.30 words bit-identical to host (FNV-1a)", hq.h,
+                  ref::fixed_rate_hash);
+  check_equal_u32("raw path final words differing from host",
+                  words_differ(fr.orientation(), ref::fixed_raw_final), 0);
+  check_equal_u32("rate path final words differing from host",
+                  words_differ(fq.orientation(), ref::fixed_rate_final), 0);
 
   write("norm drift, fixed, 100000 samples\n");
   sora::SoraIntegratorFixed fd;
@@ -336,7 +347,8 @@ void test_fixed_integrator() {
     }
   }
   check_error("| |q|^2 - 1 | over the run (LSB of Q2.30)", static_cast<double>(worst), 8.0);
-  check_equal_u32("final words differing from host", words_differ(fd.orientation(), ref::fixed_drift_final), 0);
+  check_equal_u32("final words differing from host",
+                  words_differ(fd.orientation(), ref::fixed_drift_final), 0);
 }
 
 // The integrator's exact 32 x 32 -> 64 products as this core forms them
@@ -344,8 +356,9 @@ void test_fixed_integrator() {
 // portable halves form the host tests check against int64: edges and an LCG.
 void test_wide_products() {
   write("SoraIntegratorFixed products, 32 x 32 -> 64\n");
-  static const std::int32_t edges[] = {0, 1, -1, 0xFFFF, -0xFFFF, 0x10000, -0x10000, 0x7FFF, -0x8000, 0x8000,
-                                       0x40000000, -0x40000000, INT32_MAX, INT32_MIN, 0x12345678, -0x12345678};
+  static const std::int32_t edges[] = {
+      0,       1,      -1,         0xFFFF,      -0xFFFF,   0x10000,   -0x10000,   0x7FFF,
+      -0x8000, 0x8000, 0x40000000, -0x40000000, INT32_MAX, INT32_MIN, 0x12345678, -0x12345678};
   std::uint32_t differ = 0;
   auto one = [&differ](std::int32_t a, std::int32_t b) {
     if (sora::detail::mul_wide(a, b) != sora::detail::mul_wide_halves(a, b)) ++differ;

@@ -25,24 +25,24 @@ static const double kPi = 3.14159265358979323846;
 static int g_failures = 0;
 static int g_checks = 0;
 
-#define CHECK(cond)                                                    \
-  do {                                                                 \
-    ++g_checks;                                                        \
-    if (!(cond)) {                                                     \
-      ++g_failures;                                                    \
-      printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);           \
-    }                                                                  \
+#define CHECK(cond)                                          \
+  do {                                                       \
+    ++g_checks;                                              \
+    if (!(cond)) {                                           \
+      ++g_failures;                                          \
+      printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+    }                                                        \
   } while (0)
 
-#define CHECK_STATUS(expr, want)                                                        \
-  do {                                                                                  \
-    const sora_status got_ = (expr);                                                    \
-    ++g_checks;                                                                         \
-    if (got_ != (want)) {                                                               \
-      ++g_failures;                                                                     \
-      printf("FAIL %s:%d: %s returned %s, want %s\n", __FILE__, __LINE__, #expr,        \
-             sora_status_name(got_), sora_status_name(want));                           \
-    }                                                                                   \
+#define CHECK_STATUS(expr, want)                                                 \
+  do {                                                                           \
+    const sora_status got_ = (expr);                                             \
+    ++g_checks;                                                                  \
+    if (got_ != (want)) {                                                        \
+      ++g_failures;                                                              \
+      printf("FAIL %s:%d: %s returned %s, want %s\n", __FILE__, __LINE__, #expr, \
+             sora_status_name(got_), sora_status_name(want));                    \
+    }                                                                            \
   } while (0)
 
 /* Rotation by angle |axis_angle| about axis_angle (rad), as (w, x, y, z). */
@@ -81,7 +81,9 @@ static double angle_to_q30(const double want[4], const int32_t got[4]) {
   return angle_between(want, g);
 }
 
-static int same_floats(const float a[4], const float b[4]) { return memcmp(a, b, 4 * sizeof a[0]) == 0; }
+static int same_floats(const float a[4], const float b[4]) {
+  return memcmp(a, b, 4 * sizeof a[0]) == 0;
+}
 
 /* ---- integrators: storage and handles ---------------------------------- */
 
@@ -125,8 +127,9 @@ static void test_never_created_handle_is_refused(void) {
   /* A float handle's storage is not a fixed one: the tags differ. */
   sora_float_integrator* real = NULL;
   CHECK_STATUS(sora_float_integrator_create(&fmem, sizeof fmem, &real), SORA_OK);
-  CHECK_STATUS(sora_fixed_integrator_orientation_q30((const sora_fixed_integrator*)(void*)&fmem, q30),
-               SORA_FAILED_PRECONDITION);
+  CHECK_STATUS(
+      sora_fixed_integrator_orientation_q30((const sora_fixed_integrator*)(void*)&fmem, q30),
+      SORA_FAILED_PRECONDITION);
 }
 
 static void test_status_names(void) {
@@ -243,7 +246,8 @@ static void test_float_raw_path(void) {
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, -1e-6), SORA_INVALID_ARGUMENT);
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, NAN), SORA_INVALID_ARGUMENT);
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, INFINITY), SORA_INVALID_ARGUMENT);
-  CHECK_STATUS(sora_float_integrator_set_raw_scale(f, 1e300), SORA_INVALID_ARGUMENT); /* > FLT_MAX */
+  CHECK_STATUS(sora_float_integrator_set_raw_scale(f, 1e300),
+               SORA_INVALID_ARGUMENT);                                              /* > FLT_MAX */
   CHECK_STATUS(sora_float_integrator_update_raw(f, raw), SORA_FAILED_PRECONDITION); /* still none */
   const double k = kPi / 180.0 / kLsbPerDps * kDt1k;
   CHECK_STATUS(sora_float_integrator_set_raw_scale(f, k), SORA_OK);
@@ -521,8 +525,15 @@ static void test_pipeline_create_refuses_bad_config(void) {
   sora_pipeline* p = NULL;
   CHECK_STATUS(sora_fixed_integrator_create(&amem, sizeof amem, &att), SORA_OK);
   CHECK_STATUS(sora_float_integrator_create(&fmem, sizeof fmem, &fatt), SORA_OK);
-  const sora_pipeline_config good = {SORA_CHIP_ICM42688, SORA_BUS_SPI, sim_gyro_spi(),
-                                     sim_gyro_i2c(), 0, sim_gyro_delay(), 0, att, NULL};
+  const sora_pipeline_config good = {SORA_CHIP_ICM42688,
+                                     SORA_BUS_SPI,
+                                     sim_gyro_spi(),
+                                     sim_gyro_i2c(),
+                                     0,
+                                     sim_gyro_delay(),
+                                     0,
+                                     att,
+                                     NULL};
   sora_pipeline_config c = good;
   unsigned char* raw = (unsigned char*)&pmem;
 
@@ -586,9 +597,9 @@ static void test_pipeline_create_refuses_bad_config(void) {
   static const struct {
     sora_chip chip;
     uint16_t dps;
-  } listed[] = {{SORA_CHIP_ICM42688, 125}, {SORA_CHIP_ICM42688, 250}, {SORA_CHIP_ICM42688, 500},
-                {SORA_CHIP_ICM42688, 1000}, {SORA_CHIP_LSM6DSO, 125}, {SORA_CHIP_BMI088_GYRO, 125},
-                {SORA_CHIP_MPU6500, 250}, {SORA_CHIP_L3GD20H, 245}, {SORA_CHIP_L3GD20H, 500}};
+  } listed[] = {{SORA_CHIP_ICM42688, 125},  {SORA_CHIP_ICM42688, 250}, {SORA_CHIP_ICM42688, 500},
+                {SORA_CHIP_ICM42688, 1000}, {SORA_CHIP_LSM6DSO, 125},  {SORA_CHIP_BMI088_GYRO, 125},
+                {SORA_CHIP_MPU6500, 250},   {SORA_CHIP_L3GD20H, 245},  {SORA_CHIP_L3GD20H, 500}};
   for (size_t i = 0; i < sizeof listed / sizeof listed[0]; ++i) {
     c = good;
     c.chip = listed[i].chip;

@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 #include "fuzz_c_bus.h"
 
-static uint8_t take(sora_fuzz_c_bus* b) { return b->pos < b->size ? b->data[b->pos++] : 0u; }
+static uint8_t take(sora_fuzz_c_bus* b) {
+  return b->pos < b->size ? b->data[b->pos++] : 0u;
+}
 
 /* One status byte: below 0xE0 the transfer succeeds; otherwise the byte
  * minus 0xE0 is returned as the status, 0..31: the five codes of

@@ -33,8 +33,8 @@
 
 namespace {
 
-using sora::fuzz::FuzzInput;
 using sora::Status;
+using sora::fuzz::FuzzInput;
 
 // |q|^2 - 1 allowed after a float/double step: "|q| = 1 within a few ulps"
 // (integrator.hpp, orientation()); 64 eps leaves room for the rounding of
@@ -116,8 +116,8 @@ sora::Vec3<std::int16_t> take_counts(FuzzInput& in) {
   return {x, y, z};
 }
 sora::Quat<sora::Q2_30> take_fixed_quat(FuzzInput& in) {
-  const auto w = in.take<std::int32_t>(), x = in.take<std::int32_t>(),
-             y = in.take<std::int32_t>(), z = in.take<std::int32_t>();
+  const auto w = in.take<std::int32_t>(), x = in.take<std::int32_t>(), y = in.take<std::int32_t>(),
+             z = in.take<std::int32_t>();
   return {sora::Q2_30::from_raw(w), sora::Q2_30::from_raw(x), sora::Q2_30::from_raw(y),
           sora::Q2_30::from_raw(z)};
 }
@@ -182,7 +182,8 @@ void fuzz_float_integrator(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const Status s = op % 7 == 0 ? integ.update(rate, dt) : integ.update_reference(rate, dt);
-          check_float_step(integ, before, s, {Status::ok, Status::invalid_argument, Status::out_of_range});
+          check_float_step(integ, before, s,
+                           {Status::ok, Status::invalid_argument, Status::out_of_range});
           if (!finite_v(rate) || !std::isfinite(dt) || !(dt > T(0))) {
             SORA_FUZZ_CHECK(s == Status::invalid_argument);
           }
@@ -195,7 +196,8 @@ void fuzz_float_integrator(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const Status s = integ.apply_rotation_vector(phi, frame);
-          check_float_step(integ, before, s, {Status::ok, Status::invalid_argument, Status::out_of_range});
+          check_float_step(integ, before, s,
+                           {Status::ok, Status::invalid_argument, Status::out_of_range});
           if (!finite_v(phi)) SORA_FUZZ_CHECK(s == Status::invalid_argument);
         }
         break;
@@ -205,16 +207,19 @@ void fuzz_float_integrator(FuzzInput& in) {
         const T k_t = in.take<T>();
         const double k_d = in.take<double>();
         const auto before = integ.raw_scale();
-        const Status s = op % 7 == 3 ? integ.set_raw_scale(k_t)
-                                     : integ.set_raw_scale(sora::SoraIntegrator<T>::make_raw_scale(k_d));
+        const Status s = op % 7 == 3
+                             ? integ.set_raw_scale(k_t)
+                             : integ.set_raw_scale(sora::SoraIntegrator<T>::make_raw_scale(k_d));
         SORA_FUZZ_CHECK(is_one_of(s, {Status::ok, Status::invalid_argument}));
         if (s == Status::ok) {
           const T k = integ.raw_scale().hi + integ.raw_scale().lo;
           SORA_FUZZ_CHECK(std::isfinite(k) && k >= T(0));
         } else {
-          SORA_FUZZ_CHECK(same_bits(integ.raw_scale().hi, before.hi) && same_bits(integ.raw_scale().lo, before.lo));
+          SORA_FUZZ_CHECK(same_bits(integ.raw_scale().hi, before.hi) &&
+                          same_bits(integ.raw_scale().lo, before.lo));
         }
-        if (op % 7 == 3 && !(k_t > T(0) && std::isfinite(k_t))) SORA_FUZZ_CHECK(s == Status::invalid_argument);
+        if (op % 7 == 3 && !(k_t > T(0) && std::isfinite(k_t)))
+          SORA_FUZZ_CHECK(s == Status::invalid_argument);
         break;
       }
       case 5: {
@@ -222,8 +227,9 @@ void fuzz_float_integrator(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const Status s = integ.update_raw(raw);
-          check_float_step(integ, before, s,
-                           {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
+          check_float_step(
+              integ, before, s,
+              {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
         }
         break;
       }
@@ -250,7 +256,8 @@ void fuzz_float_coning(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const Status s = integ.update(rate, dt);
-          check_float_step(integ, before, s, {Status::ok, Status::invalid_argument, Status::out_of_range});
+          check_float_step(integ, before, s,
+                           {Status::ok, Status::invalid_argument, Status::out_of_range});
           if (!finite_v(rate) || !std::isfinite(dt) || !(dt > T(0))) {
             SORA_FUZZ_CHECK(s == Status::invalid_argument);
           }
@@ -262,8 +269,9 @@ void fuzz_float_coning(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const Status s = integ.update_raw(raw);
-          check_float_step(integ, before, s,
-                           {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
+          check_float_step(
+              integ, before, s,
+              {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
         }
         break;
       }
@@ -325,8 +333,9 @@ void fuzz_fixed_integrator(FuzzInput& in) {
       }
       case 1:
       case 2: {
-        const sora::FixedScale k = op % 8 == 1 ? take_fixed_scale(in)
-                                               : sora::SoraIntegratorFixed::make_raw_scale(in.take<double>());
+        const sora::FixedScale k =
+            op % 8 == 1 ? take_fixed_scale(in)
+                        : sora::SoraIntegratorFixed::make_raw_scale(in.take<double>());
         const sora::FixedScale before = integ.raw_scale();
         const Status s = integ.set_raw_scale(k);
         SORA_FUZZ_CHECK(is_one_of(s, {Status::ok, Status::invalid_argument}));
@@ -343,8 +352,9 @@ void fuzz_fixed_integrator(FuzzInput& in) {
           const auto before = integ.orientation();
           const auto exact = integ.orientation_as<double>();
           const Status s = integ.update_raw(raw);
-          check_fixed_step(integ, before, exact, s,
-                           {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
+          check_fixed_step(
+              integ, before, exact, s,
+              {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
         }
         break;
       }
@@ -367,7 +377,8 @@ void fuzz_fixed_integrator(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const auto exact = integ.orientation_as<double>();
-          check_fixed_step(integ, before, exact, integ.apply_rotation_vector(phi, frame), step_statuses);
+          check_fixed_step(integ, before, exact, integ.apply_rotation_vector(phi, frame),
+                           step_statuses);
         }
         break;
       }
@@ -379,8 +390,8 @@ void fuzz_fixed_integrator(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const auto exact = integ.orientation_as<double>();
-          check_fixed_step(integ, before, exact, integ.apply_scaled_rotation_vector(p, shift, frame),
-                           step_statuses);
+          check_fixed_step(integ, before, exact,
+                           integ.apply_scaled_rotation_vector(p, shift, frame), step_statuses);
         }
         break;
       }
@@ -412,14 +423,16 @@ void fuzz_fixed_coning(FuzzInput& in) {
         for (int r = 0; r < repeat; ++r) {
           const auto before = integ.orientation();
           const auto exact = integ.orientation_as<double>();
-          check_fixed_step(integ, before, exact, integ.update_raw(raw),
-                           {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
+          check_fixed_step(
+              integ, before, exact, integ.update_raw(raw),
+              {Status::ok, Status::data_loss, Status::failed_precondition, Status::out_of_range});
         }
         break;
       }
       case 2: {
-        const sora::FixedScale k = in.flag() ? take_fixed_scale(in)
-                                             : sora::ConingIntegratorFixed<4>::make_raw_scale(in.take<double>());
+        const sora::FixedScale k =
+            in.flag() ? take_fixed_scale(in)
+                      : sora::ConingIntegratorFixed<4>::make_raw_scale(in.take<double>());
         const sora::FixedScale before = integ.raw_scale();
         const Status s = integ.set_raw_scale(k);
         SORA_FUZZ_CHECK(is_one_of(s, {Status::ok, Status::invalid_argument}));
@@ -469,7 +482,8 @@ void fuzz_conversions(FuzzInput& in) {
         const auto phi = sora::rotation_vector_from_quat(q);
         SORA_FUZZ_CHECK(finite_v(phi));
         const long double x = phi.x, y = phi.y, z = phi.z;
-        SORA_FUZZ_CHECK(std::sqrt(static_cast<double>(x * x + y * y + z * z)) <= pi * (1.0 + angle_tol));
+        SORA_FUZZ_CHECK(std::sqrt(static_cast<double>(x * x + y * y + z * z)) <=
+                        pi * (1.0 + angle_tol));
         break;
       }
       case 2: {
@@ -566,14 +580,30 @@ void fuzz_conversions(FuzzInput& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzInput in(data, size);
   switch (in.byte() % 8) {
-    case 0: fuzz_float_integrator<float>(in); break;
-    case 1: fuzz_float_integrator<double>(in); break;
-    case 2: fuzz_fixed_integrator(in); break;
-    case 3: fuzz_float_coning<float>(in); break;
-    case 4: fuzz_float_coning<double>(in); break;
-    case 5: fuzz_fixed_coning(in); break;
-    case 6: fuzz_conversions<float>(in); break;
-    default: fuzz_conversions<double>(in); break;
+    case 0:
+      fuzz_float_integrator<float>(in);
+      break;
+    case 1:
+      fuzz_float_integrator<double>(in);
+      break;
+    case 2:
+      fuzz_fixed_integrator(in);
+      break;
+    case 3:
+      fuzz_float_coning<float>(in);
+      break;
+    case 4:
+      fuzz_float_coning<double>(in);
+      break;
+    case 5:
+      fuzz_fixed_coning(in);
+      break;
+    case 6:
+      fuzz_conversions<float>(in);
+      break;
+    default:
+      fuzz_conversions<double>(in);
+      break;
   }
   return 0;
 }

@@ -65,8 +65,12 @@ bool driver_status(Status s) {
 }
 
 /// The input stream, shared by the step bytes and both kinds of bus.
-std::uint8_t take(sora_fuzz_c_bus& b) { return b.pos < b.size ? b.data[b.pos++] : 0u; }
-bool exhausted(const sora_fuzz_c_bus& b) { return b.pos >= b.size; }
+std::uint8_t take(sora_fuzz_c_bus& b) {
+  return b.pos < b.size ? b.data[b.pos++] : 0u;
+}
+bool exhausted(const sora_fuzz_c_bus& b) {
+  return b.pos >= b.size;
+}
 
 /// A C++ platform bus over the stream.
 class FuzzBus final : public port::SpiDevice, public port::I2cDevice, public port::Delay {
@@ -94,7 +98,8 @@ class FuzzBus final : public port::SpiDevice, public port::I2cDevice, public por
     for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = take(in_);
     return s;
   }
-  Status do_write_read(std::uint8_t /*address*/, port::ConstByteSpan /*tx*/, port::ByteSpan rx) override {
+  Status do_write_read(std::uint8_t /*address*/, port::ConstByteSpan /*tx*/,
+                       port::ByteSpan rx) override {
     const Status s = outcome();
     for (std::size_t i = 0; i < rx.size(); ++i) rx[i] = take(in_);
     return s;
@@ -156,8 +161,10 @@ void run(Driver& driver, const Config& config, sora_fuzz_c_bus& in) {
   sora::SoraIntegratorFixed att_fixed;
   CheckedDriver<Driver> for_float(driver);
   CheckedDriver<Driver> for_fixed(driver);
-  port::GyroPipeline<CheckedDriver<Driver>, sora::SoraIntegrator<float>> p_float(for_float, att_float);
-  port::GyroPipeline<CheckedDriver<Driver>, sora::SoraIntegratorFixed> p_fixed(for_fixed, att_fixed);
+  port::GyroPipeline<CheckedDriver<Driver>, sora::SoraIntegrator<float>> p_float(for_float,
+                                                                                 att_float);
+  port::GyroPipeline<CheckedDriver<Driver>, sora::SoraIntegratorFixed> p_fixed(for_fixed,
+                                                                               att_fixed);
   std::uint64_t now_ns = 0;
   while (!exhausted(in)) {
     const std::uint8_t step = take(in);
@@ -165,7 +172,8 @@ void run(Driver& driver, const Config& config, sora_fuzz_c_bus& in) {
       // Bring-up (again): probe, reset, configure, start both pipelines.
       const port::ProbeResult probe = driver.probe();
       SORA_FUZZ_CHECK(driver_status(probe.status));
-      if (probe.status != Status::ok && (step & 1u) == 0) continue;  // a cautious firmware stops here
+      if (probe.status != Status::ok && (step & 1u) == 0)
+        continue;  // a cautious firmware stops here
       const Status r = driver.reset();
       SORA_FUZZ_CHECK(driver_status(r));
       SORA_FUZZ_CHECK(!driver.configured());
@@ -282,7 +290,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cfg.full_scale = pick(c0, cfg.full_scale);
       if ((c1 & 0x80u) == 0) cfg.dlpf_cfg = c1;
       if ((c2 & 0x80u) == 0) cfg.smplrt_div = c2;
-      const auto variant = head % 6 == 3 ? port::Mpu6xxxVariant::mpu6500 : port::Mpu6xxxVariant::mpu6050;
+      const auto variant =
+          head % 6 == 3 ? port::Mpu6xxxVariant::mpu6500 : port::Mpu6xxxVariant::mpu6050;
       with_bus(bus_kind, port::I2cAddress::seven_bit<port::mpu6xxx::i2c_address_ad0_low>(), in,
                port::spi_read_bit7, port::i2c_plain,
                [&](port::RegisterBus& bus, port::Delay& delay) {

@@ -58,7 +58,7 @@ class FuzzInput {
 
 }  // namespace sora::fuzz
 
-#define SORA_FUZZ_CHECK(cond) \
-  do {                        \
+#define SORA_FUZZ_CHECK(cond)                                   \
+  do {                                                          \
     if (!(cond)) ::sora::fuzz::fail(__FILE__, __LINE__, #cond); \
   } while (false)

@@ -37,8 +37,8 @@ namespace {
 
 using sora::Status;
 using sora::sim_io::DuplicatePolicy;
-using sora::sim_io::TraceRead;
 using sora::sim_io::TraceFormat;
+using sora::sim_io::TraceRead;
 using sora::sim_io::TraceReader;
 using sora::sim_io::TraceSample;
 
@@ -108,7 +108,8 @@ Outcome read_all(const std::string& text, TraceFormat format, DuplicatePolicy du
     SORA_FUZZ_CHECK(++calls <= lines + 1);
     TraceSample sample;
     const TraceRead r = reader.next(sample);
-    SORA_FUZZ_CHECK(r == TraceRead::sample || r == TraceRead::end_of_trace || r == TraceRead::error);
+    SORA_FUZZ_CHECK(r == TraceRead::sample || r == TraceRead::end_of_trace ||
+                    r == TraceRead::error);
     if (r != TraceRead::sample) {
       out.last = r;
       if (r == TraceRead::error) {
@@ -137,7 +138,8 @@ Outcome read_all(const std::string& text, TraceFormat format, DuplicatePolicy du
   const auto& st = reader.stats();
   SORA_FUZZ_CHECK(st.samples == out.samples.size());
   SORA_FUZZ_CHECK(st.data_rows >= st.samples + st.duplicate_rows);
-  SORA_FUZZ_CHECK(st.truth_samples + st.truth_gaps == (reader.has_truth_columns() ? st.samples : 0));
+  SORA_FUZZ_CHECK(st.truth_samples + st.truth_gaps ==
+                  (reader.has_truth_columns() ? st.samples : 0));
   SORA_FUZZ_CHECK(st.repeated_rates <= st.samples);
   if (dups == DuplicatePolicy::error) SORA_FUZZ_CHECK(st.duplicate_rows == 0);
   if (st.samples >= 2) SORA_FUZZ_CHECK(st.min_dt_s > 0.0 && st.min_dt_s <= st.max_dt_s);
@@ -146,7 +148,8 @@ Outcome read_all(const std::string& text, TraceFormat format, DuplicatePolicy du
   return out;
 }
 
-void check_resampled(const Outcome& direct, TraceFormat format, DuplicatePolicy dups, double odr_hz) {
+void check_resampled(const Outcome& direct, TraceFormat format, DuplicatePolicy dups,
+                     double odr_hz) {
   TraceReader reader;
   if (reader.open(temp_path(), format, dups) != Status::ok) return;
   sora::sim_io::ResampledSource resampled(reader, odr_hz);
@@ -174,7 +177,8 @@ bool nul_is_text(const Outcome& with_nul, const Outcome& without_nul) {
   const Outcome& b = without_nul;
   const bool refused = !a.opened || a.last == TraceRead::error;
   if (a.samples.size() > b.samples.size()) return false;
-  if (!refused && (a.opened != b.opened || a.last != b.last || a.samples.size() != b.samples.size())) {
+  if (!refused &&
+      (a.opened != b.opened || a.last != b.last || a.samples.size() != b.samples.size())) {
     return false;
   }
   for (std::size_t i = 0; i < a.samples.size(); ++i) {

@@ -148,7 +148,8 @@ int main(int argc, char** argv) {
   }
   {
     sora::sim::MotionStream stream(spin, format.dt_s);
-    const auto report = sora::sim::run_accuracy(stream, check.samples, format, q30, float32_report, float64);
+    const auto report =
+        sora::sim::run_accuracy(stream, check.samples, format, q30, float32_report, float64);
     std::printf(
         "\n2. Constant rate: %.0f turns about (1,4,8)/9 at 360 deg/s, counts (%d, %d, %d),"
         " %" PRIu64 " samples\n",

@@ -28,8 +28,8 @@
 
 namespace {
 
-using sora::sim::ConingCase;
 using sora::sim::coning_drift_rad_s;
+using sora::sim::ConingCase;
 
 constexpr double kConingHz[] = {1, 2, 5, 10, 20, 50, 100};
 constexpr double kRateHz[] = {200, 500, 1000, 2000, 4000, 8000};
@@ -51,11 +51,16 @@ double drift(const ConingCase& c) {
 template <typename T>
 double drift_of(int method, const ConingCase& c) {
   switch (method) {
-    case 0: return drift<sora::sim::TrapezoidConingBaseline<T>>(c);
-    case 1: return drift<sora::ConingIntegrator<T, 1>>(c);
-    case 2: return drift<sora::ConingIntegrator<T, 2>>(c);
-    case 3: return drift<sora::ConingIntegrator<T, 3>>(c);
-    default: return drift<sora::ConingIntegrator<T, 4>>(c);
+    case 0:
+      return drift<sora::sim::TrapezoidConingBaseline<T>>(c);
+    case 1:
+      return drift<sora::ConingIntegrator<T, 1>>(c);
+    case 2:
+      return drift<sora::ConingIntegrator<T, 2>>(c);
+    case 3:
+      return drift<sora::ConingIntegrator<T, 3>>(c);
+    default:
+      return drift<sora::ConingIntegrator<T, 4>>(c);
   }
 }
 
@@ -63,10 +68,22 @@ double drift_of(int method, const ConingCase& c) {
 double drift_fixed(int order, const ConingCase& c) {
   using sora::sim::coning_drift_q_rate_rad_s;
   switch (order) {
-    case 1: { sora::ConingIntegratorFixed<1> i; return coning_drift_q_rate_rad_s<24>(i, c); }
-    case 2: { sora::ConingIntegratorFixed<2> i; return coning_drift_q_rate_rad_s<24>(i, c); }
-    case 3: { sora::ConingIntegratorFixed<3> i; return coning_drift_q_rate_rad_s<24>(i, c); }
-    default: { sora::ConingIntegratorFixed<4> i; return coning_drift_q_rate_rad_s<24>(i, c); }
+    case 1: {
+      sora::ConingIntegratorFixed<1> i;
+      return coning_drift_q_rate_rad_s<24>(i, c);
+    }
+    case 2: {
+      sora::ConingIntegratorFixed<2> i;
+      return coning_drift_q_rate_rad_s<24>(i, c);
+    }
+    case 3: {
+      sora::ConingIntegratorFixed<3> i;
+      return coning_drift_q_rate_rad_s<24>(i, c);
+    }
+    default: {
+      sora::ConingIntegratorFixed<4> i;
+      return coning_drift_q_rate_rad_s<24>(i, c);
+    }
   }
 }
 
@@ -75,14 +92,18 @@ const char* const kMethodNames[] = {"trapezoid + classic coning", "order 1 (SORA
                                     "order 4 (cubic + Bortz)"};
 
 // Least-squares slope of log(drift) against log(Omega h).
-double fit_exponent(const double (&drifts)[kRates], double coning_hz, double floor_rad_s, int& used) {
+double fit_exponent(const double (&drifts)[kRates], double coning_hz, double floor_rad_s,
+                    int& used) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   used = 0;
   for (int i = 0; i < kRates; ++i) {
     const double omega_h = 2.0 * M_PI * coning_hz / kRateHz[i];
     if (!(drifts[i] > floor_rad_s) || omega_h >= 1.0) continue;
     const double x = std::log(omega_h), y = std::log(drifts[i]);
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
     ++used;
   }
   if (used < 2) return NAN;
@@ -132,7 +153,8 @@ void print_1khz(std::FILE* out) {
     c.coning_hz = f;
     c.sample_rate_hz = 1000.0;
     std::fprintf(out, "| %g |", f);
-    for (int method = 0; method < 5; ++method) std::fprintf(out, " %.2e |", drift_of<double>(method, c));
+    for (int method = 0; method < 5; ++method)
+      std::fprintf(out, " %.2e |", drift_of<double>(method, c));
     std::fprintf(out, " %.2e | %.2e |\n", drift_of<float>(4, c), drift_fixed(4, c));
   }
 }

@@ -248,10 +248,11 @@ struct Checks {
 // pipelines count the samples: see the summary's "pipeline" lines).
 std::string chip_note(const ChipPathStats& cs) {
   char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "chip: one per lane, each brought up by its driver (probe, reset, configure: %"
-                PRIu64 " bus transactions, %.1f ms of virtual time)",
-                cs.bus_transactions, static_cast<double>(cs.startup_ns) * 1e-6);
+  std::snprintf(
+      buf, sizeof buf,
+      "chip: one per lane, each brought up by its driver (probe, reset, configure: %" PRIu64
+      " bus transactions, %.1f ms of virtual time)",
+      cs.bus_transactions, static_cast<double>(cs.startup_ns) * 1e-6);
   return buf;
 }
 
@@ -543,8 +544,8 @@ int run_trace(Args a) {
     } else if (opt == "--repeated-time") {
       if (!need("error, first, last or average")) return exit_usage;
       if (!parse_repeated_time_policy(v, repeated)) {
-        return usage_error(std::string("--repeated-time needs error, first, last or average, not '") +
-                           v + "'");
+        return usage_error(
+            std::string("--repeated-time needs error, first, last or average, not '") + v + "'");
       }
     } else if (opt == "--gaps") {
       if (!need("hold or interpolate")) return exit_usage;
@@ -617,7 +618,8 @@ int run_trace(Args a) {
     std::unique_ptr<ChipGyroPath> path;
     std::string why;
     const Status s = make_chip_path(chip, path, why);
-    if (s == Status::invalid_argument) return usage_error(std::string("--chip ") + to_string(chip.chip) + ": " + why);
+    if (s == Status::invalid_argument)
+      return usage_error(std::string("--chip ") + to_string(chip.chip) + ": " + why);
     if (s != Status::ok) {
       std::fprintf(stderr, "sora-sim: chip start-up failed: %s\n", why.c_str());
       return exit_data;
@@ -730,8 +732,8 @@ int run_trace(Args a) {
                    "at rest (~0.001 rad/s); the bias removed is that mean\n",
                    rest_bias_s, bias.rms_rate_rad_s(), bias.rms_deviation_rad_s(), mean_norm);
     }
-    if (std::string why; check_bias(config.bias_rad_s, gyro_holder->rad_s_per_lsb(),
-                                    config.run[0], why) != Status::ok) {
+    if (std::string why; check_bias(config.bias_rad_s, gyro_holder->rad_s_per_lsb(), config.run[0],
+                                    why) != Status::ok) {
       std::fprintf(stderr, "sora-sim: --rest-bias: %s\n", why.c_str());
       return exit_data;
     }
@@ -813,7 +815,8 @@ int run_trace(Args a) {
                   stats.data_rows, stats.duplicate_rows, stats.repeated_rates, stats.truth_gaps);
     std::vector<std::string> head{buf};
     if (stats.repeated_times != 0) {
-      std::snprintf(buf, sizeof buf, "  repeated times: %" PRIu64 " rows merged (--repeated-time %s)",
+      std::snprintf(buf, sizeof buf,
+                    "  repeated times: %" PRIu64 " rows merged (--repeated-time %s)",
                     stats.repeated_times, to_string(repeated));
       head.emplace_back(buf);
     }
@@ -822,9 +825,10 @@ int run_trace(Args a) {
                   "%g x median): %" PRIu64 "%s",
                   stats.spacing.min_s() * 1e3, stats.spacing.median_s() * 1e3,
                   stats.spacing.max_s() * 1e3, gap_factor, stats.gaps,
-                  stats.gaps == 0 ? "" : config.gap_policy == GapPolicy::hold
-                                             ? ", attitude held across them (--gaps interpolate fills them)"
-                                             : ", interpolated (--gaps interpolate)");
+                  stats.gaps == 0 ? ""
+                  : config.gap_policy == GapPolicy::hold
+                      ? ", attitude held across them (--gaps interpolate fills them)"
+                      : ", interpolated (--gaps interpolate)");
     head.emplace_back(buf);
     if (stats.gaps != 0) {
       std::snprintf(buf, sizeof buf, "  gap time: %.6g s in all, the longest %.6g s",

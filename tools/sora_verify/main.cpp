@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
   std::fputs(format_example(example_run(opt.phi_rad, opt.n)).c_str(), stdout);
   std::fflush(stdout);  // the table takes a few seconds; show the first part now
   if (opt.table) {
-    const BodyStep step = opt.literal_body_table ? BodyStep::axis_rodrigues
-                                                 : BodyStep::post_multiplied;
+    const BodyStep step =
+        opt.literal_body_table ? BodyStep::axis_rodrigues : BodyStep::post_multiplied;
     std::fputs("\n", stdout);
     std::fputs(format_table(convergence_table(opt.phi_rad, 7, step)).c_str(), stdout);
   }

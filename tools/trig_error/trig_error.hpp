@@ -15,12 +15,12 @@ namespace sora_tools {
 
 /// Error of one output (sin or cos) over a sweep, in LSB of Q1.31 (2^-31).
 struct ErrorStats {
-  double max_lsb = 0.0;            ///< max |result - reference|
-  double rms_lsb = 0.0;            ///< sqrt(mean of squared error)
-  std::uint32_t worst_angle = 0;   ///< input (as given to the function) of the max error
-  std::int32_t worst_raw = 0;      ///< raw result at worst_angle
-  double worst_reference = 0.0;    ///< reference value (not scaled) at worst_angle
-  std::uint64_t count = 0;         ///< angles measured
+  double max_lsb = 0.0;               ///< max |result - reference|
+  double rms_lsb = 0.0;               ///< sqrt(mean of squared error)
+  std::uint32_t worst_angle = 0;      ///< input (as given to the function) of the max error
+  std::int32_t worst_raw = 0;         ///< raw result at worst_angle
+  double worst_reference = 0.0;       ///< reference value (not scaled) at worst_angle
+  std::uint64_t count = 0;            ///< angles measured
   std::uint64_t int32_min_count = 0;  ///< results equal to INT32_MIN (must be 0)
 };
 
@@ -30,7 +30,9 @@ struct SinCosErrors {
 };
 
 /// Radians per LSB of a binary angle whose full turn is 2^bits.
-inline double rad_per_lsb(int bits) { return std::ldexp(2.0 * std::acos(-1.0), -bits); }
+inline double rad_per_lsb(int bits) {
+  return std::ldexp(2.0 * std::acos(-1.0), -bits);
+}
 
 /// |raw * 2^-31 - reference| in LSB of Q1.31.
 inline double error_lsb(std::int32_t raw, double reference) {

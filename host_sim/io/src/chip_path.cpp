@@ -105,7 +105,9 @@ struct Icm {
     return pick_range_and_odr(c, port::icm42688::ranges, out.full_scale, port::icm42688::rates,
                               out.odr, why);
   }
-  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
+  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
+    return Driver(bus, delay);
+  }
 };
 
 struct Lsm {
@@ -120,7 +122,9 @@ struct Lsm {
     return pick_range_and_odr(c, port::lsm6dso::ranges, out.full_scale, port::lsm6dso::rates,
                               out.odr, why);
   }
-  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
+  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
+    return Driver(bus, delay);
+  }
 };
 
 struct Bmi {
@@ -135,7 +139,9 @@ struct Bmi {
     return pick_range_and_odr(c, port::bmi088_gyro::ranges, out.range, port::bmi088_gyro::rates,
                               out.bandwidth, why);
   }
-  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
+  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
+    return Driver(bus, delay);
+  }
 };
 
 template <port::Mpu6xxxVariant V>
@@ -148,14 +154,17 @@ struct Mpu {
   static constexpr port::I2cConventions i2c = port::i2c_plain;
   static bool config(const ChipPathConfig& c, Config& out, std::string& why) {
     port::Mpu6xxxRate r{};
-    if (!pick_range_and_odr(c, port::mpu6xxx::ranges, out.full_scale, port::mpu6xxx::rates, r, why)) {
+    if (!pick_range_and_odr(c, port::mpu6xxx::ranges, out.full_scale, port::mpu6xxx::rates, r,
+                            why)) {
       return false;
     }
     out.dlpf_cfg = r.dlpf_cfg;
     out.smplrt_div = r.smplrt_div;
     return true;
   }
-  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay, V); }
+  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
+    return Driver(bus, delay, V);
+  }
 };
 
 struct L3g {
@@ -169,7 +178,9 @@ struct L3g {
     return pick_range_and_odr(c, port::l3gd20h::ranges, out.full_scale, port::l3gd20h::rates,
                               out.odr, why);
   }
-  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) { return Driver(bus, delay); }
+  static Driver make_driver(port::RegisterBus& bus, port::Delay& delay) {
+    return Driver(bus, delay);
+  }
 };
 
 // One mocked chip as the firmware meets it: the model on its own virtual
@@ -346,8 +357,8 @@ class ChipPathImpl final : public ChipGyroPath {
     auto poll_lane = [&](auto& lane, IntegratorKind kind) {
       if (!lane) return;
       auto& rig = *lane->rig;
-      const Status s =
-          poll_ == PollMode::timed ? lane->pipeline.poll(rig.clock.now_ns()) : lane->pipeline.poll();
+      const Status s = poll_ == PollMode::timed ? lane->pipeline.poll(rig.clock.now_ns())
+                                                : lane->pipeline.poll();
       if (s != Status::ok && (out.status == Status::ok || out.status == Status::data_loss) &&
           (s != Status::data_loss || out.status == Status::ok)) {
         out.status = s;
@@ -387,9 +398,12 @@ class ChipPathImpl final : public ChipGyroPath {
 
   PipelineCounts counters(IntegratorKind lane) const override {
     switch (lane) {
-      case IntegratorKind::fixed: return widened(fixed_);
-      case IntegratorKind::float32: return widened(float_);
-      case IntegratorKind::float64: return widened(double_);
+      case IntegratorKind::fixed:
+        return widened(fixed_);
+      case IntegratorKind::float32:
+        return widened(float_);
+      case IntegratorKind::float64:
+        return widened(double_);
     }
     return {};
   }
@@ -404,7 +418,8 @@ class ChipPathImpl final : public ChipGyroPath {
   }
   std::string description() const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "mocked %s over %s, driver sora::port, %g LSB/(deg/s) at %g Hz%s",
+    std::snprintf(buf, sizeof buf,
+                  "mocked %s over %s, driver sora::port, %g LSB/(deg/s) at %g Hz%s",
                   to_string(rig_->config.chip), to_string(rig_->config.bus),
                   rig_->driver.scale().lsb_per_dps(), odr_hz(), reads_fifo() ? ", FIFO" : "");
     return buf;
@@ -475,17 +490,25 @@ std::string normalised(const std::string& name) {
 
 const char* to_string(ChipKind chip) {
   switch (chip) {
-    case ChipKind::icm42688: return "icm42688";
-    case ChipKind::lsm6dso: return "lsm6dso";
-    case ChipKind::bmi088: return "bmi088";
-    case ChipKind::mpu6500: return "mpu6500";
-    case ChipKind::mpu6050: return "mpu6050";
-    case ChipKind::l3gd20h: return "l3gd20h";
+    case ChipKind::icm42688:
+      return "icm42688";
+    case ChipKind::lsm6dso:
+      return "lsm6dso";
+    case ChipKind::bmi088:
+      return "bmi088";
+    case ChipKind::mpu6500:
+      return "mpu6500";
+    case ChipKind::mpu6050:
+      return "mpu6050";
+    case ChipKind::l3gd20h:
+      return "l3gd20h";
   }
   return "?";
 }
 
-const char* to_string(BusKind bus) { return bus == BusKind::spi ? "SPI" : "I2C"; }
+const char* to_string(BusKind bus) {
+  return bus == BusKind::spi ? "SPI" : "I2C";
+}
 
 bool parse_chip_kind(const std::string& name, ChipKind& out) {
   const std::string n = normalised(name);
@@ -509,20 +532,25 @@ Status make_chip_path(const ChipPathConfig& config, std::unique_ptr<ChipGyroPath
                       std::string& why) {
   out.reset();
   switch (config.chip) {
-    case ChipKind::icm42688: return build<Icm>(config, out, why);
-    case ChipKind::lsm6dso: return build<Lsm>(config, out, why);
-    case ChipKind::bmi088: return build<Bmi>(config, out, why);
+    case ChipKind::icm42688:
+      return build<Icm>(config, out, why);
+    case ChipKind::lsm6dso:
+      return build<Lsm>(config, out, why);
+    case ChipKind::bmi088:
+      return build<Bmi>(config, out, why);
     case ChipKind::mpu6500:
       return build<Mpu<port::Mpu6xxxVariant::mpu6500>>(config, out, why,
                                                        chip::Mpu6xxxPart::mpu6500);
     case ChipKind::mpu6050:
       if (config.bus == BusKind::spi) {
-        why = "the MPU-6050 has no SPI interface (PS-MPU-6000A-00 §1.2: the MPU-6000 does); use I2C";
+        why =
+            "the MPU-6050 has no SPI interface (PS-MPU-6000A-00 §1.2: the MPU-6000 does); use I2C";
         return Status::invalid_argument;
       }
       return build<Mpu<port::Mpu6xxxVariant::mpu6050>>(config, out, why,
                                                        chip::Mpu6xxxPart::mpu6050);
-    case ChipKind::l3gd20h: return build<L3g>(config, out, why);
+    case ChipKind::l3gd20h:
+      return build<L3g>(config, out, why);
   }
   why = "unknown chip";
   return Status::invalid_argument;

@@ -61,7 +61,9 @@ Identity identity_of(const std::string& path) {
 
 }  // namespace
 
-OutputFile::~OutputFile() { abandon(); }
+OutputFile::~OutputFile() {
+  abandon();
+}
 
 Status OutputFile::open(const std::string& path, std::string& why) {
   abandon();

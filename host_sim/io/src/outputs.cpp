@@ -309,8 +309,9 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
   s += "trace: " + r.source + "\n";
   s += "gyro:  " + r.gyro + "\n";
   if (r.firmware_path) {
-    s += std::string("path:  firmware: per lane sora::port::GyroPipeline (driver -> calibration -> "
-                     "integrator), ") +
+    s += std::string(
+             "path:  firmware: per lane sora::port::GyroPipeline (driver -> calibration -> "
+             "integrator), ") +
          (r.poll_mode == PollMode::timed ? "poll(timestamp_ns) on the virtual clock"
                                          : "poll() at the driver's ODR dt") +
          "\n";
@@ -334,7 +335,8 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
       r.nominal_dt_s * 1e3, r.min_dt_s * 1e3, r.max_dt_s * 1e3, r.peak_rate_rad_s * rad_to_deg,
       r.rotation_rad * rad_to_deg, r.clipped_samples);
   if (r.gap_steps != 0 && r.firmware_path) {
-    line("  gaps held: %" PRIu64 " steps over %.6g s (the chip saw no hole: the sample before each "
+    line("  gaps held: %" PRIu64
+         " steps over %.6g s (the chip saw no hole: the sample before each "
          "integrated over one ODR period, the rest held)",
          r.gap_steps, r.gap_time_s);
   } else if (r.gap_steps != 0) {
@@ -363,7 +365,7 @@ std::string format_summary(const ReplayReport& r, const std::vector<std::string>
     s += buf;
     std::snprintf(buf, sizeof buf, "   %10.3e %10.3e %10.3e   %s", l.vs_exact.final_rad(),
                   l.vs_exact.max_rad(), l.vs_exact.rms_rad(),
-                  l.through_pipeline ? "GyroPipeline"
+                  l.through_pipeline  ? "GyroPipeline"
                   : l.rate_steps == 0 ? "raw counts"
                                       : (l.raw_steps == 0 ? "rate, dt" : "mixed"));
     s += buf;

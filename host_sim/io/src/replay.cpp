@@ -67,7 +67,9 @@ bool parse_gap_policy(const std::string& name, GapPolicy& out) {
   return false;
 }
 
-const char* to_string(PollMode mode) { return mode == PollMode::timed ? "timed" : "odr"; }
+const char* to_string(PollMode mode) {
+  return mode == PollMode::timed ? "timed" : "odr";
+}
 
 bool parse_poll_mode(const std::string& name, PollMode& out) {
   for (const PollMode m : {PollMode::timed, PollMode::odr}) {
@@ -255,7 +257,9 @@ namespace {
 // |v| with the host's sqrt (one instruction), not sora's constexpr one (a
 // Newton loop with divisions, there for targets without libm): the replay
 // takes two norms per sample.
-double host_norm(const Vec3d& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+double host_norm(const Vec3d& v) {
+  return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+}
 
 // The exact lane: q <- unit(q (x) exp(phi / 2)), phi = rate * dt, every
 // sample, in double with the host's libm (correctly rounded sqrt, sin and
@@ -401,9 +405,9 @@ class QuantizerFeed {
       why = std::string("gyro path failed: ") + sora::to_string(st);
       return st;
     }
-    pending_rate_ = Vec3d{lsb_ * reading_.counts[0], lsb_ * reading_.counts[1],
-                          lsb_ * reading_.counts[2]} -
-                    config_.bias_rad_s;
+    pending_rate_ =
+        Vec3d{lsb_ * reading_.counts[0], lsb_ * reading_.counts[1], lsb_ * reading_.counts[2]} -
+        config_.bias_rad_s;
     const double rate_norm = host_norm(pending_rate_);
     if (rate_norm > report.peak_rate_rad_s) report.peak_rate_rad_s = rate_norm;
     return Status::ok;
@@ -507,8 +511,7 @@ class PipelineFeed {
   }
 
   // A held gap is integrated too: the chip saw no hole (see replay.hpp).
-  Status step(double /*dt*/, bool /*hold*/, ReplayReport& report, Applied& out,
-              std::string& why) {
+  Status step(double /*dt*/, bool /*hold*/, ReplayReport& report, Applied& out, std::string& why) {
     out.n = 0;
     LanePoll p;
     if (const Status st = path_.poll(p); st != Status::ok) {
@@ -565,7 +568,9 @@ class PipelineFeed {
 
 // Outside the template: GCC 12 stops with an internal compiler error
 // (check_noexcept_r) on `report = ReplayReport{}` inside it.
-void clear(ReplayReport& report) { report = ReplayReport{}; }
+void clear(ReplayReport& report) {
+  report = ReplayReport{};
+}
 
 template <typename Feed>
 Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const ReplayConfig& config,
@@ -576,8 +581,8 @@ Status replay_loop(TraceSource& source, GyroPath& gyro, Feed& feed, const Replay
   report.gyro = gyro.description();
   report.has_truth = source.has_truth_columns();
   report.bias_rad_s = config.bias_rad_s;
-  if (std::string why; check_bias(config.bias_rad_s, feed.rad_s_per_lsb(), config.run[0], why) !=
-                       Status::ok) {
+  if (std::string why;
+      check_bias(config.bias_rad_s, feed.rad_s_per_lsb(), config.run[0], why) != Status::ok) {
     report.error = {"", 0, 0, why};
     return Status::invalid_argument;
   }

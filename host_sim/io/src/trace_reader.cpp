@@ -314,8 +314,9 @@ Status TraceReader::open(const std::string& path, TraceFormat format, DuplicateP
   return start(format, duplicates, repeated);
 }
 
-Status TraceReader::open_buffer(const std::string& text, const std::string& name, TraceFormat format,
-                                DuplicatePolicy duplicates, RepeatedTimePolicy repeated) {
+Status TraceReader::open_buffer(const std::string& text, const std::string& name,
+                                TraceFormat format, DuplicatePolicy duplicates,
+                                RepeatedTimePolicy repeated) {
   if (in_ || failed_) {
     error_ = {name, 0, 0, "a TraceReader opens one trace only"};
     return Status::failed_precondition;
@@ -369,7 +370,8 @@ Status TraceReader::parse_header(const std::string& line) {
     std::string unit;
     if (name.empty()) continue;  // unnamed extra column: ignored like any other
     if (match_base(name, layout.time_bases, unit)) {
-      if (time_col_ >= 0) return fail_header(column, "second time column '" + shown(fields_[i]) + "'");
+      if (time_col_ >= 0)
+        return fail_header(column, "second time column '" + shown(fields_[i]) + "'");
       if (unit == "s") {
         time_unit_ = TimeUnit::s;
       } else if (unit == "ms") {
@@ -382,8 +384,8 @@ Status TraceReader::parse_header(const std::string& line) {
         return fail_header(column, "time column '" + shown(fields_[i]) +
                                        "' has no unit (name it e.g. t_s, t_ms, t_us or t_ns)");
       } else {
-        return fail_header(column, "time column '" + shown(fields_[i]) + "': unknown unit '" + shown(unit) +
-                                       "' (known: s, ms, us, ns)");
+        return fail_header(column, "time column '" + shown(fields_[i]) + "': unknown unit '" +
+                                       shown(unit) + "' (known: s, ms, us, ns)");
       }
       time_col_ = col;
       time_header_ = fields_[i];
@@ -393,7 +395,8 @@ Status TraceReader::parse_header(const std::string& line) {
     for (int a = 0; a < 3 && !matched; ++a) {
       if (!match_base(name, layout.rate_bases[a], unit)) continue;
       matched = true;
-      if (rate_col_[a] >= 0) return fail_header(column, "second rate column '" + shown(fields_[i]) + "'");
+      if (rate_col_[a] >= 0)
+        return fail_header(column, "second rate column '" + shown(fields_[i]) + "'");
       double scale = 0.0;
       if (unit.empty() || unit == "rad_s" || unit == "rad/s" || unit == "rads" ||
           unit == "rad s^-1") {
@@ -401,8 +404,8 @@ Status TraceReader::parse_header(const std::string& line) {
       } else if (unit == "dps" || unit == "deg_s" || unit == "deg/s" || unit == "\xC2\xB0/s") {
         scale = deg_to_rad;
       } else {
-        return fail_header(column, "rate column '" + shown(fields_[i]) + "': unknown unit '" + shown(unit) +
-                                       "' (known: rad/s, deg/s)");
+        return fail_header(column, "rate column '" + shown(fields_[i]) + "': unknown unit '" +
+                                       shown(unit) + "' (known: rad/s, deg/s)");
       }
       rate_col_[a] = col;
       rate_scale_[a] = scale;
@@ -645,8 +648,9 @@ TraceRead TraceReader::parse_row(TraceSample& out) {
     // ns - first_ns_ overflows int64 for stamps far apart (+-9.2e18): the
     // magnitude, in wrapping unsigned arithmetic, is exact for any pair.
     const bool back = ns < first_ns_;
-    const std::uint64_t mag = back ? static_cast<std::uint64_t>(first_ns_) - static_cast<std::uint64_t>(ns)
-                                   : static_cast<std::uint64_t>(ns) - static_cast<std::uint64_t>(first_ns_);
+    const std::uint64_t mag =
+        back ? static_cast<std::uint64_t>(first_ns_) - static_cast<std::uint64_t>(ns)
+             : static_cast<std::uint64_t>(ns) - static_cast<std::uint64_t>(first_ns_);
     t_s = (back ? -1.0 : 1.0) * (static_cast<double>(mag) / 1e9);  // one correctly rounded step
   } else {
     double v = 0.0;

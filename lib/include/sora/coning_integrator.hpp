@@ -110,7 +110,9 @@ class ConingIntegrator {
   static constexpr RawScale make_raw_scale(double rad_per_lsb) {
     return SoraIntegrator<T>::make_raw_scale(rad_per_lsb);
   }
-  static constexpr RawScale make_raw_scale(FixedScale k) { return SoraIntegrator<T>::make_raw_scale(k); }
+  static constexpr RawScale make_raw_scale(FixedScale k) {
+    return SoraIntegrator<T>::make_raw_scale(k);
+  }
   /// As SoraIntegrator::set_raw_scale. A new scale restarts the history
   /// of raw samples (their spacing changed).
   [[nodiscard]] constexpr Status set_raw_scale(T rad_per_lsb) {
@@ -268,7 +270,7 @@ class ConingIntegrator {
 
   SoraIntegrator<T> base_{};
   Vec3<T> samples_[static_cast<std::size_t>(kNew) + 1] = {};  ///< see kNew
-  T scale_ = T(0);                                   ///< spacing of samples_
+  T scale_ = T(0);                                            ///< spacing of samples_
   std::uint8_t count_ = 0;
   Mode mode_ = Mode::none;
   Frame frame_ = Frame::body;

@@ -59,9 +59,7 @@ inline constexpr ConingRule coning_rules[4] = {
     // n = 1: SORA's zero-order hold of the older sample (w_0 held).
     {1, {{1, 1}, detail::r0, detail::r0, detail::r0}, {}},
     // n = 2: linear; trapezoid plus the classic (h^2/12) w_0 x w_1.
-    {2,
-     {{1, 2}, {1, 2}, detail::r0, detail::r0},
-     {{detail::r0, {1, 12}, detail::r0, detail::r0}}},
+    {2, {{1, 2}, {1, 2}, detail::r0, detail::r0}, {{detail::r0, {1, 12}, detail::r0, detail::r0}}},
     // n = 3: quadratic through t = -h, 0, h.
     {3,
      {{-1, 12}, {2, 3}, {5, 12}, detail::r0},
@@ -99,11 +97,11 @@ static_assert(coning_rules[3].c[1][2].num * coning_rules[3].c[0][1].den ==
 template <typename T>
 struct ConingWeights {
   int points = 1;
-  T b[3] = {};     ///< b_i for the d_i, i < n - 1
-  T g[3] = {};     ///< g_i
-  T c01 = T(0);    ///< c_01 (n = 4: d_0 x d_1; n = 3: d_0 x d_1)
-  T c02 = T(0);    ///< c_02 (n = 4 only)
-  T c12 = T(0);    ///< c_12 (n = 4 only)
+  T b[3] = {};   ///< b_i for the d_i, i < n - 1
+  T g[3] = {};   ///< g_i
+  T c01 = T(0);  ///< c_01 (n = 4: d_0 x d_1; n = 3: d_0 x d_1)
+  T c02 = T(0);  ///< c_02 (n = 4 only)
+  T c12 = T(0);  ///< c_12 (n = 4 only)
   constexpr explicit ConingWeights(int n) : points(n) {
     const ConingRule& r = coning_rules[n - 1];
     for (int i = 0; i + 1 < n; ++i) {
@@ -162,10 +160,14 @@ constexpr Vec3<T> coning_rotation_vector_n(const Vec3<T>* v, T scale) {
 template <typename T>
 constexpr Vec3<T> coning_rotation_vector(const Vec3<T>* v, int n, T scale) {
   switch (n) {
-    case 2: return coning_rotation_vector_n<2>(v, scale);
-    case 3: return coning_rotation_vector_n<3>(v, scale);
-    case 4: return coning_rotation_vector_n<4>(v, scale);
-    default: return n > 4 ? coning_rotation_vector_n<4>(v, scale) : coning_rotation_vector_n<1>(v, scale);
+    case 2:
+      return coning_rotation_vector_n<2>(v, scale);
+    case 3:
+      return coning_rotation_vector_n<3>(v, scale);
+    case 4:
+      return coning_rotation_vector_n<4>(v, scale);
+    default:
+      return n > 4 ? coning_rotation_vector_n<4>(v, scale) : coning_rotation_vector_n<1>(v, scale);
   }
 }
 

@@ -32,8 +32,18 @@
 namespace sora {
 
 enum class EulerAxes : std::uint8_t {
-  xyz, xzy, yxz, yzx, zxy, zyx,  // Tait–Bryan
-  xyx, xzx, yxy, yzy, zxz, zyz,  // proper Euler
+  xyz,
+  xzy,
+  yxz,
+  yzx,
+  zxy,
+  zyx,  // Tait–Bryan
+  xyx,
+  xzx,
+  yxy,
+  yzy,
+  zxz,
+  zyz,  // proper Euler
 };
 
 enum class EulerFrame : std::uint8_t {
@@ -64,18 +74,30 @@ struct EulerAxisIndices {
 
 constexpr EulerAxisIndices axis_indices(EulerAxes axes) {
   switch (axes) {
-    case EulerAxes::xyz: return {0, 1, 2};
-    case EulerAxes::xzy: return {0, 2, 1};
-    case EulerAxes::yxz: return {1, 0, 2};
-    case EulerAxes::yzx: return {1, 2, 0};
-    case EulerAxes::zxy: return {2, 0, 1};
-    case EulerAxes::zyx: return {2, 1, 0};
-    case EulerAxes::xyx: return {0, 1, 0};
-    case EulerAxes::xzx: return {0, 2, 0};
-    case EulerAxes::yxy: return {1, 0, 1};
-    case EulerAxes::yzy: return {1, 2, 1};
-    case EulerAxes::zxz: return {2, 0, 2};
-    case EulerAxes::zyz: return {2, 1, 2};
+    case EulerAxes::xyz:
+      return {0, 1, 2};
+    case EulerAxes::xzy:
+      return {0, 2, 1};
+    case EulerAxes::yxz:
+      return {1, 0, 2};
+    case EulerAxes::yzx:
+      return {1, 2, 0};
+    case EulerAxes::zxy:
+      return {2, 0, 1};
+    case EulerAxes::zyx:
+      return {2, 1, 0};
+    case EulerAxes::xyx:
+      return {0, 1, 0};
+    case EulerAxes::xzx:
+      return {0, 2, 0};
+    case EulerAxes::yxy:
+      return {1, 0, 1};
+    case EulerAxes::yzy:
+      return {1, 2, 1};
+    case EulerAxes::zxz:
+      return {2, 0, 2};
+    case EulerAxes::zyz:
+      return {2, 1, 2};
   }
   return {0, 1, 2};
 }
@@ -83,26 +105,37 @@ constexpr EulerAxisIndices axis_indices(EulerAxes axes) {
 /// Lower-case name of a sequence ("zyx"), for messages and tools.
 constexpr const char* to_string(EulerAxes axes) {
   switch (axes) {
-    case EulerAxes::xyz: return "xyz";
-    case EulerAxes::xzy: return "xzy";
-    case EulerAxes::yxz: return "yxz";
-    case EulerAxes::yzx: return "yzx";
-    case EulerAxes::zxy: return "zxy";
-    case EulerAxes::zyx: return "zyx";
-    case EulerAxes::xyx: return "xyx";
-    case EulerAxes::xzx: return "xzx";
-    case EulerAxes::yxy: return "yxy";
-    case EulerAxes::yzy: return "yzy";
-    case EulerAxes::zxz: return "zxz";
-    case EulerAxes::zyz: return "zyz";
+    case EulerAxes::xyz:
+      return "xyz";
+    case EulerAxes::xzy:
+      return "xzy";
+    case EulerAxes::yxz:
+      return "yxz";
+    case EulerAxes::yzx:
+      return "yzx";
+    case EulerAxes::zxy:
+      return "zxy";
+    case EulerAxes::zyx:
+      return "zyx";
+    case EulerAxes::xyx:
+      return "xyx";
+    case EulerAxes::xzx:
+      return "xzx";
+    case EulerAxes::yxy:
+      return "yxy";
+    case EulerAxes::yzy:
+      return "yzy";
+    case EulerAxes::zxz:
+      return "zxz";
+    case EulerAxes::zyz:
+      return "zyz";
   }
   return "?";
 }
 
 inline constexpr EulerAxes all_euler_axes[12] = {
-    EulerAxes::xyz, EulerAxes::xzy, EulerAxes::yxz, EulerAxes::yzx,
-    EulerAxes::zxy, EulerAxes::zyx, EulerAxes::xyx, EulerAxes::xzx,
-    EulerAxes::yxy, EulerAxes::yzy, EulerAxes::zxz, EulerAxes::zyz};
+    EulerAxes::xyz, EulerAxes::xzy, EulerAxes::yxz, EulerAxes::yzx, EulerAxes::zxy, EulerAxes::zyx,
+    EulerAxes::xyx, EulerAxes::xzx, EulerAxes::yxy, EulerAxes::yzy, EulerAxes::zxz, EulerAxes::zyz};
 
 /// Middle-angle distance from gimbal lock (rad) below which a3 is set to 0.
 template <typename T>
@@ -120,9 +153,12 @@ template <typename T>
 constexpr Quat<T> axis_rotation(int axis, T angle_rad) {
   const SinCos<T> sc = sora::sincos(T(0.5) * angle_rad);
   Quat<T> q{sc.cos, T(0), T(0), T(0)};
-  if (axis == 0) q.x = sc.sin;
-  else if (axis == 1) q.y = sc.sin;
-  else q.z = sc.sin;
+  if (axis == 0)
+    q.x = sc.sin;
+  else if (axis == 1)
+    q.y = sc.sin;
+  else
+    q.z = sc.sin;
   return q;
 }
 
@@ -182,9 +218,15 @@ constexpr EulerAngles<T> euler_from_quat(const Quat<T>& q_in, EulerConvention co
   const T qk = detail::quat_component(q, k) * sign;
   T a, b, c, d;
   if (proper) {
-    a = q.w; b = qi; c = qj; d = qk;
+    a = q.w;
+    b = qi;
+    c = qj;
+    d = qk;
   } else {
-    a = q.w - qj; b = qi + qk; c = qj + q.w; d = qk - qi;
+    a = q.w - qj;
+    b = qi + qk;
+    c = qj + q.w;
+    d = qk - qi;
   }
   const T ab = sora::sqrt(a * a + b * b);
   const T cd = sora::sqrt(c * c + d * d);
@@ -217,7 +259,8 @@ constexpr EulerAngles<T> euler_from_quat(const Quat<T>& q_in, EulerConvention co
   // Solve the first one exactly from q and the known middle rotation.
   const Quat<T> q_mid = detail::axis_rotation(ax.second, a2);
   const Quat<T> q_first = body ? q * conjugate(q_mid) : conjugate(q_mid) * q;
-  out.a1 = detail::wrap_pi(T(2) * sora::atan2(detail::quat_component(q_first, ax.first), q_first.w));
+  out.a1 =
+      detail::wrap_pi(T(2) * sora::atan2(detail::quat_component(q_first, ax.first), q_first.w));
   out.a2 = a2;
   out.a3 = T(0);
   return out;

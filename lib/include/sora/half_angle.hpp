@@ -21,8 +21,8 @@ namespace sora {
 
 template <typename T>
 struct HalfAngle {
-  T cos_half;            ///< cos(theta/2)
-  T sin_half_over_theta; ///< sin(theta/2)/theta, -> 1/2 as theta -> 0
+  T cos_half;             ///< cos(theta/2)
+  T sin_half_over_theta;  ///< sin(theta/2)/theta, -> 1/2 as theta -> 0
   /// 1 - cos(theta/2) to full relative precision (not cos_half's rounding
   /// of it): the integrator adds q * (this) instead of multiplying q by a
   /// cos_half that is 1 - a few ulps, whose rounding would not average out.
@@ -52,7 +52,10 @@ constexpr T series_theta_sq_limit() {
     const double mid = 0.5 * (lo + hi);
     double power = 1.0;
     for (int k = 0; k < n_terms; ++k) power *= mid;
-    if (power <= target) lo = mid; else hi = mid;
+    if (power <= target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return static_cast<T>(4.0 * lo);
 }

@@ -60,7 +60,9 @@ namespace sora {
 
 /// True for a raw 16-bit gyro value at a rail (+32767 or -32768): the sensor
 /// clipped, so the true rate was at or beyond full scale.
-constexpr bool is_clipped_sample(std::int16_t raw) { return raw == INT16_MAX || raw == INT16_MIN; }
+constexpr bool is_clipped_sample(std::int16_t raw) {
+  return raw == INT16_MAX || raw == INT16_MIN;
+}
 
 template <typename T>
 class SoraIntegrator {
@@ -194,7 +196,8 @@ class SoraIntegrator {
   /// invalid_argument (scale kept) unless hi >= min_raw_scale and both parts
   /// are finite.
   [[nodiscard]] constexpr Status set_raw_scale(const RawScale& k) {
-    if (!(k.hi >= min_raw_scale) || !is_finite(k.hi) || !is_finite(k.lo)) return Status::invalid_argument;
+    if (!(k.hi >= min_raw_scale) || !is_finite(k.hi) || !is_finite(k.lo))
+      return Status::invalid_argument;
     raw_scale_ = k;
     raw_series_only_ = raw_scale_in_series_range(k);
     return Status::ok;
@@ -234,7 +237,8 @@ class SoraIntegrator {
   // at most eps/4 up to theta = 0.334 rad, ten times 2000 deg/s at 1 kHz),
   // six for double (as half_angle_series: up to 0.47 rad). Larger per-sample
   // angles take apply_general (sqrt + sincos, or half_angle's longer series).
-  static constexpr int kStepSeriesTerms = std::is_same_v<T, float> ? 3 : detail::half_angle_terms<T>;
+  static constexpr int kStepSeriesTerms =
+      std::is_same_v<T, float> ? 3 : detail::half_angle_terms<T>;
 
   // The series limit in T, the per-sample compare's own constant.
   static constexpr T kStepSeriesLimitSq = detail::series_theta_sq_limit<T, kStepSeriesTerms>();
@@ -247,7 +251,8 @@ class SoraIntegrator {
  private:
   // The whole per-sample step for 0 <= theta_sq <= kStepSeriesLimitSq
   // (theta_sq = |phi|^2 as rounded by squared_norm): no check, no call.
-  SORA_DETAIL_ALWAYS_INLINE constexpr void step_series(const Vec3<T>& phi, T theta_sq, Frame frame) {
+  SORA_DETAIL_ALWAYS_INLINE constexpr void step_series(const Vec3<T>& phi, T theta_sq,
+                                                       Frame frame) {
     const HalfAngle<T> h = half_angle_series_n<T, kStepSeriesTerms>(theta_sq);
     step_with(h.one_minus_cos_half, h.sin_half_over_theta, phi, frame);
   }
@@ -306,7 +311,8 @@ class SoraIntegrator {
     return step_checked(rate_rad_s, dt_s, frame);
   }
 
-  SORA_DETAIL_NOINLINE constexpr Status step_checked(const Vec3<T>& rate_rad_s, T dt_s, Frame frame) {
+  SORA_DETAIL_NOINLINE constexpr Status step_checked(const Vec3<T>& rate_rad_s, T dt_s,
+                                                     Frame frame) {
     if (!(dt_s > T(0)) || !is_finite(dt_s) || !is_finite(rate_rad_s)) {
       return Status::invalid_argument;
     }
@@ -334,7 +340,8 @@ class SoraIntegrator {
     return Status::ok;
   }
 
-  SORA_DETAIL_NOINLINE constexpr Status step_raw_checked(const Vec3<std::int16_t>& raw, Frame frame) {
+  SORA_DETAIL_NOINLINE constexpr Status step_raw_checked(const Vec3<std::int16_t>& raw,
+                                                         Frame frame) {
     if (!(raw_scale_.hi > T(0))) return Status::failed_precondition;
     const Vec3<T> phi_rad{raw_phi(raw.x), raw_phi(raw.y), raw_phi(raw.z)};
     // Finite scale times finite counts: a non-finite phi overflowed, as in

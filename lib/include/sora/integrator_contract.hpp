@@ -122,15 +122,19 @@ using construction = std::enable_if_t<std::is_default_constructible_v<I> &&
                                       std::is_constructible_v<I, const Quat<scalar_t<I>>&> &&
                                       !std::is_convertible_v<const Quat<scalar_t<I>>&, I>>;
 template <typename I>
-using reset = same_t<decltype(std::declval<I&>().reset(std::declval<const Quat<scalar_t<I>>&>())), void>;
+using reset =
+    same_t<decltype(std::declval<I&>().reset(std::declval<const Quat<scalar_t<I>>&>())), void>;
 template <typename I>
 using reset_default = same_t<decltype(std::declval<I&>().reset()), void>;
 template <typename I>
-using reset_to = same_t<decltype(std::declval<I&>().reset_to(std::declval<const Quat<double>&>())), void>;
+using reset_to =
+    same_t<decltype(std::declval<I&>().reset_to(std::declval<const Quat<double>&>())), void>;
 template <typename I>
-using orientation = same_t<decltype(std::declval<const I&>().orientation()), const Quat<scalar_t<I>>&>;
+using orientation =
+    same_t<decltype(std::declval<const I&>().orientation()), const Quat<scalar_t<I>>&>;
 template <typename I>
-using orientation_as = same_t<decltype(std::declval<const I&>().template orientation_as<double>()), Quat<double>>;
+using orientation_as =
+    same_t<decltype(std::declval<const I&>().template orientation_as<double>()), Quat<double>>;
 template <typename I>
 using make_raw_scale = same_t<decltype(I::make_raw_scale(1.0)), typename I::RawScale>;
 template <typename I>
@@ -138,14 +142,18 @@ using make_raw_scale_fixed =
     same_t<decltype(I::make_raw_scale(std::declval<FixedScale>())), typename I::RawScale>;
 template <typename I>
 using set_raw_scale =
-    same_t<decltype(std::declval<I&>().set_raw_scale(std::declval<const typename I::RawScale&>())), Status>;
+    same_t<decltype(std::declval<I&>().set_raw_scale(std::declval<const typename I::RawScale&>())),
+           Status>;
 template <typename I>
 using raw_scale = same_t<decltype(std::declval<const I&>().raw_scale()), typename I::RawScale>;
 template <typename I>
-using update_raw = same_t<decltype(std::declval<I&>().update_raw(std::declval<const Vec3<std::int16_t>&>())), Status>;
+using update_raw =
+    same_t<decltype(std::declval<I&>().update_raw(std::declval<const Vec3<std::int16_t>&>())),
+           Status>;
 template <typename I>
-using update_raw_reference =
-    same_t<decltype(std::declval<I&>().update_raw_reference(std::declval<const Vec3<std::int16_t>&>())), Status>;
+using update_raw_reference = same_t<decltype(std::declval<I&>().update_raw_reference(
+                                        std::declval<const Vec3<std::int16_t>&>())),
+                                    Status>;
 template <typename I>
 using update = same_t<decltype(std::declval<I&>().update(std::declval<const Vec3<scalar_t<I>>&>(),
                                                          std::declval<typename I::Dt>())),
@@ -172,10 +180,11 @@ inline constexpr bool is_integrator_v = [] {
            c::detected<I, c::reset>::value && c::detected<I, c::reset_default>::value &&
            c::detected<I, c::reset_to>::value && c::detected<I, c::orientation>::value &&
            c::detected<I, c::orientation_as>::value && c::detected<I, c::make_raw_scale>::value &&
-           c::detected<I, c::make_raw_scale_fixed>::value && c::detected<I, c::set_raw_scale>::value &&
-           c::detected<I, c::raw_scale>::value && c::detected<I, c::update_raw>::value &&
-           c::detected<I, c::update_raw_reference>::value && c::detected<I, c::update>::value &&
-           c::detected<I, c::update_reference>::value && c::detected<I, c::clipped_samples>::value;
+           c::detected<I, c::make_raw_scale_fixed>::value &&
+           c::detected<I, c::set_raw_scale>::value && c::detected<I, c::raw_scale>::value &&
+           c::detected<I, c::update_raw>::value && c::detected<I, c::update_raw_reference>::value &&
+           c::detected<I, c::update>::value && c::detected<I, c::update_reference>::value &&
+           c::detected<I, c::clipped_samples>::value;
   }
 }();
 

@@ -26,10 +26,9 @@ struct Quat {
 /// Hamilton product a (x) b.
 template <typename T>
 constexpr Quat<T> operator*(const Quat<T>& a, const Quat<T>& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 template <typename T>
 constexpr Quat<T> operator*(T s, const Quat<T>& q) {
@@ -97,8 +96,7 @@ constexpr Vec3<T> rotate(const Quat<T>& q, const Vec3<T>& v) {
 /// Element-wise conversion between scalar types (explicit on purpose).
 template <typename To, typename From>
 constexpr Quat<To> quat_cast(const Quat<From>& q) {
-  return {static_cast<To>(q.w), static_cast<To>(q.x), static_cast<To>(q.y),
-          static_cast<To>(q.z)};
+  return {static_cast<To>(q.w), static_cast<To>(q.x), static_cast<To>(q.y), static_cast<To>(q.z)};
 }
 
 }  // namespace sora

@@ -97,8 +97,7 @@ constexpr AxisAngle<T> axis_angle_from_rotation_vector(const Vec3<T>& phi_rad) {
   const T theta_scaled = sora::sqrt(r.n2);
   // 1 / scale is a power of two: exact unless the angle itself overflows.
   const T theta = theta_scaled * (T(1) / r.scale);
-  return {(T(1) / theta_scaled) * r.v,
-          is_finite(theta) ? theta : std::numeric_limits<T>::max()};
+  return {(T(1) / theta_scaled) * r.v, is_finite(theta) ? theta : std::numeric_limits<T>::max()};
 }
 
 /// Rotation vector of an axis-angle, for every finite axis and angle: the
@@ -150,9 +149,11 @@ constexpr Mat3<T> matrix_from_quat(const Quat<T>& q_in) {
   const T xy = s * q.x * q.y, xz = s * q.x * q.z, yz = s * q.y * q.z;
   const T wx = s * q.w * q.x, wy = s * q.w * q.y, wz = s * q.w * q.z;
   Mat3<T> r;
+  // clang-format off
   r.m[0][0] = T(1) - (yy + zz); r.m[0][1] = xy - wz;           r.m[0][2] = xz + wy;
   r.m[1][0] = xy + wz;           r.m[1][1] = T(1) - (xx + zz); r.m[1][2] = yz - wx;
   r.m[2][0] = xz - wy;           r.m[2][1] = yz + wx;           r.m[2][2] = T(1) - (xx + yy);
+  // clang-format on
   return r;
 }
 
@@ -169,11 +170,11 @@ constexpr Quat<T> quat_from_matrix(const Mat3<T>& r) {
   if (trace >= r.m[0][0] && trace >= r.m[1][1] && trace >= r.m[2][2]) {
     q = {T(1) + trace, r.m[2][1] - r.m[1][2], r.m[0][2] - r.m[2][0], r.m[1][0] - r.m[0][1]};
   } else if (r.m[0][0] >= r.m[1][1] && r.m[0][0] >= r.m[2][2]) {
-    q = {r.m[2][1] - r.m[1][2], T(1) + r.m[0][0] - r.m[1][1] - r.m[2][2],
-         r.m[0][1] + r.m[1][0], r.m[0][2] + r.m[2][0]};
+    q = {r.m[2][1] - r.m[1][2], T(1) + r.m[0][0] - r.m[1][1] - r.m[2][2], r.m[0][1] + r.m[1][0],
+         r.m[0][2] + r.m[2][0]};
   } else if (r.m[1][1] >= r.m[2][2]) {
-    q = {r.m[0][2] - r.m[2][0], r.m[0][1] + r.m[1][0],
-         T(1) + r.m[1][1] - r.m[0][0] - r.m[2][2], r.m[1][2] + r.m[2][1]};
+    q = {r.m[0][2] - r.m[2][0], r.m[0][1] + r.m[1][0], T(1) + r.m[1][1] - r.m[0][0] - r.m[2][2],
+         r.m[1][2] + r.m[2][1]};
   } else {
     q = {r.m[1][0] - r.m[0][1], r.m[0][2] + r.m[2][0], r.m[1][2] + r.m[2][1],
          T(1) + r.m[2][2] - r.m[0][0] - r.m[1][1]};
@@ -202,9 +203,11 @@ constexpr Mat3<T> matrix_from_rotation_vector(const Vec3<T>& phi_rad) {
   const T c = T(1) - b * theta_sq;  // cos(theta)
   const T x = phi_rad.x, y = phi_rad.y, z = phi_rad.z;
   Mat3<T> r;
+  // clang-format off
   r.m[0][0] = c + b * x * x;     r.m[0][1] = b * x * y - a * z; r.m[0][2] = b * x * z + a * y;
   r.m[1][0] = b * x * y + a * z; r.m[1][1] = c + b * y * y;     r.m[1][2] = b * y * z - a * x;
   r.m[2][0] = b * x * z - a * y; r.m[2][1] = b * y * z + a * x; r.m[2][2] = c + b * z * z;
+  // clang-format on
   return r;
 }
 

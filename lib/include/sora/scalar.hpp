@@ -27,8 +27,7 @@
 namespace sora {
 
 template <typename T>
-inline constexpr bool is_float_scalar_v =
-    std::is_same_v<T, float> || std::is_same_v<T, double>;
+inline constexpr bool is_float_scalar_v = std::is_same_v<T, float> || std::is_same_v<T, double>;
 
 template <typename T>
 struct Constants {
@@ -74,14 +73,17 @@ constexpr T square(T x) {
 namespace detail {
 
 // IEEE-754 layout facts for the two supported types.
-template <typename T> struct FloatBits;
-template <> struct FloatBits<float> {
+template <typename T>
+struct FloatBits;
+template <>
+struct FloatBits<float> {
   using U = std::uint32_t;
   static constexpr int mantissa_bits = 23;
   static constexpr int bias = 127;
   static constexpr U exp_mask = 0xFFu;
 };
-template <> struct FloatBits<double> {
+template <>
+struct FloatBits<double> {
   using U = std::uint64_t;
   static constexpr int mantissa_bits = 52;
   static constexpr int bias = 1023;
@@ -92,7 +94,9 @@ template <> struct FloatBits<double> {
 template <typename T>
 constexpr T pow2(int e) {
   using B = FloatBits<T>;
-  const auto biased = static_cast<typename B::U>(e + B::bias);  // NOLINT(bugprone-misplaced-widening-cast): |e| within the normal range, so e + bias fits int
+  const auto biased =
+      static_cast<typename B::U>(e + B::bias);  // NOLINT(bugprone-misplaced-widening-cast): |e|
+                                                // within the normal range, so e + bias fits int
   return __builtin_bit_cast(T, static_cast<typename B::U>(biased << B::mantissa_bits));
 }
 
@@ -112,14 +116,17 @@ constexpr T pow2(int e) {
 //   down: the largest component (< 2^1024 / 2^128) scaled has 4 squares
 //         below the largest T, and with n2 > safe_hi the largest component
 //         (>= sqrt(safe_hi)/2) scaled still has a normal square.
-template <typename T> struct NormRange;
-template <> struct NormRange<float> {
+template <typename T>
+struct NormRange;
+template <>
+struct NormRange<float> {
   static constexpr float safe_lo = 0x1p-76f;
   static constexpr float safe_hi = 0x1p76f;
   static constexpr float up = 0x1p100f;
   static constexpr float down = 0x1p-80f;
 };
-template <> struct NormRange<double> {
+template <>
+struct NormRange<double> {
   static constexpr double safe_lo = 0x1p-200;
   static constexpr double safe_hi = 0x1p200;
   static constexpr double up = 0x1p600;
@@ -158,7 +165,7 @@ constexpr T sqrt(T x) {
   using B = detail::FloatBits<T>;
   if (!(x > T(0))) {
     if (detail::exactly_equal(x, T(0))) return x;  // keeps the sign of zero
-    return std::numeric_limits<T>::quiet_NaN();  // x < 0 or NaN
+    return std::numeric_limits<T>::quiet_NaN();    // x < 0 or NaN
   }
   if (!is_finite(x)) return x;  // +inf
   // Lift subnormals into the normal range first (2^(2*32) scales sqrt by 2^32).
@@ -219,14 +226,17 @@ constexpr T cos_poly(T r) {
 // Cody–Waite split of pi/2 into parts whose products with a small integer k
 // are exact (each part has only 12 (float) or 33 (double) significant bits),
 // so x - k*pi/2 loses nothing to cancellation.
-template <typename T> struct HalfPiSplit;
-template <> struct HalfPiSplit<float> {
+template <typename T>
+struct HalfPiSplit;
+template <>
+struct HalfPiSplit<float> {
   static constexpr float p1 = 0x1.92p+0f;
   static constexpr float p2 = 0x1.fb4p-12f;
   static constexpr float p3 = 0x1.4442d0p-24f;
   static constexpr float max_quadrant = 2048.0f;
 };
-template <> struct HalfPiSplit<double> {
+template <>
+struct HalfPiSplit<double> {
   static constexpr double p1 = 0x1.921fb544p+0;
   static constexpr double p2 = 0x1.0b4611a6p-34;
   static constexpr double p3 = 0x1.3198a2e037073p-69;
@@ -276,10 +286,14 @@ constexpr SinCos<T> sincos(T x) {
   // Rotate (s, c) by k quarter turns. k & 3 is well defined for negative k in
   // two's complement (C++20 guarantees it; every supported compiler does it).
   switch (static_cast<std::uint32_t>(k) & 3u) {
-    case 0: return {s, c};
-    case 1: return {c, -s};
-    case 2: return {-s, -c};
-    default: return {-c, s};
+    case 0:
+      return {s, c};
+    case 1:
+      return {c, -s};
+    case 2:
+      return {-s, -c};
+    default:
+      return {-c, s};
   }
 }
 
@@ -334,7 +348,8 @@ constexpr T atan_unit(T t) {
 template <typename T>
 constexpr T atan2(T y, T x) {
   using C = Constants<T>;
-  if (!detail::exactly_equal(y, y) || !detail::exactly_equal(x, x)) return std::numeric_limits<T>::quiet_NaN();
+  if (!detail::exactly_equal(y, y) || !detail::exactly_equal(x, x))
+    return std::numeric_limits<T>::quiet_NaN();
   const bool y_neg = y < T(0) || (detail::exactly_equal(y, T(0)) && T(1) / y < T(0));
   const bool x_neg = x < T(0) || (detail::exactly_equal(x, T(0)) && T(1) / x < T(0));
   const T ay = abs(y);
@@ -345,8 +360,10 @@ constexpr T atan2(T y, T x) {
   } else if (detail::exactly_equal(ax, T(0))) {
     angle = C::half_pi;
   } else if (!is_finite(ay) || !is_finite(ax)) {
-    if (!is_finite(ay) && !is_finite(ax)) angle = C::quarter_pi;
-    else angle = is_finite(ax) ? C::half_pi : T(0);
+    if (!is_finite(ay) && !is_finite(ax))
+      angle = C::quarter_pi;
+    else
+      angle = is_finite(ax) ? C::half_pi : T(0);
   } else if (ay <= ax) {
     angle = detail::atan_unit(ay / ax);
   } else {

@@ -19,10 +19,13 @@ constexpr std::uint32_t kTimeoutMs = 5;
 
 Status from_hal(HAL_StatusTypeDef s) {
   switch (s) {
-    case HAL_OK: return Status::ok;
-    case HAL_TIMEOUT: return Status::deadline_exceeded;
+    case HAL_OK:
+      return Status::ok;
+    case HAL_TIMEOUT:
+      return Status::deadline_exceeded;
     case HAL_BUSY:
-    case HAL_ERROR: return Status::unavailable;  // includes I2C NACK (HAL_I2C_ERROR_AF)
+    case HAL_ERROR:
+      return Status::unavailable;  // includes I2C NACK (HAL_I2C_ERROR_AF)
   }
   return Status::unavailable;
 }

@@ -47,10 +47,9 @@ Q4 closed_form(const double phi[3]) {
 // e = conj(a) * b as 2 atan2(|vec(e)|, |w(e)|), accurate near zero (acos of
 // the dot product would not resolve errors below ~1e-8 rad).
 double angle_between(const Q4& a, const Q4& b) {
-  const Q4 e{a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z,
-             a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
-             a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x,
-             a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
+  const Q4 e{
+      a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z, a.w * b.x - a.x * b.w - a.y * b.z + a.z * b.y,
+      a.w * b.y + a.x * b.z - a.y * b.w - a.z * b.x, a.w * b.z - a.x * b.y + a.y * b.x - a.z * b.w};
   return 2.0 * std::atan2(std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z), std::fabs(e.w));
 }
 
@@ -79,8 +78,7 @@ int main() {
   sora::SoraIntegrator<double> attitude;
   bool all_ok = true;
   for (int i = 0; i < kSamples; ++i) {
-    all_ok &= attitude.update({kRateRadS[0], kRateRadS[1], kRateRadS[2]}, kDtS) ==
-              sora::Status::ok;
+    all_ok &= attitude.update({kRateRadS[0], kRateRadS[1], kRateRadS[2]}, kDtS) == sora::Status::ok;
   }
   const double phi[3] = {kRateRadS[0] * kDtS * kSamples, kRateRadS[1] * kDtS * kSamples,
                          kRateRadS[2] * kDtS * kSamples};
@@ -90,8 +88,8 @@ int main() {
   check(all_ok && err < kDoubleTolRad, "SoraIntegrator<double> matches the closed form");
 
   sora::SoraIntegratorFixed fixed;
-  bool fixed_ok = fixed.set_raw_scale(sora::FixedScale::from_double(kRadPerLsb)) ==
-                  sora::Status::ok;
+  bool fixed_ok =
+      fixed.set_raw_scale(sora::FixedScale::from_double(kRadPerLsb)) == sora::Status::ok;
   for (int i = 0; i < kSamples; ++i) {
     fixed_ok &= fixed.update_raw({kRaw[0], kRaw[1], kRaw[2]}) == sora::Status::ok;
   }

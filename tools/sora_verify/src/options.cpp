@@ -23,7 +23,9 @@ bool parse_double(const std::string& text, double& out) {
   return true;
 }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string quoted(const std::string& s) {
+  return "'" + s + "'";
+}
 
 bool parse_phi(const std::string& text, Vec3d& out, std::string& error) {
   std::vector<std::string> parts;
@@ -47,13 +49,11 @@ bool parse_phi(const std::string& text, Vec3d& out, std::string& error) {
     const std::string& part = parts[static_cast<std::size_t>(k)];
     double value = 0.0;
     if (!parse_double(part, value)) {
-      error = std::string("--phi: component ") + names[k] + " " + quoted(part) +
-              " is not a number";
+      error = std::string("--phi: component ") + names[k] + " " + quoted(part) + " is not a number";
       return false;
     }
     if (!std::isfinite(value)) {
-      error = std::string("--phi: component ") + names[k] + " " + quoted(part) +
-              " is not finite";
+      error = std::string("--phi: component ") + names[k] + " " + quoted(part) + " is not finite";
       return false;
     }
     if (std::fabs(value) > max_cli_phi_rad) {
@@ -169,36 +169,35 @@ ParseResult parse_arguments(const std::vector<std::string>& args) {
 }
 
 std::string usage_text() {
-  return
-      "usage: sora-verify [--phi X,Y,Z] [--n N] [--table | --no-table]\n"
-      "                   [--literal-body-table] [--help]\n"
-      "\n"
-      "Checks the SORA paper's claim (Tomazic & Stancin 2011): three simultaneous\n"
-      "rotations phi_x, phi_y, phi_z equal one rotation by |Phi| about Phi, R_SORA\n"
-      "(eq. (3)-(4)). Prints R_SORA and its approximations by n rounds of small\n"
-      "rotations, R_xyz(n) and R_yzx(n) about reference axes (eq. (19)-(21)) and\n"
-      "R'_xyz(n) about body axes (eq. (22)-(23)), with max_ij |R(n) - R_SORA|_ij.\n"
-      "\n"
-      "  --phi X,Y,Z   rotation vector in rad, |component| <= 1000\n"
-      "                (default 0.75,0.90,0.60, the paper's eq. (24) example)\n"
-      "  --n N         rounds, 1 <= N <= 1000000000; 1e7 is accepted\n"
-      "                (default 10000000); cost O(N): the default takes ~2.5 s\n"
-      "  --table       also print the convergence table: n = 1e1..1e7 for all 6\n"
-      "                orders about reference and body axes, n * error, the fitted\n"
-      "                log-log slope, the BCH-predicted limit of n * error, and the\n"
-      "                smallest n matching R_SORA to 6 decimals (max |diff| <\n"
-      "                0.5e-6; found by bisection on powers M^n of the one-round\n"
-      "                matrix, while the table's errors use the literal n-round\n"
-      "                recursion). Default: on when neither --phi nor --n is given.\n"
-      "  --no-table    do not print the table\n"
-      "  --literal-body-table\n"
-      "                table body rows with the literal axis-column Rodrigues step\n"
-      "                (as R'_xyz(n) above) instead of the equal post-multiplied\n"
-      "                step R <- R R_k; several times slower. Implies --table.\n"
-      "  -h, --help    print this help\n"
-      "\n"
-      "Exit status: 0 success (or --help), 2 bad command line (message on stderr).\n"
-      "See docs/sora_verify.md.\n";
+  return "usage: sora-verify [--phi X,Y,Z] [--n N] [--table | --no-table]\n"
+         "                   [--literal-body-table] [--help]\n"
+         "\n"
+         "Checks the SORA paper's claim (Tomazic & Stancin 2011): three simultaneous\n"
+         "rotations phi_x, phi_y, phi_z equal one rotation by |Phi| about Phi, R_SORA\n"
+         "(eq. (3)-(4)). Prints R_SORA and its approximations by n rounds of small\n"
+         "rotations, R_xyz(n) and R_yzx(n) about reference axes (eq. (19)-(21)) and\n"
+         "R'_xyz(n) about body axes (eq. (22)-(23)), with max_ij |R(n) - R_SORA|_ij.\n"
+         "\n"
+         "  --phi X,Y,Z   rotation vector in rad, |component| <= 1000\n"
+         "                (default 0.75,0.90,0.60, the paper's eq. (24) example)\n"
+         "  --n N         rounds, 1 <= N <= 1000000000; 1e7 is accepted\n"
+         "                (default 10000000); cost O(N): the default takes ~2.5 s\n"
+         "  --table       also print the convergence table: n = 1e1..1e7 for all 6\n"
+         "                orders about reference and body axes, n * error, the fitted\n"
+         "                log-log slope, the BCH-predicted limit of n * error, and the\n"
+         "                smallest n matching R_SORA to 6 decimals (max |diff| <\n"
+         "                0.5e-6; found by bisection on powers M^n of the one-round\n"
+         "                matrix, while the table's errors use the literal n-round\n"
+         "                recursion). Default: on when neither --phi nor --n is given.\n"
+         "  --no-table    do not print the table\n"
+         "  --literal-body-table\n"
+         "                table body rows with the literal axis-column Rodrigues step\n"
+         "                (as R'_xyz(n) above) instead of the equal post-multiplied\n"
+         "                step R <- R R_k; several times slower. Implies --table.\n"
+         "  -h, --help    print this help\n"
+         "\n"
+         "Exit status: 0 success (or --help), 2 bad command line (message on stderr).\n"
+         "See docs/sora_verify.md.\n";
 }
 
 }  // namespace sora::verify

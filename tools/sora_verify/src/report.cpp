@@ -10,7 +10,9 @@ namespace {
 
 // printf into a std::string (every line here is far below the buffer size).
 // The attribute lets -Wformat check each call's arguments against its format.
-[[gnu::format(printf, 1, 2)]] std::string format(const char* fmt, ...) {  // NOLINT(cert-dcl50-cpp): C varargs so -Wformat checks every call; forwards to vsnprintf
+[[gnu::format(printf, 1, 2)]] std::string format(
+    const char* fmt, ...) {  // NOLINT(cert-dcl50-cpp): C varargs so -Wformat checks every call;
+                             // forwards to vsnprintf
   char buffer[512];
   std::va_list args;
   va_start(args, fmt);
@@ -55,9 +57,8 @@ std::string format_matrix(const std::string& title, const Mat3d& m) {
 
 std::string format_example(const ExampleRun& run) {
   const Vec3d& p = run.phi_rad;
-  std::string out = format("Phi = (%.9g, %.9g, %.9g) rad, |Phi| = %.9f rad, n = %llu\n\n",
-                           p.x, p.y, p.z, std::sqrt(dot(p, p)),
-                           static_cast<unsigned long long>(run.n));
+  std::string out = format("Phi = (%.9g, %.9g, %.9g) rad, |Phi| = %.9f rad, n = %llu\n\n", p.x, p.y,
+                           p.z, std::sqrt(dot(p, p)), static_cast<unsigned long long>(run.n));
   out += format_matrix("R_SORA, eq. (3)-(4): rotation by |Phi| about Phi/|Phi|", run.r_sora);
   if (run.is_paper_phi) {
     out += format(
@@ -71,8 +72,8 @@ std::string format_example(const ExampleRun& run) {
                            : "reference axes, eq. (19)-(21)";
     out += "\n";
     out += format_matrix(sequence_name(c.seq) + ", " + kind + ":", c.product);
-    out += format("  max |%s - R_SORA| = %.3e  (%s to 6 decimals)\n",
-                  sequence_name(c.seq).c_str(), c.max_difference,
+    out += format("  max |%s - R_SORA| = %.3e  (%s to 6 decimals)\n", sequence_name(c.seq).c_str(),
+                  c.max_difference,
                   c.max_difference < six_decimal_tolerance ? "matches" : "does NOT match");
   }
   return out;

@@ -39,7 +39,9 @@ std::vector<Sequence> all_sequences() {
   return out;
 }
 
-Mat3d sora_matrix(const Vec3d& phi_rad) { return matrix_from_rotation_vector(phi_rad); }
+Mat3d sora_matrix(const Vec3d& phi_rad) {
+  return matrix_from_rotation_vector(phi_rad);
+}
 
 Mat3d sequence_literal(const Vec3d& phi_rad, Sequence seq, std::uint64_t n, BodyStep body_step) {
   Mat3d r = Mat3d::identity();
@@ -171,8 +173,10 @@ SmallestN smallest_matching_n(const Vec3d& phi_rad, Sequence seq, double toleran
   }
   while (hi - lo > 1) {
     const std::uint64_t mid = lo + (hi - lo) / 2;
-    if (meets(mid)) hi = mid;
-    else lo = mid;
+    if (meets(mid))
+      hi = mid;
+    else
+      lo = mid;
   }
   return {true, hi};
 }
@@ -218,7 +222,8 @@ ConvergenceTable convergence_table(const Vec3d& phi_rad, int max_exponent, BodyS
     ConvergenceRow row;
     row.seq = seq;
     for (const std::uint64_t n_rounds : table.n_values) {
-      row.error.push_back(max_abs_difference(sequence_literal(phi_rad, seq, n_rounds, body_step), target));
+      row.error.push_back(
+          max_abs_difference(sequence_literal(phi_rad, seq, n_rounds, body_step), target));
     }
     // Least squares of y = log10(error) on x = log10(n) over the points with
     // a positive error (a zero error, e.g. Phi = 0, has no logarithm).
@@ -228,7 +233,10 @@ ConvergenceTable convergence_table(const Vec3d& phi_rad, int max_exponent, BodyS
       if (!(row.error[i] > 0.0)) continue;
       const double x = std::log10(static_cast<double>(table.n_values[i]));
       const double y = std::log10(row.error[i]);
-      sx += x; sy += y; sxx += x * x; sxy += x * y;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
       ++count;
     }
     const double denom = count * sxx - sx * sx;

@@ -113,8 +113,7 @@ class IntegratorCandidate {
 
   constexpr void start(const Quat<double>& q0, const SampleFormat& format) {
     integrator_.reset_to(q0);
-    scale_status_ =
-        integrator_.set_raw_scale(Integrator::make_raw_scale(format.rad_per_count()));
+    scale_status_ = integrator_.set_raw_scale(Integrator::make_raw_scale(format.rad_per_count()));
   }
   /// The integrator's own status: ok, data_loss for a clipped sample (still
   /// integrated), or the set_raw_scale() failure of start().

@@ -132,7 +132,8 @@ template <typename Integrator>
 double coning_drift_raw_rad_s(Integrator& integrator, const ConingCase& c, double lsb_rad_s) {
   const double h = 1.0 / c.sample_rate_hz;
   integrator.reset_to(Quat<double>::identity());
-  if (integrator.set_raw_scale(Integrator::make_raw_scale(lsb_rad_s * h)) != Status::ok) return -1.0;
+  if (integrator.set_raw_scale(Integrator::make_raw_scale(lsb_rad_s * h)) != Status::ok)
+    return -1.0;
   return detail::coning_drift_run(
       integrator, c, h,
       [&](const Vec3<double>& w) { return integrator.update_raw(counts_of(w, lsb_rad_s)); },

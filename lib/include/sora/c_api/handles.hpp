@@ -36,7 +36,9 @@ struct sora_float_integrator {
 namespace sora::c_api {
 
 /// The C code of a sora::Status (the values are equal; sora_c.cpp checks it).
-constexpr sora_status to_c(Status s) { return static_cast<sora_status>(s); }
+constexpr sora_status to_c(Status s) {
+  return static_cast<sora_status>(s);
+}
 
 /// True when the storage starts with the bytes of `magic` as the object
 /// representation of a uint32_t. Read as bytes, so it is well defined

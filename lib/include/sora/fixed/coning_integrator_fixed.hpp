@@ -150,15 +150,14 @@ class ConingIntegratorFixed {
   /// ramps up again. A different Q format, or raw samples, start a new
   /// history (different units).
   template <int F>
-  [[nodiscard]] Status update(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
-                                        FixedScale dt_s) {
+  [[nodiscard]] Status update(const Vec3<Q<std::int32_t, F>>& rate_rad_s, FixedScale dt_s) {
     return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
                           Frame::body);
   }
   /// As update(), for a rate expressed in the reference frame.
   template <int F>
   [[nodiscard]] Status update_reference(const Vec3<Q<std::int32_t, F>>& rate_rad_s,
-                                                  FixedScale dt_s) {
+                                        FixedScale dt_s) {
     return update_rate_in({rate_rad_s.x.raw(), rate_rad_s.y.raw(), rate_rad_s.z.raw()}, F, dt_s,
                           Frame::reference);
   }
@@ -238,7 +237,8 @@ class ConingIntegratorFixed {
     } else if (dt.mantissa != dt_.mantissa || dt.shift != dt_.shift) {
       keep_newest_only();
     }
-    SORA_TRY(take_sample(rate[0], rate[1], rate[2], saved_count, [&] { return step_rate(f, dt, frame); }));
+    SORA_TRY(take_sample(rate[0], rate[1], rate[2], saved_count,
+                         [&] { return step_rate(f, dt, frame); }));
     mode_ = Mode::rate;
     frame_ = frame;
     rate_f_ = static_cast<std::int8_t>(f);
@@ -261,9 +261,12 @@ class ConingIntegratorFixed {
   template <typename Step>
   Status with_points(Step step) const {
     switch (count_ + 1 < Order ? count_ + 1 : Order) {
-      case 2: return step(std::integral_constant<int, 2>{});
-      case 3: return step(std::integral_constant<int, Order >= 3 ? 3 : 2>{});
-      default: return step(std::integral_constant<int, Order>{});
+      case 2:
+        return step(std::integral_constant<int, 2>{});
+      case 3:
+        return step(std::integral_constant < int, Order >= 3 ? 3 : 2 > {});
+      default:
+        return step(std::integral_constant<int, Order>{});
     }
   }
 
@@ -320,7 +323,7 @@ class ConingIntegratorFixed {
     // X = X_r 2^xdown, times kx = k 2^30 / 20160 (2^-sx): at 2^-30 counts.
     const int xdown = detail::drop_to_bits(detail::max_abs3(x), 30);
     return finish<30, true>(vn, lin, 0, x, xdown, kx_.mantissa, kx_.shift - xdown, k.mantissa,
-                  k.shift, frame);
+                            k.shift, frame);
   }
 
   // Q rates (|v| <= 2^31). The linear part and G d from the full rates,
@@ -353,9 +356,9 @@ class ConingIntegratorFixed {
       gd[a] = g;
     }
     const std::int64_t vn64[3] = {vn[0], vn[1], vn[2]};
-    const int ldown = detail::drop_to_bits(detail::max_abs3(lin), 30);  // <= 7
-    const int ev = detail::drop_to_bits(detail::max_abs3(vn64), 30);     // <= 2
-    const int eg = detail::drop_to_bits(detail::max_abs3(gd), 30);       // <= 13
+    const int ldown = detail::drop_to_bits(detail::max_abs3(lin), 30);         // <= 7
+    const int ev = detail::drop_to_bits(detail::max_abs3(vn64), 30);           // <= 2
+    const int eg = detail::drop_to_bits(detail::max_abs3(gd), 30);             // <= 13
     const int ed = detail::drop_to_bits(dmax, detail::kConingWindowBits + 1);  // <= 13
     std::int32_t vs[3];
     std::int32_t gs[3];
@@ -366,7 +369,8 @@ class ConingIntegratorFixed {
       vs[a] = detail::shift_right_half_up_64to32_lt32(vn[a], ev);
       gs[a] = detail::shift_right_half_up_64to32_lt32(gd[a], eg);
       SORA_DETAIL_UNROLL
-      for (int i = 0; i + 1 < N; ++i) ds[i][a] = detail::shift_right_half_up_64to32_lt32(dw[i][a], ed);
+      for (int i = 0; i + 1 < N; ++i)
+        ds[i][a] = detail::shift_right_half_up_64to32_lt32(dw[i][a], ed);
     }
     // X at the unit 2^ex: v_new x G d (< 2^61) at 2^(ev + eg), B (< 2^50)
     // at 2^(2 ed); the sum < 2^61.1.
@@ -389,7 +393,8 @@ class ConingIntegratorFixed {
     const auto kxm = static_cast<std::uint32_t>(
         (detail::mul_wide_u(dt.mantissa, inv20160_2p46) + (std::uint64_t{1} << 31)) >> 32);
     const int xshift = dt.shift + f - 13 - xdown - ex;
-    return finish<27, false>(vn, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift, frame);
+    return finish<27, false>(vn, lin, ldown, x, xdown, kxm, xshift, dt.mantissa, f + dt.shift,
+                             frame);
   }
 
   // c = v_new 2^S + L 2^S / 24 +- cross, at 2^-S input units (|c| < 2^60.6:
@@ -402,8 +407,8 @@ class ConingIntegratorFixed {
   // (set_raw_scale), so those steps fold away.
   template <int S, bool kRaw>
   SORA_DETAIL_ALWAYS_INLINE Status finish(const Sample& vn, const std::int64_t (&lin)[3], int ldown,
-                          const std::int64_t (&x)[3], int xdown, std::uint32_t kxm, int xshift,
-                          std::uint32_t m, int p_shift, Frame frame) {
+                                          const std::int64_t (&x)[3], int xdown, std::uint32_t kxm,
+                                          int xshift, std::uint32_t m, int p_shift, Frame frame) {
     // round(2^31 / 3): L_r it <= 2^30 * 2^29.4; L 2^S / 24 = L_r it 2^(ldown + S - 34).
     constexpr std::int32_t inv3_2p31 = 715827883;
     const int lshift = kRaw ? 34 - S : 34 - S - ldown;  // raw: 4 (ldown = 0); rate: 7 - ldown >= 0
@@ -414,9 +419,10 @@ class ConingIntegratorFixed {
       // Only at absurd spacings (see update()): each X_r kx must fit 2^59 once scaled up.
       SORA_DETAIL_UNROLL
       for (int a = 0; a < 3; ++a) {
-        const std::int64_t xk = detail::mul_wide(detail::shift_right_half_up_64to32_lt32(x[a], xdown),
-                                                 static_cast<std::int32_t>(kxm));
-        if (xk != 0 && (xshift < -59 || detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift)))) {
+        const std::int64_t xk = detail::mul_wide(
+            detail::shift_right_half_up_64to32_lt32(x[a], xdown), static_cast<std::int32_t>(kxm));
+        if (xk != 0 &&
+            (xshift < -59 || detail::abs_u64(xk) >= (std::uint64_t{1} << (59 + xshift)))) {
           return Status::out_of_range;
         }
       }
@@ -424,9 +430,11 @@ class ConingIntegratorFixed {
     std::int64_t c[3];
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
-      const std::int32_t lr = kRaw ? static_cast<std::int32_t>(lin[a])
-                                   : detail::shift_right_half_up_64to32_lt32(lin[a], ldown);  // |.| <= 2^30
-      const std::int64_t lpart = detail::shift_right_half_up_64_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
+      const std::int32_t lr =
+          kRaw ? static_cast<std::int32_t>(lin[a])
+               : detail::shift_right_half_up_64to32_lt32(lin[a], ldown);  // |.| <= 2^30
+      const std::int64_t lpart =
+          detail::shift_right_half_up_64_lt32(detail::mul_wide(lr, inv3_2p31), lshift);
       const std::int32_t xr = detail::shift_right_half_up_64to32_lt32(x[a], xdown);  // |.| <= 2^30
       const std::int64_t xk = detail::mul_wide(xr, static_cast<std::int32_t>(kxm));  // < 2^61
       const std::int64_t crs = detail::scale_pow2_half_up_64(xk, xshift);
@@ -446,7 +454,8 @@ class ConingIntegratorFixed {
     SORA_DETAIL_UNROLL
     for (int a = 0; a < 3; ++a) {
       // |c_r| <= 2^31 and m < 2^31: |p| < 2^62, formed as an unsigned product.
-      const std::uint64_t mag = detail::mul_wide_u(detail::shift_right_half_away_u64to32_lt32(detail::abs_u64(c[a]), down), m);
+      const std::uint64_t mag = detail::mul_wide_u(
+          detail::shift_right_half_away_u64to32_lt32(detail::abs_u64(c[a]), down), m);
       p[a] = c[a] < 0 ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
     }
     return base_.apply_scaled_rotation_vector(p, p_shift + S - down, frame);
@@ -454,8 +463,8 @@ class ConingIntegratorFixed {
 
   SoraIntegratorFixed base_{};
   std::int32_t samples_[static_cast<std::size_t>(kNew) + 1][3] = {};  ///< see kNew
-  FixedScale kx_{};                          ///< k 2^30 / 20160 (raw path)
-  FixedScale dt_{};                          ///< spacing of a rate history
+  FixedScale kx_{};                                                   ///< k 2^30 / 20160 (raw path)
+  FixedScale dt_{};                                                   ///< spacing of a rate history
   std::uint8_t count_ = 0;
   Mode mode_ = Mode::none;
   Frame frame_ = Frame::body;

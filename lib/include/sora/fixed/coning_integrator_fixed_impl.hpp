@@ -59,7 +59,8 @@ template <int N>
 constexpr bool coning_int_rule_fits() {
   constexpr ConingIntRule r{N};
   constexpr std::int64_t d = std::int64_t{1} << (kConingWindowBits + 1);
-  constexpr std::int64_t ratio = N == 4 ? coning4_pair_ratio : 0;  // the pair factor d_0 - ratio d_2
+  constexpr std::int64_t ratio =
+      N == 4 ? coning4_pair_ratio : 0;  // the pair factor d_0 - ratio d_2
   return r.g_abs_sum * d < (std::int64_t{1} << 31) && r.c_abs_sum * d < (std::int64_t{1} << 31) &&
          (1 + ratio) * d < (std::int64_t{1} << 31);
 }
@@ -70,8 +71,8 @@ static_assert(coning_int_rule<4>.c12 == coning4_pair_ratio * coning_int_rule<4>.
 
 // a x b for 32-bit a and b, exact: each component is a difference of two
 // products below 2^62 in magnitude.
-SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3], const std::int32_t (&b)[3],
-                              std::int64_t (&out)[3]) {
+SORA_DETAIL_ALWAYS_INLINE void cross_mul_wide(const std::int32_t (&a)[3],
+                                              const std::int32_t (&b)[3], std::int64_t (&out)[3]) {
   out[0] = mul_wide(a[1], b[2]) - mul_wide(a[2], b[1]);
   out[1] = mul_wide(a[2], b[0]) - mul_wide(a[0], b[2]);
   out[2] = mul_wide(a[0], b[1]) - mul_wide(a[1], b[0]);
@@ -105,7 +106,7 @@ SORA_DETAIL_ALWAYS_INLINE void coning_pair_terms(const std::int32_t (*d)[3], std
     std::int32_t w[3];
     SORA_DETAIL_UNROLL
     for (int k = 0; k < 3; ++k) {
-      u[k] = d[0][k] - ratio * d[2][k];        // < 158 * 2^20
+      u[k] = d[0][k] - ratio * d[2][k];          // < 158 * 2^20
       w[k] = r.c01 * d[1][k] + r.c02 * d[2][k];  // < 107 * 2^20
     }
     cross_mul_wide(u, w, b);

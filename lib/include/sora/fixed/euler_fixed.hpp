@@ -72,8 +72,10 @@ constexpr std::int64_t component(const QuatI64& q, int axis) {
 /// is bounded by |a| |b|; callers keep |a| |b| <= 2^62.5.
 constexpr QuatI64 hamilton_round(const QuatI64& a, const QuatI64& b, int shift) {
   auto r = [shift](std::int64_t v) { return shift_right_half_away<std::int64_t>(v, shift); };
-  return {r(a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z), r(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y),
-          r(a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x), r(a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w)};
+  return {r(a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z),
+          r(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y),
+          r(a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x),
+          r(a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w)};
 }
 
 /// Rotation by half angle `half` (binary angle of angle/2) about axis 0/1/2,
@@ -81,9 +83,12 @@ constexpr QuatI64 hamilton_round(const QuatI64& a, const QuatI64& b, int shift) 
 constexpr QuatI64 axis_rotation_q31(int axis, std::uint32_t half) {
   const SinCosQ31 sc = sincos_bam32(half);
   QuatI64 q{sc.cos.raw(), 0, 0, 0};
-  if (axis == 0) q.x = sc.sin.raw();
-  else if (axis == 1) q.y = sc.sin.raw();
-  else q.z = sc.sin.raw();
+  if (axis == 0)
+    q.x = sc.sin.raw();
+  else if (axis == 1)
+    q.y = sc.sin.raw();
+  else
+    q.z = sc.sin.raw();
   return q;
 }
 
@@ -94,11 +99,15 @@ constexpr QuatI64 axis_rotation_q31(int axis, std::uint32_t half) {
 constexpr QuatI64 axis_rotation_bam(int axis, std::int32_t a) {
   const std::int32_t h = shift_right_floor<std::int32_t>(a, 1);
   const bool odd = std::int64_t{a} - 2 * std::int64_t{h} != 0;
-  const SinCos64 sc = sincos_bam32_fine(static_cast<std::uint32_t>(h), odd ? 1 << 15 : 0);  // int32 -> uint32: mod 2^32
+  const SinCos64 sc = sincos_bam32_fine(static_cast<std::uint32_t>(h),
+                                        odd ? 1 << 15 : 0);  // int32 -> uint32: mod 2^32
   QuatI64 q{sc.cos, 0, 0, 0};
-  if (axis == 0) q.x = sc.sin;
-  else if (axis == 1) q.y = sc.sin;
-  else q.z = sc.sin;
+  if (axis == 0)
+    q.x = sc.sin;
+  else if (axis == 1)
+    q.y = sc.sin;
+  else
+    q.z = sc.sin;
   return q;
 }
 
@@ -115,10 +124,12 @@ constexpr Quat<Q2_30> quat_from_euler_bam(const EulerBam& e, EulerConvention con
   const detail::QuatI64 q3 = detail::axis_rotation_bam(ax.third, e.a3);
   // Unit Q1.31 factors (|.| <= 1 + 2^-30): products of two are 2^-62 units,
   // rounded to Q1.31 (shift 31), then to Q2.30 (shift 32).
-  const detail::QuatI64 r = conv.frame == EulerFrame::body
-                                ? detail::hamilton_round(detail::hamilton_round(q1, q2, 31), q3, 32)
-                                : detail::hamilton_round(detail::hamilton_round(q3, q2, 31), q1, 32);
-  return {detail::q2_30_raw(r.w), detail::q2_30_raw(r.x), detail::q2_30_raw(r.y), detail::q2_30_raw(r.z)};
+  const detail::QuatI64 r =
+      conv.frame == EulerFrame::body
+          ? detail::hamilton_round(detail::hamilton_round(q1, q2, 31), q3, 32)
+          : detail::hamilton_round(detail::hamilton_round(q3, q2, 31), q1, 32);
+  return {detail::q2_30_raw(r.w), detail::q2_30_raw(r.x), detail::q2_30_raw(r.y),
+          detail::q2_30_raw(r.z)};
 }
 
 /// Euler angles (binary) of q in the given convention, as euler_from_quat:
@@ -153,14 +164,17 @@ constexpr EulerBam euler_bam_from_quat(const Quat<Q2_30>& q_in, EulerConvention 
   // Middle angle 2 atan2(|(c, d)|, |(a, b)|): the squared norms (<= 2^63, not
   // both 0 since q != 0) are scaled by 4^n into [2^62, 2^64) so the norms
   // keep 32 bits.
-  std::uint64_t ab2 = detail::abs_u64(a) * detail::abs_u64(a) + detail::abs_u64(b) * detail::abs_u64(b);
-  std::uint64_t cd2 = detail::abs_u64(c) * detail::abs_u64(c) + detail::abs_u64(d) * detail::abs_u64(d);
+  std::uint64_t ab2 =
+      detail::abs_u64(a) * detail::abs_u64(a) + detail::abs_u64(b) * detail::abs_u64(b);
+  std::uint64_t cd2 =
+      detail::abs_u64(c) * detail::abs_u64(c) + detail::abs_u64(d) * detail::abs_u64(d);
   while ((ab2 > cd2 ? ab2 : cd2) < (std::uint64_t{1} << 62)) {
     ab2 *= 4;
     cd2 *= 4;
   }
-  const std::uint32_t half_middle = detail::atan2_bam32_wide(static_cast<std::int64_t>(isqrt64_rounded(cd2)),
-                                                             static_cast<std::int64_t>(isqrt64_rounded(ab2)));
+  const std::uint32_t half_middle =
+      detail::atan2_bam32_wide(static_cast<std::int64_t>(isqrt64_rounded(cd2)),
+                               static_cast<std::int64_t>(isqrt64_rounded(ab2)));
   const std::uint32_t middle = 2 * half_middle;  // [0, 2^31] = [0, pi]
   // a2 and its half (exact: a2 / 2 = half_middle or half_middle - 2^29).
   const std::uint32_t a2 = proper ? middle : middle - (std::uint32_t{1} << 30);
@@ -173,7 +187,8 @@ constexpr EulerBam euler_bam_from_quat(const Quat<Q2_30>& q_in, EulerConvention 
     const std::uint32_t first = half_sum - half_diff;  // mod 2^32: the float's wrap_pi
     std::uint32_t third = half_sum + half_diff;
     if (!proper && !cyclic) third = 0u - third;
-    const std::int32_t f = detail::bam_signed(first), m = detail::bam_signed(a2), t = detail::bam_signed(third);
+    const std::int32_t f = detail::bam_signed(first), m = detail::bam_signed(a2),
+                       t = detail::bam_signed(third);
     return body ? EulerBam{t, m, f} : EulerBam{f, m, t};
   }
   // Gimbal lock: a3 = 0, so q is the product of the first two rotations only;
@@ -181,9 +196,10 @@ constexpr EulerBam euler_bam_from_quat(const Quat<Q2_30>& q_in, EulerConvention 
   // component, q_mid Q1.31: |q| |q_mid| <= 2^62, back to q's units by 2^31).
   detail::QuatI64 q_mid = detail::axis_rotation_q31(ax.second, a2_half);
   const detail::QuatI64 mid_conj{q_mid.w, -q_mid.x, -q_mid.y, -q_mid.z};
-  const detail::QuatI64 q_first = body ? detail::hamilton_round(q, mid_conj, 31)
-                                       : detail::hamilton_round(mid_conj, q, 31);
-  const std::uint32_t a1 = 2 * detail::atan2_bam32_wide(detail::component(q_first, ax.first), q_first.w);
+  const detail::QuatI64 q_first =
+      body ? detail::hamilton_round(q, mid_conj, 31) : detail::hamilton_round(mid_conj, q, 31);
+  const std::uint32_t a1 =
+      2 * detail::atan2_bam32_wide(detail::component(q_first, ax.first), q_first.w);
   return {detail::bam_signed(a1), detail::bam_signed(a2), 0};
 }
 

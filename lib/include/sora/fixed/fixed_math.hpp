@@ -57,7 +57,9 @@ constexpr IsqrtRem<U> isqrt_rem(U n) {
 }  // namespace detail
 
 /// floor(sqrt(n)), in [0, 65535]. Exact for every n.
-constexpr std::uint32_t isqrt32(std::uint32_t n) { return detail::isqrt_rem(n).root; }
+constexpr std::uint32_t isqrt32(std::uint32_t n) {
+  return detail::isqrt_rem(n).root;
+}
 
 /// floor(sqrt(n)), in [0, 2^32 - 1]. Exact for every n.
 constexpr std::uint32_t isqrt64(std::uint64_t n) {
@@ -136,10 +138,22 @@ inline constexpr CordicAtanTable kCordicAtan{};
 /// instruction on Cortex-M0, and constexpr without compiler builtins.
 constexpr int msb_index(std::uint32_t v) {
   int n = 0;
-  if (v >= (std::uint32_t{1} << 16)) { v >>= 16; n += 16; }
-  if (v >= (std::uint32_t{1} << 8)) { v >>= 8; n += 8; }
-  if (v >= (std::uint32_t{1} << 4)) { v >>= 4; n += 4; }
-  if (v >= (std::uint32_t{1} << 2)) { v >>= 2; n += 2; }
+  if (v >= (std::uint32_t{1} << 16)) {
+    v >>= 16;
+    n += 16;
+  }
+  if (v >= (std::uint32_t{1} << 8)) {
+    v >>= 8;
+    n += 8;
+  }
+  if (v >= (std::uint32_t{1} << 4)) {
+    v >>= 4;
+    n += 4;
+  }
+  if (v >= (std::uint32_t{1} << 2)) {
+    v >>= 2;
+    n += 2;
+  }
   if (v >= (std::uint32_t{1} << 1)) n += 1;
   return n;
 }
@@ -192,15 +206,17 @@ constexpr std::uint32_t atan_first_octant(std::uint32_t big, std::uint32_t small
 /// Cost: 32 CORDIC steps of 64-bit shift-and-add; no multiply, no division.
 constexpr std::uint32_t atan2_bam32(std::int32_t y, std::int32_t x) {
   // |x|, |y| as uint32 (|INT32_MIN| = 2^31 fits; unsigned negation is modular).
-  const std::uint32_t ax = x < 0 ? 0u - static_cast<std::uint32_t>(x) : static_cast<std::uint32_t>(x);
-  const std::uint32_t ay = y < 0 ? 0u - static_cast<std::uint32_t>(y) : static_cast<std::uint32_t>(y);
+  const std::uint32_t ax =
+      x < 0 ? 0u - static_cast<std::uint32_t>(x) : static_cast<std::uint32_t>(x);
+  const std::uint32_t ay =
+      y < 0 ? 0u - static_cast<std::uint32_t>(y) : static_cast<std::uint32_t>(y);
   if ((ax | ay) == 0) return 0;
   // Reduce to the first octant, then undo the reflections (all mod 2^32).
   const bool swapped = ay > ax;
   std::uint32_t a = swapped ? detail::atan_first_octant(ay, ax) : detail::atan_first_octant(ax, ay);
   if (swapped) a = (std::uint32_t{1} << 30) - a;  // reflect about 45 degrees
-  if (x < 0) a = (std::uint32_t{1} << 31) - a;     // about 90 degrees
-  if (y < 0) a = 0u - a;                            // about 0 degrees
+  if (x < 0) a = (std::uint32_t{1} << 31) - a;    // about 90 degrees
+  if (y < 0) a = 0u - a;                          // about 0 degrees
   return a;
 }
 

@@ -57,15 +57,31 @@ constexpr std::int32_t add_saturate(std::int32_t a, std::int32_t b) {
 /// core has it (SORA_DETAIL_HAS_FAST_CLZ); a binary search on Cortex-M0,
 /// where libgcc's __clzsi2 costs ~80 instructions. Both are constexpr.
 #if SORA_DETAIL_HAS_FAST_CLZ
-constexpr int bit_length(std::uint64_t v) { return 64 - __builtin_clzll(v); }
-constexpr int bit_length32(std::uint32_t v) { return 32 - __builtin_clz(v); }
+constexpr int bit_length(std::uint64_t v) {
+  return 64 - __builtin_clzll(v);
+}
+constexpr int bit_length32(std::uint32_t v) {
+  return 32 - __builtin_clz(v);
+}
 #else
 constexpr int bit_length32(std::uint32_t v) {
   int n = 1;
-  if (v >> 16) { v >>= 16; n += 16; }
-  if (v >> 8) { v >>= 8; n += 8; }
-  if (v >> 4) { v >>= 4; n += 4; }
-  if (v >> 2) { v >>= 2; n += 2; }
+  if (v >> 16) {
+    v >>= 16;
+    n += 16;
+  }
+  if (v >> 8) {
+    v >>= 8;
+    n += 8;
+  }
+  if (v >> 4) {
+    v >>= 4;
+    n += 4;
+  }
+  if (v >> 2) {
+    v >>= 2;
+    n += 2;
+  }
   if (v >> 1) n += 1;
   return n;
 }

@@ -204,13 +204,12 @@ class SoraIntegratorFixed {
   // (-Os: __OPTIMIZE_SIZE__) it is apply() itself on the exact 47-bit
   // products: a second normalisation costs ~270 bytes of flash on Cortex-M0
   // (against the fixed path's 4 KiB budget at -Os) and saves ~130
-  // instructions per sample there at -O2. Both give the same mantissas, so the same step, bit for bit (the
-  // rate path is apply() on the same products, and tests/fixed_integrator_
-  // test.cpp RatePathEqualsRawPathForTheSameRotation checks the two agree).
-  // Otherwise, the same mantissas without the
-  // 64-bit search: the counts are first scaled so the largest has 16 bits,
-  // p'_i = raw_i 2^up k_m with max |p'| in [2^45, 2^47), whose canonical
-  // mantissas are round(p' / 2^down), down = 15 or 16 (+1 on a carry).
+  // instructions per sample there at -O2. Both give the same mantissas, so the same step, bit for
+  // bit (the rate path is apply() on the same products, and tests/fixed_integrator_ test.cpp
+  // RatePathEqualsRawPathForTheSameRotation checks the two agree). Otherwise, the same mantissas
+  // without the 64-bit search: the counts are first scaled so the largest has 16 bits, p'_i = raw_i
+  // 2^up k_m with max |p'| in [2^45, 2^47), whose canonical mantissas are round(p' / 2^down), down
+  // = 15 or 16 (+1 on a carry).
   constexpr Status apply_raw(const Vec3<std::int16_t>& raw, Frame frame) {
 #if defined(__OPTIMIZE_SIZE__)
     const auto k = static_cast<std::int32_t>(k_mantissa_);
@@ -222,19 +221,21 @@ class SoraIntegratorFixed {
     std::uint32_t r = detail::abs_u32(rx);
     if (detail::abs_u32(ry) > r) r = detail::abs_u32(ry);
     if (detail::abs_u32(rz) > r) r = detail::abs_u32(rz);
-    if (r == 0) return Status::ok;  // no rotation: nothing to do
+    if (r == 0) return Status::ok;                // no rotation: nothing to do
     const int up = 16 - detail::bit_length32(r);  // r <= 2^15
     const std::uint64_t largest = detail::mul_wide_u(r << up, k_mantissa_);
     int down = (largest >> 46) != 0 ? 16 : 15;
     // The largest rounds up to 2^31 iff largest + 2^(down-1) >= 2^(31+down),
     // a test on the high word: then one bit fewer.
-    const auto rounded_hi = static_cast<std::uint32_t>((largest + (std::uint32_t{1} << (down - 1))) >> 32);
+    const auto rounded_hi =
+        static_cast<std::uint32_t>((largest + (std::uint32_t{1} << (down - 1))) >> 32);
     if ((rounded_hi >> (down - 1)) != 0) ++down;
     const auto km = static_cast<std::int32_t>(k_mantissa_);
     const std::int32_t scale = std::int32_t{1} << up;  // raw 2^up < 2^16
-    const std::int32_t m[3] = {detail::shift_right_half_up_64to32(detail::mul_wide(rx * scale, km), down),
-                               detail::shift_right_half_up_64to32(detail::mul_wide(ry * scale, km), down),
-                               detail::shift_right_half_up_64to32(detail::mul_wide(rz * scale, km), down)};
+    const std::int32_t m[3] = {
+        detail::shift_right_half_up_64to32(detail::mul_wide(rx * scale, km), down),
+        detail::shift_right_half_up_64to32(detail::mul_wide(ry * scale, km), down),
+        detail::shift_right_half_up_64to32(detail::mul_wide(rz * scale, km), down)};
     return apply_mantissas(m, k_shift_ + up - down, frame);
 #endif
   }
@@ -349,9 +350,12 @@ class SoraIntegratorFixed {
 #endif
     using detail::mul_wide;
     using detail::shift_right_half_up_64;
-    const auto v0 = static_cast<std::int32_t>(m[0] - shift_right_half_up_64(mul_wide(m[0], ui), 36));
-    const auto v1 = static_cast<std::int32_t>(m[1] - shift_right_half_up_64(mul_wide(m[1], ui), 36));
-    const auto v2 = static_cast<std::int32_t>(m[2] - shift_right_half_up_64(mul_wide(m[2], ui), 36));
+    const auto v0 =
+        static_cast<std::int32_t>(m[0] - shift_right_half_up_64(mul_wide(m[0], ui), 36));
+    const auto v1 =
+        static_cast<std::int32_t>(m[1] - shift_right_half_up_64(mul_wide(m[1], ui), 36));
+    const auto v2 =
+        static_cast<std::int32_t>(m[2] - shift_right_half_up_64(mul_wide(m[2], ui), 36));
     // q <- q + q (x) (-a, v), at 2^-(e+1): shift e + 1 - 8 to 2^-38.
     add_increment(d0, v0, v1, v2, e - 7, frame);
   }
@@ -372,25 +376,32 @@ class SoraIntegratorFixed {
     const std::int32_t c0 = body ? v0 : -v0, c1 = body ? v1 : -v1, c2 = body ? v2 : -v2;
     // One component at a time (the old words are held in w..z): one 64-bit
     // sum live at once keeps the frame small.
-    add_to_state(q_.w, residual_[0], mul_wide(w, d0) + mul_wide(x, -v0) + mul_wide(y, -v1) + mul_wide(z, -v2), shift);
-    add_to_state(q_.x, residual_[1], mul_wide(x, d0) + mul_wide(w, v0) + mul_wide(y, c2) + mul_wide(z, -c1), shift);
-    add_to_state(q_.y, residual_[2], mul_wide(y, d0) + mul_wide(w, v1) + mul_wide(z, c0) + mul_wide(x, -c2), shift);
-    add_to_state(q_.z, residual_[3], mul_wide(z, d0) + mul_wide(w, v2) + mul_wide(x, c1) + mul_wide(y, -c0), shift);
+    add_to_state(q_.w, residual_[0],
+                 mul_wide(w, d0) + mul_wide(x, -v0) + mul_wide(y, -v1) + mul_wide(z, -v2), shift);
+    add_to_state(q_.x, residual_[1],
+                 mul_wide(x, d0) + mul_wide(w, v0) + mul_wide(y, c2) + mul_wide(z, -c1), shift);
+    add_to_state(q_.y, residual_[2],
+                 mul_wide(y, d0) + mul_wide(w, v1) + mul_wide(z, c0) + mul_wide(x, -c2), shift);
+    add_to_state(q_.z, residual_[3],
+                 mul_wide(z, d0) + mul_wide(w, v2) + mul_wide(x, c1) + mul_wide(y, -c0), shift);
   }
 
   // Large steps, theta > 1/4: isqrt, the sine table and one division per
   // axis. Kept out of line so the per-sample path stays small.
-  SORA_DETAIL_NOINLINE constexpr Status general_step(const std::int32_t (&m)[3], int e, std::uint64_t s_sum, Frame frame) {
+  SORA_DETAIL_NOINLINE constexpr Status general_step(const std::int32_t (&m)[3], int e,
+                                                     std::uint64_t s_sum, Frame frame) {
     // theta = theta_m 2^-e, theta_m in [2^30, 2^31.8).
     const std::uint64_t theta_m = isqrt64_rounded(s_sum);
     // theta <= max_step  <=>  theta_m 2^(40 - e) <= max_step 2^40 (e >= 18).
-    constexpr auto max_theta_2p40 = static_cast<std::uint64_t>(max_step_angle_rad * 1099511627776.0);
+    constexpr auto max_theta_2p40 =
+        static_cast<std::uint64_t>(max_step_angle_rad * 1099511627776.0);
     if (e < 40 && (theta_m << (40 - e)) > max_theta_2p40) return Status::out_of_range;
     // Binary angle of theta/2 (full turn 2^32): theta/(4 pi) 2^32 =
     // theta_m (2^32/pi) 2^-(e + 2); the product is below 2^31.8 * 2^30.4.
     constexpr std::uint32_t inv_pi_q32 = 1367130551u;  // round(2^32 / pi)
     const auto half_angle_bam = static_cast<std::uint32_t>(
-        detail::shift_right_half_away_u64(detail::mul_wide_u(static_cast<std::uint32_t>(theta_m), inv_pi_q32), e + 2) &
+        detail::shift_right_half_away_u64(
+            detail::mul_wide_u(static_cast<std::uint32_t>(theta_m), inv_pi_q32), e + 2) &
         0xFFFFFFFFu);
     const SinCosQ31 sc = sincos_bam32(half_angle_bam);
     // The increment q (x) (cos - 1, v) in Q2.30 (|(cos - 1, v)| <= 2,
@@ -407,8 +418,8 @@ class SoraIntegratorFixed {
       const std::uint32_t q2 = detail::div_floor_u64_u32(detail::abs_u64(num) + tm, tm) >> 1;
       return num < 0 ? -static_cast<std::int32_t>(q2) : static_cast<std::int32_t>(q2);
     };
-    const std::int32_t d0 = static_cast<std::int32_t>(
-        detail::shift_right_half_away<std::int64_t>(std::int64_t{sc.cos.raw()} - (std::int64_t{1} << 31), 1));
+    const std::int32_t d0 = static_cast<std::int32_t>(detail::shift_right_half_away<std::int64_t>(
+        std::int64_t{sc.cos.raw()} - (std::int64_t{1} << 31), 1));
     add_increment(d0, v(m[0]), v(m[1]), v(m[2]), 22, frame);
     return Status::ok;
   }
@@ -422,7 +433,8 @@ class SoraIntegratorFixed {
   // the word changes by floor(U / 2^9) (|.| < 2^30) and the residual is
   // bits 1..8 of U minus 128. |b| < 2^62, shift >= 1. The word saturates
   // rather than wrap (it never comes near 2 while |q| ~ 1).
-  static constexpr void add_to_state(Q2_30& word, std::int8_t& residual, std::int64_t b, int shift) {
+  static constexpr void add_to_state(Q2_30& word, std::int8_t& residual, std::int64_t b,
+                                     int shift) {
     std::int32_t dw = 0;
     std::uint32_t u_low = 0;  // the low word of U
     if (shift >= 33) {
@@ -431,12 +443,14 @@ class SoraIntegratorFixed {
       // A shift past 31 gives floor(hi / 2^31) = -1 or 0 for |hi| < 2^30, as
       // any larger one would: clamping it keeps one shift and no branch.
       const auto hi = static_cast<std::int32_t>(detail::shift_right_floor<std::int64_t>(b, 32));
-      const std::int32_t t = detail::shift_right_floor<std::int32_t>(hi, shift - 33 < 31 ? shift - 33 : 31);
+      const std::int32_t t =
+          detail::shift_right_floor<std::int32_t>(hi, shift - 33 < 31 ? shift - 33 : 31);
       const std::int32_t u = t + 2 * residual + 257;
       dw = detail::shift_right_floor<std::int32_t>(u, 9);
       u_low = static_cast<std::uint32_t>(u);
     } else {
-      const std::int64_t u = detail::shift_right_floor<std::int64_t>(b, shift - 1) + 2 * residual + 257;
+      const std::int64_t u =
+          detail::shift_right_floor<std::int64_t>(b, shift - 1) + 2 * residual + 257;
       dw = static_cast<std::int32_t>(detail::shift_right_floor<std::int64_t>(u, 9));
       u_low = static_cast<std::uint32_t>(u);
     }
@@ -452,14 +466,15 @@ class SoraIntegratorFixed {
     const std::int32_t w = q_.w.raw(), x = q_.x.raw(), y = q_.y.raw(), z = q_.z.raw();
     // |q|^2 - 1 at 2^-60, and 2 q.r at 2^-68 for the residual r (to first
     // order: |r|^2 < 2^-74 is dropped).
-    const std::int64_t sq = mul_wide(w, w) + mul_wide(x, x) + mul_wide(y, y) + mul_wide(z, z) -
-                            (std::int64_t{1} << 60);
+    const std::int64_t sq =
+        mul_wide(w, w) + mul_wide(x, x) + mul_wide(y, y) + mul_wide(z, z) - (std::int64_t{1} << 60);
     const std::int64_t qr = mul_wide(w, residual_[0]) + mul_wide(x, residual_[1]) +
                             mul_wide(y, residual_[2]) + mul_wide(z, residual_[3]);
     // eps = |q|^2 - 1 at 2^-40; clamp sq first so sq 2^8 cannot overflow.
     constexpr std::int64_t limit = std::int64_t{1} << 50;
     const std::int64_t sq_c = sq > limit ? limit : (sq < -limit ? -limit : sq);
-    const std::int64_t eps = detail::shift_right_half_away<std::int64_t>(sq_c * kResidualOne + 2 * qr, 28);
+    const std::int64_t eps =
+        detail::shift_right_half_away<std::int64_t>(sq_c * kResidualOne + 2 * qr, 28);
     if (eps > (std::int64_t{1} << 28) || eps < -(std::int64_t{1} << 28)) {
       normalise_exactly();  // |q|^2 off by > 2^-12: never after a valid step
       return;
@@ -476,7 +491,8 @@ class SoraIntegratorFixed {
     // 4 * 2^62 (any component at 2^30 or beyond), so the sum fits int64.
     std::int32_t c[4] = {q_.w.raw(), q_.x.raw(), q_.y.raw(), q_.z.raw()};
     bool large = false;
-    for (std::int32_t v : c) large = large || v >= (std::int32_t{1} << 30) || v <= -(std::int32_t{1} << 30);
+    for (std::int32_t v : c)
+      large = large || v >= (std::int32_t{1} << 30) || v <= -(std::int32_t{1} << 30);
     if (large) {
       for (std::int32_t& v : c) v = detail::shift_right_floor<std::int32_t>(v, 1);
     }

@@ -39,7 +39,8 @@ SORA_DETAIL_MUL_HALVES_ATTR constexpr std::int64_t mul_wide_halves(std::int32_t 
   // (|t| < 2^31) added as t 2^16 with the carry out of the low word.
   std::uint32_t lo = al * bl;
   std::int32_t hi = ah * bh;  // |ah bh| <= 2^30
-  const std::int32_t cross[2] = {ah * static_cast<std::int32_t>(bl), static_cast<std::int32_t>(al) * bh};
+  const std::int32_t cross[2] = {ah * static_cast<std::int32_t>(bl),
+                                 static_cast<std::int32_t>(al) * bh};
   for (const std::int32_t t : cross) {
     const std::uint32_t add = static_cast<std::uint32_t>(t) << 16;
     const std::uint32_t sum = lo + add;
@@ -50,7 +51,8 @@ SORA_DETAIL_MUL_HALVES_ATTR constexpr std::int64_t mul_wide_halves(std::int32_t 
   return static_cast<std::int64_t>((std::uint64_t{static_cast<std::uint32_t>(hi)} << 32) | lo);
 }
 
-SORA_DETAIL_MUL_HALVES_ATTR constexpr std::uint64_t mul_wide_halves_u(std::uint32_t a, std::uint32_t b) {
+SORA_DETAIL_MUL_HALVES_ATTR constexpr std::uint64_t mul_wide_halves_u(std::uint32_t a,
+                                                                      std::uint32_t b) {
   const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
   // As above, unsigned: the cross terms are below 2^32.
   std::uint32_t lo = al * bl;

@@ -118,8 +118,12 @@ class Q {
 
   /// r * 2^-FracBits. Exact for double (every raw value fits the 53-bit
   /// mantissa); for float, rounded to nearest when |r| > 2^24.
-  explicit constexpr operator double() const { return static_cast<double>(raw_) * inv_scale<double>(); }
-  explicit constexpr operator float() const { return static_cast<float>(raw_) * inv_scale<float>(); }
+  explicit constexpr operator double() const {
+    return static_cast<double>(raw_) * inv_scale<double>();
+  }
+  explicit constexpr operator float() const {
+    return static_cast<float>(raw_) * inv_scale<float>();
+  }
 
   /// The nearest integer, ties away from zero (Q16_16 2.5 -> 3, -2.5 -> -3).
   /// Always fits: |result| <= 2^(int_bits-1).
@@ -135,14 +139,17 @@ class Q {
     return from_raw(detail::saturate<Storage>(wide_type(a.raw_) - wide_type(b.raw_)));
   }
   /// Saturating negation: -min() is max() (one LSB off, never a wrap).
-  friend constexpr Q operator-(Q a) { return from_raw(detail::saturate<Storage>(-wide_type(a.raw_))); }
+  friend constexpr Q operator-(Q a) {
+    return from_raw(detail::saturate<Storage>(-wide_type(a.raw_)));
+  }
 
   /// Product in the same format: the exact wide product, rounded to nearest
   /// (ties away from zero) to FracBits, then saturated. The only input pair
   /// that saturates in Q1_31 / Q1_15 is min() * min() (= +1) -> max().
   friend constexpr Q operator*(Q a, Q b) {
     const wide_type p = static_cast<wide_type>(wide_type(a.raw_) * wide_type(b.raw_));
-    return from_raw(detail::saturate<Storage>(detail::shift_right_half_away<wide_type>(p, FracBits)));
+    return from_raw(
+        detail::saturate<Storage>(detail::shift_right_half_away<wide_type>(p, FracBits)));
   }
 
   constexpr Q& operator+=(Q b) { return *this = *this + b; }
@@ -245,8 +252,8 @@ constexpr R q_cast(Q<S, F> x) {
   using W = detail::QProductWide<S, typename R::storage_type>;
   constexpr int shift = F - R::frac_bits;
   if constexpr (shift >= 0) {
-    return R::from_raw(
-        detail::saturate<typename R::storage_type>(detail::shift_right_half_away<W>(W(x.raw()), shift)));
+    return R::from_raw(detail::saturate<typename R::storage_type>(
+        detail::shift_right_half_away<W>(W(x.raw()), shift)));
   } else {
     // |raw| <= 2^31 and -shift <= 31: the product fits int64 (and int32 for
     // 16-bit to 16-bit, where |raw| <= 2^15 and -shift <= 15).

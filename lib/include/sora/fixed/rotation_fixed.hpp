@@ -63,7 +63,9 @@ constexpr int msb_index64(std::uint64_t v) {
 }
 
 /// round(n / d) for n >= 0, d > 0 (no overflow: n + d/2 < 2^64 at every call).
-constexpr std::uint64_t div_round_u64(std::uint64_t n, std::uint64_t d) { return (n + d / 2) / d; }
+constexpr std::uint64_t div_round_u64(std::uint64_t n, std::uint64_t d) {
+  return (n + d / 2) / d;
+}
 
 /// round(n / d) for d > 0, |n| < 2^63 - d: the sign of n applied to the
 /// rounded quotient of the magnitudes, so ties go away from zero.
@@ -86,7 +88,8 @@ struct Scaled {
 /// largest component is in [1/2, 1] = [2^29, 2^30] raw, always pass
 /// unchanged. Inputs |v_i| < 2^40; max_mag >= 2^30.
 template <std::size_t N>
-constexpr Scaled<N> prescale(const std::int64_t (&v)[N], std::uint64_t max_mag = std::uint64_t{1} << 30) {
+constexpr Scaled<N> prescale(const std::int64_t (&v)[N],
+                             std::uint64_t max_mag = std::uint64_t{1} << 30) {
   Scaled<N> out;
   std::uint64_t m = 0;
   for (std::int64_t x : v) m = abs_u64(x) > m ? abs_u64(x) : m;
@@ -142,7 +145,8 @@ constexpr std::uint64_t lengthen(Scaled<N>& s) {
 /// roundings of 1/2 move the direction by <= 0.71 / 2^30 rad).
 constexpr std::uint32_t atan2_bam32_wide(std::int64_t y, std::int64_t x) {
   const std::uint64_t m = abs_u64(y) > abs_u64(x) ? abs_u64(y) : abs_u64(x);
-  if (m <= 0x7FFFFFFFu) return atan2_bam32(static_cast<std::int32_t>(y), static_cast<std::int32_t>(x));
+  if (m <= 0x7FFFFFFFu)
+    return atan2_bam32(static_cast<std::int32_t>(y), static_cast<std::int32_t>(x));
   // m < 2^(msb + 1); after a shift by msb - 30 both are <= 2^31 - 1 rounded,
   // i.e. <= 2^31: one more bit when rounding reached 2^31.
   int r = msb_index64(m) - 30;
@@ -159,20 +163,26 @@ constexpr std::int32_t bam_signed(std::uint32_t u) {
 }
 
 /// A Q2.30 raw value from an int64 that is known to be near [-2^30, 2^30].
-constexpr Q2_30 q2_30_raw(std::int64_t v) { return Q2_30::from_raw(saturate<std::int32_t>(v)); }
+constexpr Q2_30 q2_30_raw(std::int64_t v) {
+  return Q2_30::from_raw(saturate<std::int32_t>(v));
+}
 
 // Constants, rounded to nearest from double at compile time.
 /// pi * 2^29 (< 2^31) to nearest, for small corrections (eps * v in trig).
-inline constexpr std::int64_t kPiQ29 = static_cast<std::int64_t>(Constants<double>::pi * 0x1p29 + 0.5);
+inline constexpr std::int64_t kPiQ29 =
+    static_cast<std::int64_t>(Constants<double>::pi * 0x1p29 + 0.5);
 /// pi * 2^29 = 1686629713.06 as an integer part and 32 fraction bits (good
 /// to ~1e-15 relative, as kTwo33OverPi below; the integer alone is 1.5e-10
 /// off, 0.25 LSB of Q4.28 at pi).
-inline constexpr std::uint64_t kPiQ29Int = static_cast<std::uint64_t>(Constants<double>::pi * 0x1p29);
+inline constexpr std::uint64_t kPiQ29Int =
+    static_cast<std::uint64_t>(Constants<double>::pi * 0x1p29);
 inline constexpr std::uint64_t kPiQ29Frac = static_cast<std::uint64_t>(
     (Constants<double>::pi * 0x1p29 - static_cast<double>(kPiQ29Int)) * 0x1p32 + 0.5);
 /// x * pi * 2^29 for x <= 2^32, truncated (< 2^62.7; loses < 2 units).
 /// A binary angle a is a * 2pi/2^32 rad = a * pi * 2^29 / 2^60 rad.
-constexpr std::uint64_t times_pi_q29(std::uint64_t x) { return x * kPiQ29Int + ((x * kPiQ29Frac) >> 32); }
+constexpr std::uint64_t times_pi_q29(std::uint64_t x) {
+  return x * kPiQ29Int + ((x * kPiQ29Frac) >> 32);
+}
 /// 2^33 / pi = 2734261102.68 as an integer part and 64 fraction bits, in two
 /// words: the binary expansion of 2/pi (0xA2F9836E.4E441529FC2757D1...,
 /// the digits Payne-Hanek argument reductions tabulate), here written out
@@ -184,7 +194,8 @@ inline constexpr std::uint64_t kTwo33OverPiFrac2 = 0xFC2757D1u;  ///< fraction b
 // The double quotient's fraction (a multiple of 2^-21, rounded) is within
 // 2^-22 of the written-out one, i.e. 2^10 units of frac1.
 static_assert(kTwo33OverPiInt == static_cast<std::uint64_t>(0x1p33 / Constants<double>::pi) &&
-                  abs((0x1p33 / Constants<double>::pi - static_cast<double>(kTwo33OverPiInt)) * 0x1p32 -
+                  abs((0x1p33 / Constants<double>::pi - static_cast<double>(kTwo33OverPiInt)) *
+                          0x1p32 -
                       static_cast<double>(kTwo33OverPiFrac1)) <= 0x1p10,
               "the written-out 2^33/pi agrees with the double quotient's 21 fraction bits");
 
@@ -224,14 +235,17 @@ constexpr SinCos64 sincos_bam32_fine(std::uint32_t a, std::int32_t frac) {
   const std::uint32_t to_axis = in_quadrant < (1u << 29) ? in_quadrant : (1u << 30) - in_quadrant;
   if (to_axis <= kSinCosUnclampLsb) {
     constexpr std::int64_t one = std::int64_t{1} << 31;
-    auto unclamp = [](std::int64_t v) { return v == 0x7FFFFFFF ? one : (v == -0x7FFFFFFF ? -one : v); };
+    auto unclamp = [](std::int64_t v) {
+      return v == 0x7FFFFFFF ? one : (v == -0x7FFFFFFF ? -one : v);
+    };
     s = unclamp(s);
     c = unclamp(c);
   }
   // v delta in Q1.31 = v frac pi / 2^47 = ((v frac) / 2^16) (pi 2^29) / 2^60;
   // |v frac| <= 2^47, so the first factor is <= 2^31 and the product < 2^62.
   auto turn = [frac](std::int64_t v) {
-    return shift_right_half_away<std::int64_t>(shift_right_half_away<std::int64_t>(v * frac, 16) * kPiQ29, 60);
+    return shift_right_half_away<std::int64_t>(
+        shift_right_half_away<std::int64_t>(v * frac, 16) * kPiQ29, 60);
   };
   auto clamp = [](std::int64_t v) {
     constexpr std::int64_t one = std::int64_t{1} << 31;
@@ -243,7 +257,8 @@ constexpr SinCos64 sincos_bam32_fine(std::uint32_t a, std::int32_t frac) {
 }  // namespace detail
 
 /// pi in Q4.28 (raw 0x3243F6A9).
-inline constexpr Q4_28 kPiQ4_28 = Q4_28::from_raw(static_cast<std::int32_t>(Constants<double>::pi * 0x1p28 + 0.5));
+inline constexpr Q4_28 kPiQ4_28 =
+    Q4_28::from_raw(static_cast<std::int32_t>(Constants<double>::pi * 0x1p28 + 0.5));
 
 /// A binary angle (full turn 2^32, read as signed: [-pi, pi)) in Q4.28 rad,
 /// in (-pi, pi]: INT32_MIN gives +pi, as the float core's ranges do.
@@ -251,7 +266,8 @@ inline constexpr Q4_28 kPiQ4_28 = Q4_28::from_raw(static_cast<std::int32_t>(Cons
 constexpr Q4_28 rad_q4_28_from_bam(std::int32_t angle) {
   if (angle == std::numeric_limits<std::int32_t>::min()) return kPiQ4_28;
   // a * 2pi/2^32 rad = |a| * pi 2^29 / 2^32 in 2^-28 units.
-  const auto m = static_cast<std::int32_t>((detail::times_pi_q29(detail::abs_u64(angle)) + (1u << 31)) >> 32);
+  const auto m =
+      static_cast<std::int32_t>((detail::times_pi_q29(detail::abs_u64(angle)) + (1u << 31)) >> 32);
   return Q4_28::from_raw(angle < 0 ? -m : m);
 }
 
@@ -266,7 +282,8 @@ constexpr Q4_28 rad_q4_28_from_bam(std::int32_t angle) {
 constexpr std::int32_t bam_from_rad_q4_28(Q4_28 x) {
   // |raw| <= 2^31: the magnitude's product is < 2^62.4; the sign and the wrap
   // mod 2^32 are applied in unsigned arithmetic.
-  const std::uint64_t m = (detail::times_two33_over_pi(detail::abs_u64(x.raw())) + (std::uint64_t{1} << 29)) >> 30;
+  const std::uint64_t m =
+      (detail::times_two33_over_pi(detail::abs_u64(x.raw())) + (std::uint64_t{1} << 29)) >> 30;
   const auto u = static_cast<std::uint32_t>(m);  // mod 2^32
   return detail::bam_signed(x.raw() < 0 ? 0u - u : u);
 }
@@ -294,14 +311,16 @@ constexpr Vec3<Q4_28> rotation_vector_from_quat(const Quat<Q2_30>& q) {
   // doublings: w * 2^shift <= 2^61).
   const std::uint64_t n = isqrt64_rounded(detail::lengthen(v));  // [2^31, 2^32]
   const std::int64_t w_scaled = w * (std::int64_t{1} << v.shift);
-  const std::uint32_t half = detail::atan2_bam32_wide(static_cast<std::int64_t>(n), w_scaled);  // [0, 2^30]
+  const std::uint32_t half =
+      detail::atan2_bam32_wide(static_cast<std::int64_t>(n), w_scaled);  // [0, 2^30]
   // theta = 2 half 2pi/2^32 rad = half pi 2^29 / 2^59 rad; in 2^-30 rad units
   // half * pi 2^29 / 2^29, < 2^31.7.
   const std::uint64_t theta = (detail::times_pi_q29(half) + (std::uint64_t{1} << 28)) >> 29;
   // phi_i = theta v_i / |v|, 2^-30 -> 2^-28: / (4 n). theta * |v_i| < 2^31.7 * 2^32.
   Vec3<Q4_28> phi;
   for (int i = 0; i < 3; ++i) {
-    const auto m = static_cast<std::int64_t>(detail::div_round_u64(theta * detail::abs_u64(v.c[i]), 4 * n));
+    const auto m =
+        static_cast<std::int64_t>(detail::div_round_u64(theta * detail::abs_u64(v.c[i]), 4 * n));
     phi[i] = Q4_28::from_raw(static_cast<std::int32_t>(v.c[i] < 0 ? -m : m));  // <= pi 2^28
   }
   return phi;
@@ -331,13 +350,15 @@ constexpr Quat<Q2_30> quat_from_rotation_vector(const Vec3<Q4_28>& phi_rad) {
   const std::uint64_t frac16 = detail::div_round_u64(root.rem << 16, 2 * r);  // rem <= 2r < 2^33
   // Half-angle binary angle = (theta/2) 2^31/pi = (r + frac) 2^33/pi / 2^(31 + shift),
   // shift in [0, 31]: < 2^63.4, the fraction adds < 2^32.
-  const std::uint64_t scaled = detail::times_two33_over_pi(r) + ((frac16 * detail::kTwo33OverPiInt) >> 16);
+  const std::uint64_t scaled =
+      detail::times_two33_over_pi(r) + ((frac16 * detail::kTwo33OverPiInt) >> 16);
   // Integer part mod 2^32, and the fraction in 2^-16 LSB for sincos_bam32_fine
   // (down >= 31, so the shift by down - 16 is >= 15).
   const int down = 31 + p.shift;
   const auto half = static_cast<std::uint32_t>(scaled >> down);
   const std::uint64_t below = scaled - ((scaled >> down) << down);
-  const auto frac = static_cast<std::int32_t>((below + (std::uint64_t{1} << (down - 17))) >> (down - 16));
+  const auto frac =
+      static_cast<std::int32_t>((below + (std::uint64_t{1} << (down - 17))) >> (down - 16));
   const detail::SinCos64 sc = detail::sincos_bam32_fine(half, frac);
   // q_i = sin * c_i / |c|, Q1.31 -> Q2.30: / (2|c|), |c| to nearest (a
   // relative error below 2^-32, < 0.25 LSB). |sin * c_i| <= 2^31 (2^32 - 1) < 2^63.
@@ -416,15 +437,18 @@ constexpr Mat3<Q2_30> matrix_from_quat(const Quat<Q2_30>& q) {
   const std::int64_t wwzz = w * w + z * z, xxyy = x * x + y * y;
   const std::uint64_t n2 = static_cast<std::uint64_t>(wwxx) + static_cast<std::uint64_t>(yyzz);
   auto e = [n2](std::int64_t num, int bits) {
-    const auto m = static_cast<std::int64_t>(detail::div_shifted_round(detail::abs_u64(num), n2, bits));
+    const auto m =
+        static_cast<std::int64_t>(detail::div_shifted_round(detail::abs_u64(num), n2, bits));
     return detail::q2_30_raw(num < 0 ? -m : m);
   };
   auto diag = [&e](std::int64_t plus, std::int64_t minus) { return e(plus - minus, 30); };
   auto off = [&e](std::int64_t v) { return e(v, 31); };
   Mat3<Q2_30> r;
+  // clang-format off
   r.m[0][0] = diag(wwxx, yyzz);   r.m[0][1] = off(x * y - w * z); r.m[0][2] = off(x * z + w * y);
   r.m[1][0] = off(x * y + w * z); r.m[1][1] = diag(wwyy, xxzz);   r.m[1][2] = off(y * z - w * x);
   r.m[2][0] = off(x * z - w * y); r.m[2][1] = off(y * z + w * x); r.m[2][2] = diag(wwzz, xxyy);
+  // clang-format on
   return r;
 }
 
@@ -440,22 +464,33 @@ constexpr Quat<Q2_30> quat_from_matrix(const Mat3<Q2_30>& r) {
   const std::int64_t trace = m(0, 0) + m(1, 1) + m(2, 2);
   std::int64_t q[4] = {};  // each |q_i| <= 4 * 2^31 < 2^40
   if (trace >= m(0, 0) && trace >= m(1, 1) && trace >= m(2, 2)) {
-    q[0] = one + trace; q[1] = m(2, 1) - m(1, 2); q[2] = m(0, 2) - m(2, 0); q[3] = m(1, 0) - m(0, 1);
+    q[0] = one + trace;
+    q[1] = m(2, 1) - m(1, 2);
+    q[2] = m(0, 2) - m(2, 0);
+    q[3] = m(1, 0) - m(0, 1);
   } else if (m(0, 0) >= m(1, 1) && m(0, 0) >= m(2, 2)) {
-    q[0] = m(2, 1) - m(1, 2); q[1] = one + m(0, 0) - m(1, 1) - m(2, 2);
-    q[2] = m(0, 1) + m(1, 0); q[3] = m(0, 2) + m(2, 0);
+    q[0] = m(2, 1) - m(1, 2);
+    q[1] = one + m(0, 0) - m(1, 1) - m(2, 2);
+    q[2] = m(0, 1) + m(1, 0);
+    q[3] = m(0, 2) + m(2, 0);
   } else if (m(1, 1) >= m(2, 2)) {
-    q[0] = m(0, 2) - m(2, 0); q[1] = m(0, 1) + m(1, 0);
-    q[2] = one + m(1, 1) - m(0, 0) - m(2, 2); q[3] = m(1, 2) + m(2, 1);
+    q[0] = m(0, 2) - m(2, 0);
+    q[1] = m(0, 1) + m(1, 0);
+    q[2] = one + m(1, 1) - m(0, 0) - m(2, 2);
+    q[3] = m(1, 2) + m(2, 1);
   } else {
-    q[0] = m(1, 0) - m(0, 1); q[1] = m(0, 2) + m(2, 0);
-    q[2] = m(1, 2) + m(2, 1); q[3] = one + m(2, 2) - m(0, 0) - m(1, 1);
+    q[0] = m(1, 0) - m(0, 1);
+    q[1] = m(0, 2) + m(2, 0);
+    q[2] = m(1, 2) + m(2, 1);
+    q[3] = one + m(2, 2) - m(0, 0) - m(1, 1);
   }
   if (q[0] < 0) {
     for (std::int64_t& v : q) v = -v;
   }
   const detail::UnitQ31 u = detail::unit_q31(q);
-  auto c = [](std::int64_t v) { return detail::q2_30_raw(detail::shift_right_half_away<std::int64_t>(v, 1)); };
+  auto c = [](std::int64_t v) {
+    return detail::q2_30_raw(detail::shift_right_half_away<std::int64_t>(v, 1));
+  };
   return {c(u.w), c(u.x), c(u.y), c(u.z)};
 }
 

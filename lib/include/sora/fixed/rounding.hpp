@@ -125,7 +125,8 @@ constexpr std::int64_t shift_right_half_up_64_lt32(std::int64_t v, int s) {
   const auto lo = static_cast<std::uint32_t>(u), hi = static_cast<std::uint32_t>(u >> 32);
   const std::uint32_t rlo = (lo >> s) | ((hi << 1) << (31 - s));
   const std::int32_t rhi = shift_right_floor(static_cast<std::int32_t>(hi), s);
-  return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(rhi)) << 32) | rlo);
+  return static_cast<std::int64_t>(
+      (static_cast<std::uint64_t>(static_cast<std::uint32_t>(rhi)) << 32) | rlo);
 }
 
 /// floor(v / 2^s + 1/2) for any s >= 0 (0 once s >= 63), |v| < 2^62. For
@@ -137,7 +138,8 @@ constexpr std::int64_t shift_right_half_up_64_any(std::int64_t v, int s) {
   if (s >= 63) return 0;
   const auto u = static_cast<std::uint64_t>(v);
   const auto hi = static_cast<std::int32_t>(static_cast<std::uint32_t>(u >> 32));
-  const std::int64_t t = s == 32 ? shift_right_floor(v, 31) : std::int64_t{shift_right_floor(hi, s - 33)};
+  const std::int64_t t =
+      s == 32 ? shift_right_floor(v, 31) : std::int64_t{shift_right_floor(hi, s - 33)};
   return shift_right_floor<std::int64_t>(t + 1, 1);
 }
 

@@ -126,18 +126,21 @@ constexpr SinCosQ31 sincos_bam32(std::uint32_t angle) {
   const bool delta_negative = x < x_i;
   const std::uint32_t m = delta_negative ? x_i - x : x - x_i;  // |delta| in angle LSB, <= 2^22
 
-  const std::uint32_t s = table[i];                                  // sin theta_i, Q1.31
-  const std::uint32_t c = table[detail::kQuarterSineSegments - i];   // cos theta_i, Q1.31
+  const std::uint32_t s = table[i];                                 // sin theta_i, Q1.31
+  const std::uint32_t c = table[detail::kQuarterSineSegments - i];  // cos theta_i, Q1.31
 
   // Every factor below is held in 32 bits and widened only in the product,
   // so each 64-bit product is a 32x32->64 multiply (detail::mul_wide_u: UMULL
   // where it exists, four MULS on Cortex-M0 instead of libgcc's __aeabi_lmul).
   // |delta| in rad, units 2^-38: d = m * 2pi/2^32 * 2^38 = m * K / 2^22 with
   // K = round(pi * 2^29) (d < 1.69e9 < 2^31; K's rounding moves d by < 2^-38).
-  constexpr std::uint32_t kRadScale = static_cast<std::uint32_t>(Constants<double>::pi * 0x1p29 + 0.5);
-  const auto d = static_cast<std::uint32_t>((detail::mul_wide_u(m, kRadScale) + (std::uint64_t{1} << 21)) >> 22);
+  constexpr std::uint32_t kRadScale =
+      static_cast<std::uint32_t>(Constants<double>::pi * 0x1p29 + 0.5);
+  const auto d = static_cast<std::uint32_t>(
+      (detail::mul_wide_u(m, kRadScale) + (std::uint64_t{1} << 21)) >> 22);
   // h2 = delta^2 / 2 in units 2^-46 (d^2 * 2^-76 / 2 = (d^2 >> 31) * 2^-46), < 1.32e9.
-  const auto h2 = static_cast<std::uint32_t>((detail::mul_wide_u(d, d) + (std::uint64_t{1} << 30)) >> 31);
+  const auto h2 =
+      static_cast<std::uint32_t>((detail::mul_wide_u(d, d) + (std::uint64_t{1} << 30)) >> 31);
   // g = delta^2 / 6 = h2 / 3 in units 2^-48: (h2 >> 14) * (2^16 / 3), < 1.77e9.
   // A 17x15-bit product, fits 32 bits; its truncation error is < 2^-33 rad^2.
   const std::uint32_t g = (h2 >> 14) * 21845u;
@@ -155,10 +158,12 @@ constexpr SinCosQ31 sincos_bam32(std::uint32_t angle) {
   // subtrahends never exceed the minuends (h < 2^-15, and the sd term is only
   // subtracted from the larger of S and C by at most sin|delta| of it), so
   // the unsigned arithmetic never wraps.
-  const std::uint64_t s_cos = (std::uint64_t{s} << 31) - (detail::mul_wide_u(s, h) >> 15);  // S (1 - h)
-  const std::uint64_t c_cos = (std::uint64_t{c} << 31) - (detail::mul_wide_u(c, h) >> 15);  // C (1 - h)
-  const std::uint64_t c_sin = detail::mul_wide_u(c, sd) >> 7;  // C sin|delta|
-  const std::uint64_t s_sin = detail::mul_wide_u(s, sd) >> 7;  // S sin|delta|
+  const std::uint64_t s_cos =
+      (std::uint64_t{s} << 31) - (detail::mul_wide_u(s, h) >> 15);  // S (1 - h)
+  const std::uint64_t c_cos =
+      (std::uint64_t{c} << 31) - (detail::mul_wide_u(c, h) >> 15);  // C (1 - h)
+  const std::uint64_t c_sin = detail::mul_wide_u(c, sd) >> 7;       // C sin|delta|
+  const std::uint64_t s_sin = detail::mul_wide_u(s, sd) >> 7;       // S sin|delta|
   const std::uint64_t sin_acc = delta_negative ? s_cos - c_sin : s_cos + c_sin;
   const std::uint64_t cos_acc = delta_negative ? c_cos + s_sin : c_cos - s_sin;
 
@@ -169,10 +174,14 @@ constexpr SinCosQ31 sincos_bam32(std::uint32_t angle) {
 
   // Rotate by whole quadrants; s0, c0 are in [0, INT32_MAX], so negation is safe.
   switch (quadrant) {
-    case 0: return {Q1_31::from_raw(s0), Q1_31::from_raw(c0)};
-    case 1: return {Q1_31::from_raw(c0), Q1_31::from_raw(-s0)};
-    case 2: return {Q1_31::from_raw(-s0), Q1_31::from_raw(-c0)};
-    default: return {Q1_31::from_raw(-c0), Q1_31::from_raw(s0)};
+    case 0:
+      return {Q1_31::from_raw(s0), Q1_31::from_raw(c0)};
+    case 1:
+      return {Q1_31::from_raw(c0), Q1_31::from_raw(-s0)};
+    case 2:
+      return {Q1_31::from_raw(-s0), Q1_31::from_raw(-c0)};
+    default:
+      return {Q1_31::from_raw(-c0), Q1_31::from_raw(s0)};
   }
 }
 

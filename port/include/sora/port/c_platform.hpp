@@ -23,12 +23,18 @@ static_assert(SORA_PORT_DATA_LOSS == static_cast<int>(Status::data_loss));
 /// function become unavailable, so nothing unknown reads as ok.
 constexpr Status from_c_status(sora_port_status code) {
   switch (code) {
-    case SORA_PORT_OK: return Status::ok;
-    case SORA_PORT_INVALID_ARGUMENT: return Status::invalid_argument;
-    case SORA_PORT_UNAVAILABLE: return Status::unavailable;
-    case SORA_PORT_DEADLINE_EXCEEDED: return Status::deadline_exceeded;
-    case SORA_PORT_DATA_LOSS: return Status::data_loss;
-    default: return Status::unavailable;
+    case SORA_PORT_OK:
+      return Status::ok;
+    case SORA_PORT_INVALID_ARGUMENT:
+      return Status::invalid_argument;
+    case SORA_PORT_UNAVAILABLE:
+      return Status::unavailable;
+    case SORA_PORT_DEADLINE_EXCEEDED:
+      return Status::deadline_exceeded;
+    case SORA_PORT_DATA_LOSS:
+      return Status::data_loss;
+    default:
+      return Status::unavailable;
   }
 }
 

@@ -23,7 +23,8 @@ constexpr bool is_valid(const MountingMatrix& mm) {
   for (int i = 0; i < 3; ++i) {
     int nonzero = 0;
     for (int j = 0; j < 3; ++j) {
-      const int v = mm.m[i][j];  // NOLINT(bugprone-signed-char-misuse,cert-str34-c): int8 entries -1/0/1, sign extension intended
+      const int v = mm.m[i][j];  // NOLINT(bugprone-signed-char-misuse,cert-str34-c): int8 entries
+                                 // -1/0/1, sign extension intended
       if (v == 0) continue;
       if (v != 1 && v != -1) return false;
       ++nonzero;

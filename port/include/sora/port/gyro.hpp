@@ -45,9 +45,9 @@ struct ReadResult {
   /// Samples written to the front of the output span; the slots after them
   /// are unspecified (a FIFO drain reads its bursts into them).
   std::size_t samples = 0;
-  std::uint32_t lost = 0;    ///< Samples the chip dropped (FIFO overflow); a lower bound.
-  std::uint32_t invalid = 0; ///< Words read but not usable as gyro samples (skipped).
-  bool overflow = false;     ///< The FIFO overflowed since the previous read.
+  std::uint32_t lost = 0;     ///< Samples the chip dropped (FIFO overflow); a lower bound.
+  std::uint32_t invalid = 0;  ///< Words read but not usable as gyro samples (skipped).
+  bool overflow = false;      ///< The FIFO overflowed since the previous read.
   /// More samples are waiting (the FIFO held more than the span took).
   /// Never set by a register read: reading the output registers again
   /// before the next data-ready would return the same sample twice.
@@ -116,16 +116,23 @@ struct Field {
   }
   constexpr bool fits(Code code) const { return (static_cast<unsigned>(code) >> width) == 0; }
 };
-constexpr std::uint8_t bit(std::uint8_t n) { return static_cast<std::uint8_t>(1u << n); }
+constexpr std::uint8_t bit(std::uint8_t n) {
+  return static_cast<std::uint8_t>(1u << n);
+}
 
 /// Two's complement 16-bit from two bytes (portable: no implementation-
 /// defined unsigned-to-signed conversion).
 constexpr std::int16_t to_int16(std::uint8_t hi, std::uint8_t lo) {
   const unsigned u = (static_cast<unsigned>(hi) << 8) | lo;
-  return static_cast<std::int16_t>(u >= 0x8000u ? static_cast<int>(u) - 0x10000 : static_cast<int>(u));
+  return static_cast<std::int16_t>(u >= 0x8000u ? static_cast<int>(u) - 0x10000
+                                                : static_cast<int>(u));
 }
-constexpr std::int16_t be16(const std::uint8_t* p) { return to_int16(p[0], p[1]); }
-constexpr std::int16_t le16(const std::uint8_t* p) { return to_int16(p[1], p[0]); }
+constexpr std::int16_t be16(const std::uint8_t* p) {
+  return to_int16(p[0], p[1]);
+}
+constexpr std::int16_t le16(const std::uint8_t* p) {
+  return to_int16(p[1], p[0]);
+}
 
 /// Nanoseconds of one period of a rate given in milli-hertz, rounded.
 constexpr std::uint32_t period_ns_from_mhz(std::uint32_t rate_mhz) {
@@ -312,7 +319,6 @@ Status read_one_when_ready(Driver& driver, bool configured, Span<GyroSample> out
   if (s == Status::ok) result.samples = result.available = 1;
   return s;
 }
-
 
 /// What one FIFO frame is, as a driver's decode function tells drain_fifo().
 enum class FrameKind : std::uint8_t {

@@ -106,8 +106,8 @@ class GyroPipeline {
     Vec3<std::int32_t> bias_q8{};
     for (int i = 0; i < 3; ++i) {
       std::int64_t b = 0;
-      if (!int_scale::float_times_rounded(__builtin_bit_cast(std::uint32_t, calibration.bias_rad_s[i]),
-                                          q8_per_rad_s, b) ||
+      if (!int_scale::float_times_rounded(
+              __builtin_bit_cast(std::uint32_t, calibration.bias_rad_s[i]), q8_per_rad_s, b) ||
           b > INT32_MAX || b < -INT32_MAX) {
         return Status::invalid_argument;  // NaN/Inf, or far beyond the range set_bias_q8 checks
       }

@@ -45,19 +45,15 @@ typedef enum sora_chip {
   SORA_CHIP_L3GD20H = 6      /* ST L3GD20H: SPI or I2C 0x6A/0x6B */
 } sora_chip;
 
-typedef enum sora_bus_kind {
-  SORA_BUS_NONE = 0,
-  SORA_BUS_SPI = 1,
-  SORA_BUS_I2C = 2
-} sora_bus_kind;
+typedef enum sora_bus_kind { SORA_BUS_NONE = 0, SORA_BUS_SPI = 1, SORA_BUS_I2C = 2 } sora_bus_kind;
 
 typedef struct sora_pipeline_config {
   sora_chip chip;
   sora_bus_kind bus;
-  sora_port_spi spi;          /* used when bus == SORA_BUS_SPI */
-  sora_port_i2c i2c;          /* used when bus == SORA_BUS_I2C */
-  uint8_t i2c_address_7bit;   /* 0x08..0x77; 0: the chip's usual address (table above, first) */
-  sora_port_delay delay;      /* required: reset and configure wait through it */
+  sora_port_spi spi;        /* used when bus == SORA_BUS_SPI */
+  sora_port_i2c i2c;        /* used when bus == SORA_BUS_I2C */
+  uint8_t i2c_address_7bit; /* 0x08..0x77; 0: the chip's usual address (table above, first) */
+  sora_port_delay delay;    /* required: reset and configure wait through it */
   /* Full scale in deg/s; 0: 2000. ICM-42688-P and BMI088: 125, 250, 500,
    * 1000, 2000; LSM6DSO: 125..2000 likewise; MPU-6050/6500: 250..2000;
    * L3GD20H: 245, 500, 2000. The output rate is the driver's default, near
@@ -75,8 +71,8 @@ sora_pipeline_config sora_pipeline_default_config(void);
 
 /* Calibration, applied in integer counts (sora/port/calibration.hpp). */
 typedef struct sora_gyro_calibration {
-  float bias_rad_s[3];     /* sensor axes, subtracted; |bias| within +-32768 LSB */
-  int8_t mounting[3][3];   /* body = mounting * sensor; a signed axis permutation */
+  float bias_rad_s[3];   /* sensor axes, subtracted; |bias| within +-32768 LSB */
+  int8_t mounting[3][3]; /* body = mounting * sensor; a signed axis permutation */
 } sora_gyro_calibration;
 
 /* Zero bias, identity mounting. */

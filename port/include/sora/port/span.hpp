@@ -19,11 +19,13 @@ class Span {
   using element_type = T;
 
   constexpr Span() = default;
-  constexpr Span(T* data, std::size_t size) : data_(size == 0 ? nullptr : data), size_(data ? size : 0) {}
+  constexpr Span(T* data, std::size_t size)
+      : data_(size == 0 ? nullptr : data), size_(data ? size : 0) {}
   template <std::size_t N>
   constexpr Span(T (&array)[N]) : data_(array), size_(N) {}  // NOLINT(google-explicit-constructor)
   /// Span<T> converts to Span<const T>.
-  template <typename U, typename = std::enable_if_t<std::is_same_v<const U, T> && !std::is_same_v<U, T>>>
+  template <typename U,
+            typename = std::enable_if_t<std::is_same_v<const U, T> && !std::is_same_v<U, T>>>
   constexpr Span(Span<U> other) : data_(other.data()), size_(other.size()) {}  // NOLINT
 
   constexpr T* data() const { return data_; }

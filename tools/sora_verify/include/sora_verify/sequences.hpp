@@ -59,12 +59,18 @@ inline constexpr Order all_orders[6] = {Order::xyz, Order::xzy, Order::yxz,
 /// The core's name for the same axis sequence (for axis_indices, to_string).
 constexpr EulerAxes euler_axes(Order order) {
   switch (order) {
-    case Order::xyz: return EulerAxes::xyz;
-    case Order::xzy: return EulerAxes::xzy;
-    case Order::yxz: return EulerAxes::yxz;
-    case Order::yzx: return EulerAxes::yzx;
-    case Order::zxy: return EulerAxes::zxy;
-    case Order::zyx: return EulerAxes::zyx;
+    case Order::xyz:
+      return EulerAxes::xyz;
+    case Order::xzy:
+      return EulerAxes::xzy;
+    case Order::yxz:
+      return EulerAxes::yxz;
+    case Order::yzx:
+      return EulerAxes::yzx;
+    case Order::zxy:
+      return EulerAxes::zxy;
+    case Order::zyx:
+      return EulerAxes::zyx;
   }
   return EulerAxes::xyz;
 }
@@ -133,8 +139,8 @@ double bch_error_constant(const Vec3d& phi_rad, Sequence seq);
 
 /// Result of a search for the smallest n meeting a tolerance.
 struct SmallestN {
-  bool found = false;     ///< false: not reached for n <= max_searched_n
-  std::uint64_t n = 0;    ///< smallest n with error(n) < tolerance (if found)
+  bool found = false;   ///< false: not reached for n <= max_searched_n
+  std::uint64_t n = 0;  ///< smallest n with error(n) < tolerance (if found)
 };
 
 /// Largest n smallest_matching_n examines (2^40, about 1.1e12).
@@ -179,23 +185,23 @@ ExampleRun example_run(const Vec3d& phi_rad, std::uint64_t n);
 /// One sequence's convergence data.
 struct ConvergenceRow {
   Sequence seq{};
-  std::vector<double> error;      ///< max_abs_difference at each table n
+  std::vector<double> error;  ///< max_abs_difference at each table n
   /// Least-squares slope of log10(error) vs log10(n) over the table n with a
   /// positive error; slope_defined is false if fewer than two have one.
   bool slope_defined = false;
   double fitted_slope = 0.0;
-  double bch_constant = 0.0;      ///< bch_error_constant
+  double bch_constant = 0.0;  ///< bch_error_constant
   /// Smallest n with bch_constant / n < six_decimal_tolerance: the BCH
   /// term's independent estimate of six_decimals.n.
   std::uint64_t bch_six_decimals_n = 0;
-  SmallestN six_decimals{};       ///< smallest n with error < six_decimal_tolerance
+  SmallestN six_decimals{};  ///< smallest n with error < six_decimal_tolerance
 };
 
 struct ConvergenceTable {
   Vec3d phi_rad{};
   BodyStep body_step = BodyStep::axis_rodrigues;  ///< how the body rows were computed
-  std::vector<std::uint64_t> n_values;  ///< 10^1 .. 10^max_exponent
-  std::vector<ConvergenceRow> rows;      ///< one per all_sequences() entry
+  std::vector<std::uint64_t> n_values;            ///< 10^1 .. 10^max_exponent
+  std::vector<ConvergenceRow> rows;               ///< one per all_sequences() entry
 };
 
 /// The table for n = 10^1 .. 10^max_exponent: errors from sequence_literal

@@ -47,14 +47,18 @@ class FaultInjector final : public port::SpiDevice, public port::I2cDevice {
   bool fail_from(std::uint64_t index, Status status = Status::unavailable) {
     return arm({Kind::fail_from, index, 0, 0, 0, status});
   }
-  bool nack_register(std::uint8_t reg) { return arm({Kind::nack_register, 0, reg, 0, 0, Status::unavailable}); }
+  bool nack_register(std::uint8_t reg) {
+    return arm({Kind::nack_register, 0, reg, 0, 0, Status::unavailable});
+  }
   bool corrupt_byte(std::uint64_t index, std::size_t data_byte, std::uint8_t xor_mask) {
     return arm({Kind::corrupt, index, 0, data_byte, xor_mask, Status::ok});
   }
   bool cut_short(std::uint64_t index, std::size_t data_bytes) {
     return arm({Kind::cut, index, 0, data_bytes, 0, Status::data_loss});
   }
-  bool reset_chip_before(std::uint64_t index) { return arm({Kind::reset, index, 0, 0, 0, Status::ok}); }
+  bool reset_chip_before(std::uint64_t index) {
+    return arm({Kind::reset, index, 0, 0, 0, Status::ok});
+  }
   void stall_data_ready(std::uint64_t from_ns, std::uint64_t until_ns) {
     chip_.stall_data_ready(from_ns, until_ns);
   }

@@ -39,10 +39,10 @@ struct FirmwareRunResult {
   Status status = Status::ok;
   /// "probe", "reset", "configure", "start", "poll" or "" when ok.
   const char* step = "";
-  std::int32_t q_raw[4] = {};   ///< final quaternion w, x, y, z: Q2.30 raw words
+  std::int32_t q_raw[4] = {};  ///< final quaternion w, x, y, z: Q2.30 raw words
   port::PipelineCounters counters{};
-  std::uint64_t chip_samples = 0;        ///< samples the model generated
-  std::uint64_t chip_dropped = 0;        ///< lost by the model (FIFO overflow)
+  std::uint64_t chip_samples = 0;  ///< samples the model generated
+  std::uint64_t chip_dropped = 0;  ///< lost by the model (FIFO overflow)
   std::uint64_t bus_transactions = 0;
   std::uint32_t polls = 0;
 };

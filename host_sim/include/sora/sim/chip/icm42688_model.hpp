@@ -209,11 +209,11 @@ enum class Icm42688Bank2 : std::uint8_t {
 
 class Icm42688Model final : public ChipModel {
  public:
-  static constexpr std::size_t fifo_bytes = 2048;         ///< §6: 2 KiB
-  static constexpr std::size_t packet2_bytes = 8;         ///< §6.1 packet 2
-  static constexpr std::uint64_t reset_time_ns = 1000000;       ///< §14 DEVICE_CONFIG: 1 ms
-  static constexpr std::uint64_t gyro_start_up_ns = 30000000;   ///< Table 1: 30 ms
-  static constexpr std::int16_t rail_counts = 32767;      ///< assumption, see the file comment
+  static constexpr std::size_t fifo_bytes = 2048;              ///< §6: 2 KiB
+  static constexpr std::size_t packet2_bytes = 8;              ///< §6.1 packet 2
+  static constexpr std::uint64_t reset_time_ns = 1000000;      ///< §14 DEVICE_CONFIG: 1 ms
+  static constexpr std::uint64_t gyro_start_up_ns = 30000000;  ///< Table 1: 30 ms
+  static constexpr std::int16_t rail_counts = 32767;           ///< assumption, see the file comment
   static constexpr std::uint8_t who_am_i = 0x47;
 
   /// Power-on state: reset values, bank 0, sensor off, INT_STATUS 0x10.
@@ -263,17 +263,17 @@ class Icm42688Model final : public ChipModel {
   ByteFifo<fifo_bytes> fifo_;
   std::size_t fifo_read_off_ = 0;  // bytes of the head packet already read
   std::uint16_t lost_pkt_ = 0;
-  bool odr_changed_ = false;       // HEADER_ODR_GYRO on the next packet
+  bool odr_changed_ = false;  // HEADER_ODR_GYRO on the next packet
 
-  std::int16_t gyro_[3] = {};      // output registers
-  std::int16_t latched_[3] = {};   // as seen by the current transaction
+  std::int16_t gyro_[3] = {};     // output registers
+  std::int16_t latched_[3] = {};  // as seen by the current transaction
   bool have_sample_ = false;
-  bool reg_unread_ = false;        // the register sample is accounted to the registers, unread
+  bool reg_unread_ = false;  // the register sample is accounted to the registers, unread
   std::uint16_t count_latched_ = 0;
 
   bool resetting_ = false;
   std::uint64_t reset_done_ns_ = 0;
-  bool gyro_low_noise_ = false;    // PWR_MGMT0.GYRO_MODE is low-noise
+  bool gyro_low_noise_ = false;  // PWR_MGMT0.GYRO_MODE is low-noise
   bool start_pending_ = false;
   std::uint64_t start_at_ns_ = 0;
   std::uint64_t next_event_ns_ = UINT64_MAX;  // nothing to do in update() before this

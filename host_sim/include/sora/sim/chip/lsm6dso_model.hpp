@@ -159,8 +159,10 @@ class Lsm6dsoModel final : public ChipModel {
   /// Output data rate of an ODR_G code in mHz (§9.13 Table 52); 0 for
   /// power-down and the codes that are not allowed.
   static constexpr std::uint32_t odr_mhz(std::uint8_t code) {
+    // clang-format off
     constexpr std::uint32_t table[11] = {0,      12500,  26000,  52000,   104000,  208000,
                                          416000, 833000, 1660000, 3330000, 6660000};
+    // clang-format on
     return code <= 10 ? table[code] : 0;
   }
 

@@ -30,9 +30,9 @@ namespace sora::sim::chip {
 
 /// Optional sensor imperfections (all zero: an ideal quantising gyro).
 struct Imperfections {
-  Vec3d bias_rad_s{};         ///< added to every sample
-  Vec3d scale_error{};        ///< relative: sensed = (1 + e) * rate
-  double noise_rad_s = 0.0;   ///< white noise, standard deviation per axis per sample
+  Vec3d bias_rad_s{};             ///< added to every sample
+  Vec3d scale_error{};            ///< relative: sensed = (1 + e) * rate
+  double noise_rad_s = 0.0;       ///< white noise, standard deviation per axis per sample
   std::uint32_t lag_samples = 0;  ///< output delayed by this many ODR periods (<= max_lag_samples)
   std::uint64_t noise_seed = 1;
 };

@@ -46,9 +46,9 @@ class OutputFile {
 
  private:
   std::FILE* f_ = nullptr;
-  std::string path_;     // as given, for messages
-  std::string target_;   // where the file goes (a symlink resolved)
-  std::string temp_;     // empty when writing directly
+  std::string path_;    // as given, for messages
+  std::string target_;  // where the file goes (a symlink resolved)
+  std::string temp_;    // empty when writing directly
 };
 
 /// One file a run reads or writes, for check_distinct_files.

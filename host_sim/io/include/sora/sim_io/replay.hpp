@@ -320,11 +320,12 @@ struct LaneReport {
 };
 
 struct ReplayReport {
-  std::string source;      ///< source description
-  std::string gyro;        ///< gyro path description
-  bool firmware_path = false;  ///< lanes ran through GyroPipeline (run_replay's FirmwarePath overload)
+  std::string source;  ///< source description
+  std::string gyro;    ///< gyro path description
+  bool firmware_path =
+      false;  ///< lanes ran through GyroPipeline (run_replay's FirmwarePath overload)
   PollMode poll_mode = PollMode::timed;  ///< how the firmware path polled (firmware_path only)
-  bool has_truth = false;  ///< the source has truth columns
+  bool has_truth = false;                ///< the source has truth columns
   bool started_from_truth = false;
   std::uint64_t samples = 0;               ///< samples read from the source
   std::uint64_t skipped_before_start = 0;  ///< read before the first truth (start_from_truth)
@@ -332,10 +333,10 @@ struct ReplayReport {
   std::uint64_t gap_steps = 0;             ///< steps across a gap not integrated (GapPolicy::hold)
   double gap_time_s = 0.0;                 ///< their total length
   std::uint64_t clipped_samples = 0;  ///< firmware path: the first lane's pipeline counted them
-  double start_time_s = 0.0;  ///< absolute time of the source's first sample
-  double t_start_s = 0.0;     ///< integration start (since the first sample)
-  double t_end_s = 0.0;       ///< time of the last attitude
-  double nominal_dt_s = 0.0;  ///< the first step's dt
+  double start_time_s = 0.0;          ///< absolute time of the source's first sample
+  double t_start_s = 0.0;             ///< integration start (since the first sample)
+  double t_end_s = 0.0;               ///< time of the last attitude
+  double nominal_dt_s = 0.0;          ///< the first step's dt
   double min_dt_s = 0.0;
   double max_dt_s = 0.0;
   double peak_rate_rad_s = 0.0;  ///< largest |rate'| integrated
@@ -352,7 +353,7 @@ struct ReplayReport {
 
 /// The attitudes after one step, for writers.
 struct ReplayStep {
-  double t_s = 0.0;                                                ///< since the first sample
+  double t_s = 0.0;           ///< since the first sample
   double start_time_s = 0.0;  ///< absolute time of the source's first sample (t_s = 0)
   const std::array<Quatd, integrator_kinds>* attitudes = nullptr;  ///< by IntegratorKind
   const std::array<bool, integrator_kinds>* active = nullptr;

@@ -99,13 +99,14 @@ struct TraceStats {
   std::uint64_t repeated_rates = 0;  ///< samples whose rates equal the previous one's
   std::uint64_t truth_samples = 0;   ///< samples with a valid truth quaternion
   std::uint64_t truth_gaps = 0;      ///< samples whose truth is nan
-  std::uint64_t repeated_times = 0;  ///< rows merged into the previous row's time (RepeatedTimePolicy)
-  std::uint64_t gaps = 0;            ///< steps longer than the gap threshold
-  double gap_time_s = 0.0;           ///< their total length
-  double min_dt_s = 0.0;             ///< smallest / largest step between samples
-  double max_dt_s = 0.0;             ///< (0 before the second sample)
-  SpacingStats spacing;              ///< every step between samples (median, ...)
-  double max_abs_rate_rad_s = 0.0;   ///< largest |rate component| of any sample
+  std::uint64_t repeated_times =
+      0;                    ///< rows merged into the previous row's time (RepeatedTimePolicy)
+  std::uint64_t gaps = 0;   ///< steps longer than the gap threshold
+  double gap_time_s = 0.0;  ///< their total length
+  double min_dt_s = 0.0;    ///< smallest / largest step between samples
+  double max_dt_s = 0.0;    ///< (0 before the second sample)
+  SpacingStats spacing;     ///< every step between samples (median, ...)
+  double max_abs_rate_rad_s = 0.0;  ///< largest |rate component| of any sample
 };
 
 class TraceReader final : public TraceSource {
@@ -200,7 +201,8 @@ class TraceReader final : public TraceSource {
   double previous_t_s_ = 0.0;
   Vec3d previous_rate_{};
   std::uint64_t returned_line_ = 0;
-  std::uint64_t emitted_ = 0;        // samples returned so far  // line of the last sample returned (where())
+  std::uint64_t emitted_ =
+      0;  // samples returned so far  // line of the last sample returned (where())
   // keep_last / average: the sample of the current time, returned once a
   // later time (or the end) shows it is complete.
   bool have_pending_ = false;

@@ -24,12 +24,22 @@ namespace sora::port {
 
 /// GYRO_RANGE codes (§5.5.4).
 enum class Bmi088GyroRange : std::uint8_t {
-  dps2000 = 0x00, dps1000 = 0x01, dps500 = 0x02, dps250 = 0x03, dps125 = 0x04,
+  dps2000 = 0x00,
+  dps1000 = 0x01,
+  dps500 = 0x02,
+  dps250 = 0x03,
+  dps125 = 0x04,
 };
 /// GYRO_BANDWIDTH codes: ODR / filter bandwidth (§5.5.5).
 enum class Bmi088GyroBandwidth : std::uint8_t {
-  odr2000_bw532 = 0x00, odr2000_bw230 = 0x01, odr1000_bw116 = 0x02, odr400_bw47 = 0x03,
-  odr200_bw23 = 0x04, odr100_bw12 = 0x05, odr200_bw64 = 0x06, odr100_bw32 = 0x07,
+  odr2000_bw532 = 0x00,
+  odr2000_bw230 = 0x01,
+  odr1000_bw116 = 0x02,
+  odr400_bw47 = 0x03,
+  odr200_bw23 = 0x04,
+  odr100_bw12 = 0x05,
+  odr200_bw64 = 0x06,
+  odr100_bw32 = 0x07,
 };
 
 struct Bmi088GyroConfig {
@@ -72,9 +82,13 @@ inline constexpr Field<Bmi088GyroBandwidth> bandwidth_field{0, 8};
 }  // namespace bmi088_gyro
 
 /// Sensitivity at a range (the ranges table), LSB/(deg/s).
-constexpr Sensitivity sensitivity(Bmi088GyroRange fs) { return sensitivity_of(bmi088_gyro::ranges, fs); }
+constexpr Sensitivity sensitivity(Bmi088GyroRange fs) {
+  return sensitivity_of(bmi088_gyro::ranges, fs);
+}
 /// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange fs) { return sensitivity(fs).lsb_per_dps(); }
+constexpr double sensitivity_lsb_per_dps(Bmi088GyroRange fs) {
+  return sensitivity(fs).lsb_per_dps();
+}
 /// Output data period in ns (the rates table), 0 for a code not in it.
 constexpr std::uint32_t odr_period_ns(Bmi088GyroBandwidth bw) {
   return period_ns_of(bmi088_gyro::rates, bw);
@@ -135,26 +149,26 @@ class Bmi088Gyro : public detail::DriverCore<bmi088_gyro::framing> {
 /// Gyroscope registers used (§5.5).
 enum class Bmi088GyroReg : std::uint8_t {
   gyro_chip_id = 0x00,
-  rate_x_lsb = 0x02,        ///< RATE_X_LSB..RATE_Z_MSB, 0x02..0x07
-  gyro_int_stat_1 = 0x0A,   ///< bit 7 gyro_drdy
-  fifo_status = 0x0E,       ///< bit 7 fifo_overrun, [6:0] fifo_frame_counter
+  rate_x_lsb = 0x02,       ///< RATE_X_LSB..RATE_Z_MSB, 0x02..0x07
+  gyro_int_stat_1 = 0x0A,  ///< bit 7 gyro_drdy
+  fifo_status = 0x0E,      ///< bit 7 fifo_overrun, [6:0] fifo_frame_counter
   gyro_range = 0x0F,
-  gyro_bandwidth = 0x10,    ///< ODR and filter bandwidth in one code
-  gyro_lpm1 = 0x11,         ///< power mode
+  gyro_bandwidth = 0x10,  ///< ODR and filter bandwidth in one code
+  gyro_lpm1 = 0x11,       ///< power mode
   gyro_softreset = 0x14,
-  gyro_int_ctrl = 0x15,     ///< bit 7: new-data interrupt enable
-  fifo_config_1 = 0x3E,     ///< [7:6] fifo_mode, [1:0] data_select
-  fifo_data = 0x3F,         ///< FIFO read port (a burst stays on it)
+  gyro_int_ctrl = 0x15,  ///< bit 7: new-data interrupt enable
+  fifo_config_1 = 0x3E,  ///< [7:6] fifo_mode, [1:0] data_select
+  fifo_data = 0x3F,      ///< FIFO read port (a burst stays on it)
 };
 
 namespace bmi088_gyro {
 inline constexpr std::uint8_t chip_id_value = 0x0F;  ///< §5.5.1
 inline constexpr std::uint8_t i2c_address_sdo2_low = 0x68;
 inline constexpr std::uint8_t i2c_address_sdo2_high = 0x69;
-inline constexpr std::uint8_t softreset_command = 0xB6;  ///< §5.5.7 GYRO_SOFTRESET
-inline constexpr std::uint8_t lpm1_normal = 0x00;        ///< §5.5.6 GYRO_LPM1
-inline constexpr std::uint8_t int_stat_drdy = bit(7);    ///< §5.5.3
-inline constexpr std::uint8_t int_ctrl_data_en = bit(7); ///< §5.5.8 GYRO_INT_CTRL
+inline constexpr std::uint8_t softreset_command = 0xB6;   ///< §5.5.7 GYRO_SOFTRESET
+inline constexpr std::uint8_t lpm1_normal = 0x00;         ///< §5.5.6 GYRO_LPM1
+inline constexpr std::uint8_t int_stat_drdy = bit(7);     ///< §5.5.3
+inline constexpr std::uint8_t int_ctrl_data_en = bit(7);  ///< §5.5.8 GYRO_INT_CTRL
 /// GYRO_BANDWIDTH: the code lives in bits [3:0]; bit 7 reads back as 1
 /// whatever is written (§5.5.5), so the read-back compares [3:0] only.
 inline constexpr std::uint8_t bandwidth_readback_mask = 0x0F;

@@ -16,13 +16,29 @@ namespace sora::port {
 
 /// GYRO_FS_SEL codes (§14, GYRO_CONFIG0).
 enum class Icm42688FullScale : std::uint8_t {
-  dps2000 = 0, dps1000 = 1, dps500 = 2, dps250 = 3,
-  dps125 = 4, dps62_5 = 5, dps31_25 = 6, dps15_625 = 7,
+  dps2000 = 0,
+  dps1000 = 1,
+  dps500 = 2,
+  dps250 = 3,
+  dps125 = 4,
+  dps62_5 = 5,
+  dps31_25 = 6,
+  dps15_625 = 7,
 };
 /// GYRO_ODR codes (§14, GYRO_CONFIG0).
 enum class Icm42688Odr : std::uint8_t {
-  hz32000 = 1, hz16000 = 2, hz8000 = 3, hz4000 = 4, hz2000 = 5, hz1000 = 6,
-  hz200 = 7, hz100 = 8, hz50 = 9, hz25 = 10, hz12_5 = 11, hz500 = 15,
+  hz32000 = 1,
+  hz16000 = 2,
+  hz8000 = 3,
+  hz4000 = 4,
+  hz2000 = 5,
+  hz1000 = 6,
+  hz200 = 7,
+  hz100 = 8,
+  hz50 = 9,
+  hz25 = 10,
+  hz12_5 = 11,
+  hz500 = 15,
 };
 
 struct Icm42688Config {
@@ -62,11 +78,17 @@ inline constexpr Field<Icm42688Odr> gyro_odr{0, 4};
 }  // namespace icm42688
 
 /// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
-constexpr Sensitivity sensitivity(Icm42688FullScale fs) { return sensitivity_of(icm42688::ranges, fs); }
+constexpr Sensitivity sensitivity(Icm42688FullScale fs) {
+  return sensitivity_of(icm42688::ranges, fs);
+}
 /// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) { return sensitivity(fs).lsb_per_dps(); }
+constexpr double sensitivity_lsb_per_dps(Icm42688FullScale fs) {
+  return sensitivity(fs).lsb_per_dps();
+}
 /// Output data period in ns (the rates table), 0 for a code that is not an ODR.
-constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) { return period_ns_of(icm42688::rates, odr); }
+constexpr std::uint32_t odr_period_ns(Icm42688Odr odr) {
+  return period_ns_of(icm42688::rates, odr);
+}
 /// True for a config the chip accepts; usable in static_assert.
 constexpr bool is_valid(const Icm42688Config& c) {
   return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
@@ -107,11 +129,10 @@ class Icm42688 : public detail::DriverCore<icm42688::framing> {
   /// FIFO_LOST_PKT when INT_STATUS.FIFO_FULL_INT is set (the counter does not
   /// clear on read: result.lost is its change since the previous read or
   /// configure()), then FIFO_DATA in
-  /// bursts of as many whole packets as the bus carries (8 in 64 bytes). A packet whose header says "FIFO empty"
-  /// (HEADER_MSG) ends the drain: it and the rest of its burst, already
-  /// popped from the chip, are counted in result.invalid; the packets the
-  /// count promised beyond that burst are left in the FIFO (result.more
-  /// false). Every packet read is thus a sample, invalid, or lost.
+  /// bursts of as many whole packets as the bus carries (8 in 64 bytes). A packet whose header says
+  /// "FIFO empty" (HEADER_MSG) ends the drain: it and the rest of its burst, already popped from
+  /// the chip, are counted in result.invalid; the packets the count promised beyond that burst are
+  /// left in the FIFO (result.more false). Every packet read is thus a sample, invalid, or lost.
   /// Returns ok; data_loss when packets were lost
   /// (result.lost, result.overflow; the samples read are still valid);
   /// failed_precondition (not configured or FIFO off); a bus status (the
@@ -148,7 +169,7 @@ enum class Icm42688Reg : std::uint8_t {
   fifo_config1 = 0x5F,       ///< which sensors go to the FIFO
   fifo_lost_pkt0 = 0x6C,     ///< packets lost, low byte (PKT1 0x6D high byte)
   who_am_i = 0x75,
-  reg_bank_sel = 0x76,       ///< visible in every bank
+  reg_bank_sel = 0x76,  ///< visible in every bank
 };
 
 namespace icm42688 {
@@ -156,14 +177,14 @@ inline constexpr std::uint8_t who_am_i_value = 0x47;  ///< WHO_AM_I reset value 
 inline constexpr std::uint8_t i2c_address_ad0_low = 0x68;
 inline constexpr std::uint8_t i2c_address_ad0_high = 0x69;
 
-inline constexpr std::uint8_t soft_reset_config = bit(0);   // DEVICE_CONFIG
+inline constexpr std::uint8_t soft_reset_config = bit(0);  // DEVICE_CONFIG
 inline constexpr std::uint8_t int_status_reset_done = bit(4);
 inline constexpr std::uint8_t int_status_data_rdy = bit(3);
 inline constexpr std::uint8_t int_status_fifo_full = bit(1);
-inline constexpr std::uint8_t fifo_flush = bit(1);           // SIGNAL_PATH_RESET
-inline constexpr Field<> gyro_mode{2, 2};                      // PWR_MGMT0
+inline constexpr std::uint8_t fifo_flush = bit(1);  // SIGNAL_PATH_RESET
+inline constexpr Field<> gyro_mode{2, 2};           // PWR_MGMT0
 inline constexpr std::uint8_t gyro_mode_low_noise = 3;
-inline constexpr Field<> fifo_mode{6, 2};                      // FIFO_CONFIG
+inline constexpr Field<> fifo_mode{6, 2};  // FIFO_CONFIG
 inline constexpr std::uint8_t fifo_mode_bypass = 0;
 inline constexpr std::uint8_t fifo_mode_stream = 1;
 /// INTF_CONFIG0: FIFO_COUNT_ENDIAN (bit 5) and SENSOR_DATA_ENDIAN (bit 4)
@@ -173,7 +194,7 @@ inline constexpr std::uint8_t intf_config0_big_endian_bytes = bit(5) | bit(4);
 inline constexpr std::uint8_t fifo_config1_gyro = bit(2) | bit(1);
 /// FIFO packet 2 (§6.1): header, gyro X/Y/Z big-endian, 1 temperature byte.
 inline constexpr std::size_t fifo_packet_bytes = 8;
-inline constexpr std::uint8_t header_msg = bit(7);    // FIFO empty
+inline constexpr std::uint8_t header_msg = bit(7);  // FIFO empty
 inline constexpr std::uint8_t header_accel = bit(6);
 inline constexpr std::uint8_t header_gyro = bit(5);
 inline constexpr std::uint8_t header_20 = bit(4);

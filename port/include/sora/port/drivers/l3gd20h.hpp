@@ -41,19 +41,28 @@ inline constexpr RangeEntry<L3gd20hFullScale> ranges[] = {
 };
 /// Output data rates (§7.2 Table 21, Low_ODR = 0): DR code and rate.
 inline constexpr RateEntry<L3gd20hOdr> rates[] = {
-    rate_entry(L3gd20hOdr::hz800, 800000), rate_entry(L3gd20hOdr::hz400, 400000),
-    rate_entry(L3gd20hOdr::hz200, 200000), rate_entry(L3gd20hOdr::hz100, 100000),
+    rate_entry(L3gd20hOdr::hz800, 800000),
+    rate_entry(L3gd20hOdr::hz400, 400000),
+    rate_entry(L3gd20hOdr::hz200, 200000),
+    rate_entry(L3gd20hOdr::hz100, 100000),
 };
 }  // namespace l3gd20h
 
 /// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
-constexpr Sensitivity sensitivity(L3gd20hFullScale fs) { return sensitivity_of(l3gd20h::ranges, fs); }
+constexpr Sensitivity sensitivity(L3gd20hFullScale fs) {
+  return sensitivity_of(l3gd20h::ranges, fs);
+}
 /// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(L3gd20hFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
+constexpr double sensitivity_lsb_per_dps(L3gd20hFullScale fs) {
+  return sensitivity(fs).lsb_per_dps();
+}
 /// Output data period in ns (the rates table), 0 for a code not in it.
-constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) { return period_ns_of(l3gd20h::rates, odr); }
+constexpr std::uint32_t odr_period_ns(L3gd20hOdr odr) {
+  return period_ns_of(l3gd20h::rates, odr);
+}
 constexpr bool is_valid(const L3gd20hConfig& c) {
-  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0 && l3gd20h::bw.fits(c.bandwidth);
+  return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0 &&
+         l3gd20h::bw.fits(c.bandwidth);
 }
 
 class L3gd20h : public detail::DriverCore<l3gd20h::framing> {
@@ -109,12 +118,12 @@ namespace l3gd20h {
 inline constexpr std::uint8_t who_am_i_value = 0xD7;  ///< §7.1
 inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
 inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
-inline constexpr Field<L3gd20hOdr> dr{6, 2};           // CTRL1 (§7.2)
+inline constexpr Field<L3gd20hOdr> dr{6, 2};  // CTRL1 (§7.2)
 inline constexpr std::uint8_t pd_normal = bit(3);
 inline constexpr std::uint8_t xyz_enable = bit(2) | bit(1) | bit(0);
-inline constexpr std::uint8_t bdu = bit(7);            // CTRL4 (§7.5)
+inline constexpr std::uint8_t bdu = bit(7);  // CTRL4 (§7.5)
 inline constexpr Field<L3gd20hFullScale> fs{4, 2};
-inline constexpr std::uint8_t zyxda = bit(3);          // STATUS (§7.8)
+inline constexpr std::uint8_t zyxda = bit(3);  // STATUS (§7.8)
 /// LOW_ODR.SW_RES: cleared by the chip when the reset is done (§7.22).
 inline constexpr std::uint8_t sw_res = bit(2);
 }  // namespace l3gd20h

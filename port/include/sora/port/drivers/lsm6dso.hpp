@@ -19,8 +19,16 @@ enum class Lsm6dsoFullScale : std::uint8_t { dps125, dps250, dps500, dps1000, dp
 /// ODR_G codes in high-performance mode (§9.13 CTRL2_G); the same codes
 /// set the FIFO batch rate BDR_GY (§9.5).
 enum class Lsm6dsoOdr : std::uint8_t {
-  hz12_5 = 1, hz26 = 2, hz52 = 3, hz104 = 4, hz208 = 5, hz416 = 6,
-  hz833 = 7, hz1660 = 8, hz3330 = 9, hz6660 = 10,
+  hz12_5 = 1,
+  hz26 = 2,
+  hz52 = 3,
+  hz104 = 4,
+  hz208 = 5,
+  hz416 = 6,
+  hz833 = 7,
+  hz1660 = 8,
+  hz3330 = 9,
+  hz6660 = 10,
 };
 /// CTRL2_G.FS_G codes (§9.13); 125 deg/s is FS_125 instead.
 enum class Lsm6dsoFsG : std::uint8_t { dps250 = 0, dps500 = 1, dps1000 = 2, dps2000 = 3 };
@@ -77,11 +85,17 @@ inline constexpr Field<Lsm6dsoOdr> bdr_gy{4, 4};
 }  // namespace lsm6dso
 
 /// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
-constexpr Sensitivity sensitivity(Lsm6dsoFullScale fs) { return sensitivity_of(lsm6dso::ranges, fs); }
+constexpr Sensitivity sensitivity(Lsm6dsoFullScale fs) {
+  return sensitivity_of(lsm6dso::ranges, fs);
+}
 /// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
+constexpr double sensitivity_lsb_per_dps(Lsm6dsoFullScale fs) {
+  return sensitivity(fs).lsb_per_dps();
+}
 /// Nominal output data period, ns (the rates table), 0 for a code not in it.
-constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) { return period_ns_of(lsm6dso::rates, odr); }
+constexpr std::uint32_t odr_period_ns(Lsm6dsoOdr odr) {
+  return period_ns_of(lsm6dso::rates, odr);
+}
 constexpr bool is_valid(const Lsm6dsoConfig& c) {
   return sensitivity(c.full_scale).valid() && odr_period_ns(c.odr) > 0;
 }
@@ -158,35 +172,35 @@ class Lsm6dso : public detail::DriverCore<lsm6dso::framing> {
 
 /// Registers used (§8 register mapping, §9 descriptions).
 enum class Lsm6dsoReg : std::uint8_t {
-  fifo_ctrl3 = 0x09,          ///< [7:4] BDR_GY, [3:0] BDR_XL
-  fifo_ctrl4 = 0x0A,          ///< [2:0] FIFO_MODE
+  fifo_ctrl3 = 0x09,  ///< [7:4] BDR_GY, [3:0] BDR_XL
+  fifo_ctrl4 = 0x0A,  ///< [2:0] FIFO_MODE
   who_am_i = 0x0F,
-  ctrl2_g = 0x11,             ///< [7:4] ODR_G, [3:2] FS_G, bit 1 FS_125
-  ctrl3_c = 0x12,             ///< BOOT, BDU, ..., IF_INC, SW_RESET
-  status_reg = 0x1E,          ///< bit 1 GDA
-  outx_l_g = 0x22,            ///< OUTX_L_G..OUTZ_H_G, 0x22..0x27
-  fifo_status1 = 0x3A,        ///< DIFF_FIFO[7:0]
-  fifo_status2 = 0x3B,        ///< flags, DIFF_FIFO[9:8]
-  fifo_data_out_tag = 0x78,   ///< tag, then 6 data bytes 0x79..0x7E
+  ctrl2_g = 0x11,            ///< [7:4] ODR_G, [3:2] FS_G, bit 1 FS_125
+  ctrl3_c = 0x12,            ///< BOOT, BDU, ..., IF_INC, SW_RESET
+  status_reg = 0x1E,         ///< bit 1 GDA
+  outx_l_g = 0x22,           ///< OUTX_L_G..OUTZ_H_G, 0x22..0x27
+  fifo_status1 = 0x3A,       ///< DIFF_FIFO[7:0]
+  fifo_status2 = 0x3B,       ///< flags, DIFF_FIFO[9:8]
+  fifo_data_out_tag = 0x78,  ///< tag, then 6 data bytes 0x79..0x7E
 };
 
 namespace lsm6dso {
 inline constexpr std::uint8_t who_am_i_value = 0x6C;  ///< §9.11
 inline constexpr std::uint8_t i2c_address_sa0_low = 0x6A;
 inline constexpr std::uint8_t i2c_address_sa0_high = 0x6B;
-inline constexpr std::uint8_t ctrl3_bdu = bit(6);      // §9.14 CTRL3_C (12h)
+inline constexpr std::uint8_t ctrl3_bdu = bit(6);  // §9.14 CTRL3_C (12h)
 inline constexpr std::uint8_t ctrl3_if_inc = bit(2);
-inline constexpr std::uint8_t ctrl3_sw_reset = bit(0); // self-clearing
-inline constexpr std::uint8_t status_gda = bit(1);     // §9.26 STATUS_REG (1Eh)
-inline constexpr Field<> fifo_mode{0, 3};                // §9.6 FIFO_CTRL4 (0Ah)
+inline constexpr std::uint8_t ctrl3_sw_reset = bit(0);  // self-clearing
+inline constexpr std::uint8_t status_gda = bit(1);      // §9.26 STATUS_REG (1Eh)
+inline constexpr Field<> fifo_mode{0, 3};               // §9.6 FIFO_CTRL4 (0Ah)
 inline constexpr std::uint8_t fifo_mode_bypass = 0;
 inline constexpr std::uint8_t fifo_mode_continuous = 6;
-inline constexpr std::uint8_t fifo_ovr_ia = bit(6);    // §9, FIFO_STATUS2 (3Bh): "completely filled"
-inline constexpr std::uint8_t fifo_ovr_latched = bit(3); // latched overrun, cleared on read
+inline constexpr std::uint8_t fifo_ovr_ia = bit(6);  // §9, FIFO_STATUS2 (3Bh): "completely filled"
+inline constexpr std::uint8_t fifo_ovr_latched = bit(3);  // latched overrun, cleared on read
 inline constexpr Field<> diff_fifo_high{0, 2};
-inline constexpr Field<> tag_sensor{3, 5};               // §9, FIFO_DATA_OUT_TAG (78h)
-inline constexpr std::uint8_t tag_gyroscope_nc = 0x01; // FIFO tag table, §9 (78h)
-inline constexpr std::size_t fifo_word_bytes = 7;      // §6.5.7: tag + 6 data
+inline constexpr Field<> tag_sensor{3, 5};              // §9, FIFO_DATA_OUT_TAG (78h)
+inline constexpr std::uint8_t tag_gyroscope_nc = 0x01;  // FIFO tag table, §9 (78h)
+inline constexpr std::size_t fifo_word_bytes = 7;       // §6.5.7: tag + 6 data
 }  // namespace lsm6dso
 
 }  // namespace sora::port

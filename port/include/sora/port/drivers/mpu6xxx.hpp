@@ -66,9 +66,13 @@ inline constexpr Field<Mpu6xxxFullScale> fs_sel{3, 2};
 }  // namespace mpu6xxx
 
 /// Sensitivity at a full scale (the ranges table), LSB/(deg/s).
-constexpr Sensitivity sensitivity(Mpu6xxxFullScale fs) { return sensitivity_of(mpu6xxx::ranges, fs); }
+constexpr Sensitivity sensitivity(Mpu6xxxFullScale fs) {
+  return sensitivity_of(mpu6xxx::ranges, fs);
+}
 /// The same in LSB/(deg/s), as a double.
-constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) { return sensitivity(fs).lsb_per_dps(); }
+constexpr double sensitivity_lsb_per_dps(Mpu6xxxFullScale fs) {
+  return sensitivity(fs).lsb_per_dps();
+}
 /// Sample period in ns for a config on a part (0 when invalid). With the
 /// DLPF off (DLPF_CFG 0 or 7) the gyro runs at 8 kHz; the MPU-6050 still
 /// divides that by 1 + SMPLRT_DIV (RM-MPU-6000A reg 25), the MPU-6500 does
@@ -130,6 +134,7 @@ class Mpu6xxx : public detail::DriverCore<mpu6xxx::framing> {
   /// DATA_RDY_EN (the chip model assumes so); if it did not, a 6500 reset
   /// would give samples at the reset scale and go unnoticed here.
   [[nodiscard]] Status read_available(Span<GyroSample> out, ReadResult& result);
+
  private:
   Mpu6xxxVariant variant_;
 };
@@ -139,13 +144,13 @@ class Mpu6xxx : public detail::DriverCore<mpu6xxx::framing> {
 /// Registers used (RM-MPU-6000A §3 register map; same addresses on the 6500).
 enum class Mpu6xxxReg : std::uint8_t {
   smplrt_div = 0x19,
-  config = 0x1A,           ///< [2:0] DLPF_CFG
-  gyro_config = 0x1B,      ///< [4:3] FS_SEL
-  int_enable = 0x38,       ///< bit 0 DATA_RDY_EN
-  int_status = 0x3A,       ///< bit 0 DATA_RDY_INT, clears on read
-  gyro_xout_h = 0x43,      ///< GYRO_XOUT_H..GYRO_ZOUT_L, 0x43..0x48
+  config = 0x1A,       ///< [2:0] DLPF_CFG
+  gyro_config = 0x1B,  ///< [4:3] FS_SEL
+  int_enable = 0x38,   ///< bit 0 DATA_RDY_EN
+  int_status = 0x3A,   ///< bit 0 DATA_RDY_INT, clears on read
+  gyro_xout_h = 0x43,  ///< GYRO_XOUT_H..GYRO_ZOUT_L, 0x43..0x48
   signal_path_reset = 0x68,
-  pwr_mgmt_1 = 0x6B,       ///< DEVICE_RESET, SLEEP, CLKSEL
+  pwr_mgmt_1 = 0x6B,  ///< DEVICE_RESET, SLEEP, CLKSEL
   who_am_i = 0x75,
 };
 
@@ -160,7 +165,7 @@ constexpr std::uint8_t who_am_i_value(Mpu6xxxVariant v) {
 inline constexpr std::uint8_t device_reset = bit(7);  // PWR_MGMT_1, self-clearing (§4.28)
 inline constexpr std::uint8_t sleep = bit(6);
 inline constexpr std::uint8_t clksel_pll_x_gyro = 1;  // §4.28: recommended over the 8 MHz RC
-inline constexpr Field<> dlpf_cfg{0, 3};                // CONFIG (§4.3)
+inline constexpr Field<> dlpf_cfg{0, 3};              // CONFIG (§4.3)
 inline constexpr std::uint8_t data_rdy = bit(0);      // INT_ENABLE / INT_STATUS
 /// SIGNAL_PATH_RESET GYRO_RST | ACCEL_RST | TEMP_RST: the MPU-6500 register
 /// map asks for it after DEVICE_RESET when the chip is on SPI.
