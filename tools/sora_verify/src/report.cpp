@@ -10,9 +10,8 @@ namespace {
 
 // printf into a std::string (every line here is far below the buffer size).
 // The attribute lets -Wformat check each call's arguments against its format.
-[[gnu::format(printf, 1, 2)]] std::string format(
-    const char* fmt, ...) {  // NOLINT(cert-dcl50-cpp): C varargs so -Wformat checks every call;
-                             // forwards to vsnprintf
+// NOLINTNEXTLINE(cert-dcl50-cpp): C varargs so -Wformat checks every call; forwards to vsnprintf
+[[gnu::format(printf, 1, 2)]] std::string format(const char* fmt, ...) {
   char buffer[512];
   std::va_list args;
   va_start(args, fmt);
