@@ -45,6 +45,25 @@ void print_rate(const char* what, std::uint64_t n, double wall_s, double cpu_s) 
               static_cast<unsigned long long>(n));
 }
 
+// One timed replay of `run`'s lanes from source through gyro, its rate
+// printed as `what`. Returns false, the replay's error printed, when it fails.
+template <typename Source, typename Gyro>
+bool timed_replay(const char* what, Source& source, Gyro& gyro,
+                  const std::array<bool, integrator_kinds>& run, bool start_from_truth) {
+  ReplayConfig config;
+  config.run = run;
+  config.start_from_truth = start_from_truth;
+  ReplayReport report;
+  const Clock::time_point t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
+  if (run_replay(source, gyro, config, report) != sora::Status::ok) {
+    std::fprintf(stderr, "sora-sim-bench: %s\n", report.error.to_string().c_str());
+    return false;
+  }
+  print_rate(what, report.samples, seconds_since(t0), cpu_seconds_since(c0));
+  return true;
+}
+
 // A trace held in memory (filled before timing starts).
 class MemorySource final : public TraceSource {
  public:
@@ -90,31 +109,22 @@ int bench_memory_chip_path() {
       MemorySource memory(samples);
       std::unique_ptr<ChipGyroPath> gyro = icm_path();
       if (!gyro) return 1;
-      ReplayConfig config;
-      config.run = lanes == 0 ? std::array<bool, integrator_kinds>{{true, false, false}}
-                              : std::array<bool, integrator_kinds>{{true, true, false}};
-      config.start_from_truth = true;
-      ReplayReport report;
-      const Clock::time_point t0 = Clock::now();
-      const std::clock_t c0 = std::clock();
-      if (run_replay(memory, *gyro, config, report) != sora::Status::ok) return 1;
-      print_rate(lanes == 0 ? "memory + firmware path (chip, driver, GyroPipeline): fixed + metrics"
-                            : "memory + firmware path, a chip per lane: fixed + float + metrics",
-                 report.samples, seconds_since(t0), cpu_seconds_since(c0));
+      const bool ok =
+          lanes == 0
+              ? timed_replay("memory + firmware path (chip, driver, GyroPipeline): fixed + metrics",
+                             memory, *gyro, {{true, false, false}}, true)
+              : timed_replay("memory + firmware path, a chip per lane: fixed + float + metrics",
+                             memory, *gyro, {{true, true, false}}, true);
+      if (!ok) return 1;
     }
     // The same samples on the bare-quantiser path: what the chip, bus,
     // driver and pipeline cost on top.
     MemorySource memory(samples);
     QuantizerPath gyro;
-    ReplayConfig config;
-    config.run = {{true, false, false}};
-    config.start_from_truth = true;
-    ReplayReport report;
-    const Clock::time_point t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    if (run_replay(memory, gyro, config, report) != sora::Status::ok) return 1;
-    print_rate("memory + bare-quantiser path: fixed + metrics", report.samples, seconds_since(t0),
-               cpu_seconds_since(c0));
+    if (!timed_replay("memory + bare-quantiser path: fixed + metrics", memory, gyro,
+                      {{true, false, false}}, true)) {
+      return 1;
+    }
   }
   return 0;
 }
@@ -166,18 +176,8 @@ int main(int argc, char** argv) {
     TraceReader reader;
     if (reader.open(path) != sora::Status::ok) return 1;
     QuantizerPath gyro;
-    ReplayConfig config;
-    config.run = runs[i];
-    config.start_from_truth = reader.has_truth_columns();
-    ReplayReport report;
-    const Clock::time_point t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    if (run_replay(reader, gyro, config, report) != sora::Status::ok) {
-      std::fprintf(stderr, "sora-sim-bench: %s\n", report.error.to_string().c_str());
-      return 1;
-    }
     const std::string what = std::string("reader + ") + names[i] + " + metrics";
-    print_rate(what.c_str(), report.samples, seconds_since(t0), cpu_seconds_since(c0));
+    if (!timed_replay(what.c_str(), reader, gyro, runs[i], reader.has_truth_columns())) return 1;
   }
   // Reader + the mocked chip path (the default chip, 1 kHz = the trace's rate).
   {
@@ -185,15 +185,10 @@ int main(int argc, char** argv) {
     if (reader.open(path) != sora::Status::ok) return 1;
     std::unique_ptr<ChipGyroPath> gyro = icm_path();
     if (!gyro) return 1;
-    ReplayConfig config;
-    config.run = {{true, false, false}};
-    config.start_from_truth = reader.has_truth_columns();
-    ReplayReport report;
-    const Clock::time_point t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    if (run_replay(reader, *gyro, config, report) != sora::Status::ok) return 1;
-    print_rate("reader + chip + driver + fixed + metrics", report.samples, seconds_since(t0),
-               cpu_seconds_since(c0));
+    if (!timed_replay("reader + chip + driver + fixed + metrics", reader, *gyro,
+                      {{true, false, false}}, reader.has_truth_columns())) {
+      return 1;
+    }
   }
   if (bench_memory_chip_path() != 0) return 1;
   // Without the file: an in-memory constant-rate source (closed-form truth),
@@ -205,15 +200,9 @@ int main(int argc, char** argv) {
     }
     MotionSource source(scenario, 1e-3, 1000000, "bench");
     QuantizerPath gyro;
-    ReplayConfig config;
-    config.run = {{true, false, false}};
-    config.start_from_truth = true;
-    ReplayReport report;
-    const Clock::time_point t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    if (run_replay(source, gyro, config, report) != sora::Status::ok) return 1;
-    print_rate("generator + fixed + metrics", report.samples, seconds_since(t0),
-               cpu_seconds_since(c0));
+    if (!timed_replay("generator + fixed + metrics", source, gyro, {{true, false, false}}, true)) {
+      return 1;
+    }
   }
   return 0;
 }
